@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because several Debian CMake configs (VTK via PCL/Open3D, MPI) probe the C compiler.
+project(actpermoma VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(APM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(APM_BUILD_BENCH "Build the benchmarks" ON)
+option(APM_BENCH_OPEN3D "Compare against Open3D's UniformTSDFVolume in bench/" ON)
+
+# Warnings on for our own targets only (third-party headers are included as SYSTEM).
+add_library(apm_warnings INTERFACE)
+target_compile_options(apm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(sim)
+add_subdirectory(robot)
+add_subdirectory(apps)
+
+if(APM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(APM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+# Thin mains over library calls. apm_app holds the orchestration the mains share.
+file(GLOB APM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(APM_APP_SOURCES)
+  add_library(apm_app ${APM_APP_SOURCES})
+  target_include_directories(apm_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(apm_app PUBLIC apm_sim apm_io apm_core PRIVATE apm_warnings)
+  add_executable(actpermoma actpermoma_main.cpp)
+  target_link_libraries(actpermoma PRIVATE apm_app apm_warnings)
+endif()

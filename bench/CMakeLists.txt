@@ -1,0 +1,11 @@
+find_package(benchmark REQUIRED)
+# One binary for the mapping pipeline stages (render, TSDF, navigation map), with Open3D side by side.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_mapping.cpp)
+  add_executable(bench_mapping bench_mapping.cpp)
+  target_link_libraries(bench_mapping PRIVATE apm_sim apm_core benchmark::benchmark apm_warnings)
+  if(APM_BENCH_OPEN3D)
+    find_package(Open3D REQUIRED)
+    target_link_libraries(bench_mapping PRIVATE Open3D::Open3D)
+    target_compile_definitions(bench_mapping PRIVATE APM_HAVE_OPEN3D=1)
+  endif()
+endif()

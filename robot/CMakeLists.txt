@@ -1,0 +1,7 @@
+# The TIAGo++ model: kinematics, reachability map, arm motion planning. (Filled by issue 3.)
+file(GLOB APM_ROBOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(APM_ROBOT_SOURCES)
+  add_library(apm_robot ${APM_ROBOT_SOURCES})
+  target_include_directories(apm_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(apm_robot PUBLIC apm_core PRIVATE apm_warnings)
+endif()
