@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-# One binary for the mapping pipeline stages (render, TSDF, navigation map), with Open3D side by side.
+# bench_mapping: the mapping pipeline stages (render, TSDF, navigation map), Open3D side by side.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_mapping.cpp)
   add_executable(bench_mapping bench_mapping.cpp)
   target_link_libraries(bench_mapping PRIVATE apm_sim apm_core benchmark::benchmark apm_warnings)
@@ -8,4 +8,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_mapping.cpp)
     target_link_libraries(bench_mapping PRIVATE Open3D::Open3D)
     target_compile_definitions(bench_mapping PRIVATE APM_HAVE_OPEN3D=1)
   endif()
+endif()
+# bench_robot: IK, OMPL planning, reachability queries and map generation (issue 3).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_robot.cpp AND TARGET apm_robot)
+  add_executable(bench_robot bench_robot.cpp)
+  target_link_libraries(bench_robot PRIVATE apm_robot apm_core benchmark::benchmark apm_warnings)
 endif()
