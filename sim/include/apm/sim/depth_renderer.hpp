@@ -1,6 +1,11 @@
 #pragma once
 // Offscreen depth camera: renders metric depth of triangle meshes with OSMesa
-// (software rasteriser: no display, no GPU). One renderer per thread.
+// (software rasteriser: no display, no GPU). A renderer must be used by one thread at a time;
+// several renderers may share a thread (setScene and render make their own context current,
+// so they leave another renderer's context unbound). Backface culling is off (scenes may be
+// seen from inside). Precision: a 24-bit depth buffer, linearised in double; its quantisation
+// step is about z^2 / (near_m * 2^24), i.e. 0.03 mm at 5 m and 0.5 mm at 20 m with near 0.05 m
+// (measured max error vs. analytic surfaces within 5 m: < 0.1 mm).
 #include <memory>
 #include <vector>
 
@@ -19,10 +24,13 @@ class DepthRenderer {
   DepthRenderer(const DepthRenderer&) = delete;
   DepthRenderer& operator=(const DepthRenderer&) = delete;
 
-  // Replaces the static world geometry (vertices in the world frame).
+  // Replaces the static world geometry (vertices in the world frame), uploaded once to the GL
+  // context. Throws std::invalid_argument for a triangle index out of range.
   void setScene(const core::TriangleMesh& mesh_W);
   // Depth along the optical z axis in metres; 0 where nothing lies within [near_m, far_m].
-  // T_W_C maps optical-frame points (z forward, x right, y down) to world points.
+  // T_W_C maps optical-frame points (z forward, x right, y down) to world points. Pixel (u, v)
+  // is the depth of the first surface along the ray through its centre (row 0 at the top);
+  // geometry nearer than near_m is clipped away (what lies behind it shows).
   [[nodiscard]] core::DepthImage render(const Eigen::Isometry3d& T_W_C);
 
   [[nodiscard]] const core::CameraConfig& camera() const { return camera_; }
