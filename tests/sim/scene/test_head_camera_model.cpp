@@ -34,7 +34,7 @@ TEST(HeadCameraModel, LookAtPutsPointOnOpticalAxis) {
   HeadState state;
   state.base = {0.3, -0.2, 0.4};
   state.torso_m = 0.1;
-  for (const Eigen::Vector3d p_W : {Eigen::Vector3d(2.0, 0.5, 0.75), Eigen::Vector3d(1.2, -0.3, 0.4),
+  for (const Eigen::Vector3d& p_W : {Eigen::Vector3d(2.0, 0.5, 0.75), Eigen::Vector3d(1.2, -0.3, 0.4),
                                     Eigen::Vector3d(2.5, 1.5, 1.6)}) {
     const auto solved = model.lookAt(state, p_W);
     ASSERT_TRUE(solved.has_value());
