@@ -1,0 +1,65 @@
+// actpermoma: the project's command-line entry point (a thin main over apm_app).
+#include <cstdint>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apm/app/command_line.hpp"
+#include "apm/app/mapping_demo.hpp"
+#include "apm/io/config_json.hpp"
+#include "apm/sim/scene.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: actpermoma <command> [options]
+
+commands:
+  demo    simulated mapping run: a seeded table scene, head-camera views along an arc around
+          the rough target, TSDF + navigation map, exported to the output folder
+          --scene simple|complex|complex_hard   scene kind (default complex)
+          --seed N                              scene seed (default 1)
+          --views N                             number of views, 1..360 (default 6)
+          --arc-deg D                           arc span in degrees, 0..360 (default 60)
+          --noise                               enable the depth-noise model
+          --config FILE                         JSON config (see config.json in an output folder);
+                                                flags override it
+          --out DIR                             output folder (default out/demo)
+  help    this text
+)";
+
+int runDemo(const apm::app::CommandLine& cl) {
+  using namespace apm;
+  app::MappingDemoConfig config;
+  if (const auto path = app::stringFlag(cl, "config"))
+    config = app::mappingDemoConfigFromJson(io::readJsonFile(*path));
+  if (const auto kind = app::stringFlag(cl, "scene")) config.scene.kind = sim::sceneKindFromName(*kind);
+  if (const auto seed = app::intFlag(cl, "seed", 0, INT64_MAX)) config.scene.seed = static_cast<std::uint64_t>(*seed);
+  if (const auto views = app::intFlag(cl, "views", 1, 360)) config.view_count = static_cast<int>(*views);
+  if (const auto arc = app::doubleFlag(cl, "arc-deg", 0.0, 360.0)) config.arc_span_rad = *arc * 3.14159265358979323846 / 180.0;
+  if (app::hasSwitch(cl, "noise")) config.noise.enabled = true;
+  const std::string out = app::stringFlag(cl, "out").value_or("out/demo");
+  const auto result = app::runMappingDemo(config, out);
+  std::cout << app::formatSummary(result, out);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    const auto cl = apm::app::parseCommandLine(
+        args, {"scene", "seed", "views", "arc-deg", "config", "out"}, {"noise", "help"});
+    if (cl.command.empty() || cl.command == "help" || apm::app::hasSwitch(cl, "help")) {
+      std::cout << kUsage;
+      return cl.command.empty() && !apm::app::hasSwitch(cl, "help") ? 2 : 0;
+    }
+    if (cl.command == "demo") return runDemo(cl);
+    std::cerr << "actpermoma: unknown command '" << cl.command << "'\n" << kUsage;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "actpermoma: " << e.what() << "\n";
+    return 1;
+  }
+}
