@@ -7,3 +7,8 @@ if(APM_APP_SOURCES)
   add_executable(actpermoma actpermoma_main.cpp)
   target_link_libraries(actpermoma PRIVATE apm_app apm_warnings)
 endif()
+# actpermoma-ig: rear-side IG of camera views over a saved grid (.npy + JSON), printed as JSON.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/actpermoma_ig_main.cpp)
+  add_executable(actpermoma-ig actpermoma_ig_main.cpp)
+  target_link_libraries(actpermoma-ig PRIVATE apm_app apm_io apm_core apm_warnings)
+endif()
