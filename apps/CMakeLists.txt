@@ -3,9 +3,12 @@ file(GLOB APM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cp
 if(APM_APP_SOURCES)
   add_library(apm_app ${APM_APP_SOURCES})
   target_include_directories(apm_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(apm_app PUBLIC apm_sim apm_io apm_core PRIVATE apm_warnings)
+  target_link_libraries(apm_app PUBLIC apm_robot apm_sim apm_io apm_core PRIVATE apm_warnings)
   add_executable(actpermoma actpermoma_main.cpp)
   target_link_libraries(actpermoma PRIVATE apm_app apm_warnings)
+  # Builds (or checks) the TIAGo++ reachability map cache.
+  add_executable(apm_reachability_build apm_reachability_build_main.cpp)
+  target_link_libraries(apm_reachability_build PRIVATE apm_app apm_robot apm_warnings)
 endif()
 # actpermoma-ig: rear-side IG of camera views over a saved grid (.npy + JSON), printed as JSON.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/actpermoma_ig_main.cpp)

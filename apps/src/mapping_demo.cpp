@@ -17,6 +17,8 @@
 #include "apm/io/ply.hpp"
 #include "apm/io/png.hpp"
 #include "apm/io/tsdf_io.hpp"
+#include "apm/robot/head_pointing.hpp"
+#include "apm/robot/tiago_model.hpp"
 #include "apm/sim/depth_renderer.hpp"
 #include "apm/sim/scene_json.hpp"
 
@@ -201,20 +203,27 @@ MappingDemoResult runMappingDemo(const MappingDemoConfig& config,
   const core::TriangleMesh world = sim::sceneWorldMesh(scene);
   sim::DepthRenderer renderer(config.camera);
   renderer.setScene(world);
-  const sim::HeadCameraModel head_model;
+  // The camera follows from the TIAGo++ model (URDF): base + torso + head pointed at the target.
+  const auto loaded = robot::TiagoModel::load();
+  if (!loaded.ok()) throw std::runtime_error("robot model: " + loaded.error);
+  const robot::TiagoModel& model = *loaded.model;
+  robot::HeadPointingConfig pointing;
+  pointing.intrinsics = config.camera.intrinsics;
   core::Rng noise_rng(config.scene.seed ^ 0x6e6f697365ULL);  // "noise": its own stream
 
   nlohmann::json views_json = nlohmann::json::array();
   const auto bases = arcBasePoses(config, scene, rough.center().head<2>());
   for (std::size_t i = 0; i < bases.size(); ++i) {
     ViewRecord view;
-    sim::HeadState state;
-    state.base = bases[i];
-    state.torso_m = config.torso_m;
-    const auto pointed = head_model.lookAt(state, rough.center());
-    if (!pointed) throw std::runtime_error("view " + std::to_string(i) + ": target out of head range");
-    view.head = *pointed;
-    view.T_W_C = head_model.cameraPose(view.head);
+    view.base = bases[i];
+    view.torso_m = config.torso_m;
+    const auto pointed = robot::pointHead(model, view.base, view.torso_m, rough.center(), pointing);
+    if (!pointed.ok())
+      throw std::runtime_error("view " + std::to_string(i) + ": cannot look at the target: " +
+                               pointed.reason);
+    view.pan_rad = pointed.pan_rad;
+    view.tilt_rad = pointed.tilt_rad;
+    view.T_W_C = model.T_W_C(view.base, view.torso_m, view.pan_rad, view.tilt_rad);
 
     auto t0 = Clock::now();
     core::DepthImage depth = renderer.render(view.T_W_C);
@@ -234,11 +243,11 @@ MappingDemoResult runMappingDemo(const MappingDemoConfig& config,
     io::writeDepthPreviewPng(write(viewName("depth", i, "_preview.png")), depth,
                              config.camera.near_m, config.camera.far_m);
     views_json.push_back({{"index", i},
-                          {"base", {{"x_m", view.head.base.x_m}, {"y_m", view.head.base.y_m},
-                                    {"yaw_rad", view.head.base.yaw_rad}}},
-                          {"torso_m", view.head.torso_m},
-                          {"pan_rad", view.head.pan_rad},
-                          {"tilt_rad", view.head.tilt_rad},
+                          {"base", {{"x_m", view.base.x_m}, {"y_m", view.base.y_m},
+                                    {"yaw_rad", view.base.yaw_rad}}},
+                          {"torso_m", view.torso_m},
+                          {"pan_rad", view.pan_rad},
+                          {"tilt_rad", view.tilt_rad},
                           {"T_W_C", poseJson(view.T_W_C)},
                           {"valid_pixels", view.valid_pixels}});
     result.views.push_back(view);

@@ -13,7 +13,7 @@
 #include "apm/core/navigation_map.hpp"
 #include "apm/core/tsdf_volume.hpp"
 #include "apm/sim/depth_noise.hpp"
-#include "apm/sim/head_camera_model.hpp"
+#include "apm/core/pose2.hpp"
 #include "apm/sim/scene_generator.hpp"
 
 namespace apm::app {
@@ -41,7 +41,8 @@ MappingDemoConfig mappingDemoConfigFromJson(const nlohmann::json& j);
 nlohmann::json toJson(const MappingDemoConfig& config);
 
 struct ViewRecord {
-  sim::HeadState head;
+  core::Pose2 base;  // T_W_B
+  double torso_m = 0, pan_rad = 0, tilt_rad = 0;
   Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
   std::size_t valid_pixels = 0;
   double render_ms = 0, tsdf_ms = 0, navigation_ms = 0;

@@ -1,0 +1,83 @@
+#include "apm/robot/reachability_map.hpp"
+
+#include <algorithm>
+#include <bit>
+
+namespace apm::robot {
+
+ReachabilityCell ReachabilityCell::make(std::uint16_t level, std::uint32_t visits) {
+  int log2 = 0;
+  while (log2 < 15 && (visits >> log2) != 0) ++log2;
+  ReachabilityCell c;
+  c.packed = static_cast<std::uint16_t>((std::min(level, kMaxLevel) << 4) | log2);
+  return c;
+}
+
+ArmReachabilityMap::ArmReachabilityMap(const ReachabilityGridSpec& spec, double manipulability_scale,
+                                       std::vector<std::int32_t> voxel_block,
+                                       std::vector<Block> blocks,
+                                       std::vector<ReachabilityCell> cells)
+    : spec_(spec),
+      manipulability_scale_(manipulability_scale),
+      voxel_block_(std::move(voxel_block)),
+      blocks_(std::move(blocks)),
+      cells_(std::move(cells)) {}
+
+const ReachabilityCell* ArmReachabilityMap::find(std::uint32_t voxel,
+                                                 std::uint32_t orientation) const {
+  if (voxel >= voxel_block_.size()) return nullptr;
+  const std::int32_t b = voxel_block_[voxel];
+  if (b < 0) return nullptr;
+  const Block& block = blocks_[static_cast<std::size_t>(b)];
+  const std::uint32_t word = orientation >> 6;
+  const std::uint64_t bit = std::uint64_t{1} << (orientation & 63U);
+  if (word >= static_cast<std::uint32_t>(kMaxOrientationWords) || (block.bits[word] & bit) == 0)
+    return nullptr;
+  const auto rank = static_cast<std::uint32_t>(std::popcount(block.bits[word] & (bit - 1)));
+  return &cells_[block.first_cell + block.prefix[word] + rank];
+}
+
+double ArmReachabilityMap::manipulability(const Eigen::Isometry3d& T_B_G) const {
+  std::uint32_t voxel = 0, orientation = 0;
+  if (!spec_.locate(T_B_G, voxel, orientation)) return 0.0;
+  const ReachabilityCell* cell = find(voxel, orientation);
+  return cell == nullptr ? 0.0 : toManipulability(cell->level());
+}
+
+std::size_t ArmReachabilityMap::memoryBytes() const {
+  return voxel_block_.size() * sizeof(std::int32_t) + blocks_.size() * sizeof(Block) +
+         cells_.size() * sizeof(ReachabilityCell);
+}
+
+std::string ArmReachabilityMap::validate() const {
+  if (std::string err = spec_.validate(); !err.empty()) return "grid: " + err;
+  if (spec_.orientationCount() > 64U * kMaxOrientationWords) return "too many orientation bins";
+  if (voxel_block_.size() != spec_.voxelCount()) return "voxel index size does not match the grid";
+  if (!(manipulability_scale_ >= 0.0)) return "negative manipulability scale";
+  std::vector<bool> used(blocks_.size(), false);
+  for (std::int32_t b : voxel_block_) {
+    if (b < -1 || b >= static_cast<std::int64_t>(blocks_.size())) return "block index out of range";
+    if (b >= 0) {
+      if (used[static_cast<std::size_t>(b)]) return "block referenced twice";
+      used[static_cast<std::size_t>(b)] = true;
+    }
+  }
+  const std::uint32_t words = (spec_.orientationCount() + 63) / 64;
+  for (const Block& block : blocks_) {
+    std::uint32_t count = 0;
+    for (std::uint32_t w = 0; w < static_cast<std::uint32_t>(kMaxOrientationWords); ++w) {
+      if (w >= words && block.bits[w] != 0) return "bits set beyond the orientation bins";
+      if (block.prefix[w] != count) return "inconsistent prefix counts";
+      count += static_cast<std::uint32_t>(std::popcount(block.bits[w]));
+    }
+    if (static_cast<std::uint64_t>(block.first_cell) + count > cells_.size())
+      return "block cells beyond the cell array";
+  }
+  return {};
+}
+
+double ReachabilityMap::queryBest(const Eigen::Isometry3d& T_W_G, const core::Pose2& base) const {
+  return std::max(query(Arm::Left, T_W_G, base), query(Arm::Right, T_W_G, base));
+}
+
+}  // namespace apm::robot
