@@ -10,6 +10,7 @@
 
 #include "apm/core/aabb.hpp"
 #include "apm/core/camera.hpp"
+#include "apm/core/look_at.hpp"
 
 namespace apm::test {
 
@@ -74,17 +75,7 @@ struct AnalyticScene {
 
 // Optical frame at eye looking at target, image x axis level (world z up).
 inline Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
-  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();  // looking straight up or down
-  x.normalize();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
+  return core::lookAtCameraPose(eye, target);
 }
 
 inline core::CameraIntrinsics intrinsics320() { return {}; }

@@ -4,16 +4,13 @@
 
 #include <iostream>
 
+#include "robot_test_util.hpp"
 #include "apm/robot/arm_planner.hpp"
 
 using namespace apm::robot;
 
 namespace {
-std::shared_ptr<const TiagoModel> model() {
-  static auto loaded = TiagoModel::load();
-  EXPECT_TRUE(loaded.ok()) << loaded.error;
-  return loaded.model;
-}
+using apm::robot::test::model;
 JointVector homeArm() {
   JointVector q(7);
   q << -1.1, 1.4679, 2.714, 1.7095, -1.5708, 1.37, 0.0;

@@ -7,17 +7,14 @@
 #include <numbers>
 
 #include "apm/core/random.hpp"
+#include "robot_test_util.hpp"
 #include "apm/robot/camera_velocity_controller.hpp"
 #include "apm/robot/head_pointing.hpp"
 
 using namespace apm::robot;
 
 namespace {
-std::shared_ptr<const TiagoModel> model() {
-  static auto loaded = TiagoModel::load();
-  EXPECT_TRUE(loaded.ok()) << loaded.error;
-  return loaded.model;
-}
+using apm::robot::test::model;
 }  // namespace
 
 TEST(HeadPointing, TargetLandsAtImageCentre) {

@@ -7,17 +7,14 @@
 #include <chrono>
 
 #include "apm/core/random.hpp"
+#include "robot_test_util.hpp"
 #include "apm/robot/ik_solver.hpp"
 #include "apm/robot/tiago_model.hpp"
 
 using namespace apm::robot;
 
 namespace {
-std::shared_ptr<const TiagoModel> model() {
-  static auto loaded = TiagoModel::load();
-  EXPECT_TRUE(loaded.ok()) << loaded.error;
-  return loaded.model;
-}
+using apm::robot::test::model;
 JointVector randomConfig(const KinematicChain& chain, apm::core::Rng& rng) {
   JointVector q(chain.dof());
   for (int i = 0; i < chain.dof(); ++i)

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "robot_test_util.hpp"
 #include "apm/robot/reachability_builder.hpp"
 #include "apm/robot/reachability_cache.hpp"
 #include "apm/robot/reachability_io.hpp"
@@ -18,11 +19,7 @@
 using namespace apm::robot;
 
 namespace {
-std::shared_ptr<const TiagoModel> model() {
-  static auto loaded = TiagoModel::load();
-  EXPECT_TRUE(loaded.ok()) << loaded.error;
-  return loaded.model;
-}
+using apm::robot::test::model;
 
 // The reference ranges on coarser bins (0.1 m, pi/4): a quick build then covers them densely.
 ReachabilityGridSpec coarseGrid(Arm arm) {

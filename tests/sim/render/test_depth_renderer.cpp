@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "apm/core/look_at.hpp"
 #include "apm/sim/depth_renderer.hpp"
 #include "apm/sim/mesh_primitives.hpp"
 
@@ -19,19 +20,6 @@ using core::DepthImage;
 using core::TriangleMesh;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Camera pose from an eye point and a target, world z up: optical z forward, x right, y down.
-Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                         const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ()) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(up).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
-}
 
 // Analytic shapes in the world frame. intersect() returns the ray parameter of the first hit
 // with t > 0 (inf if none) for the ray o + t d.
@@ -223,13 +211,13 @@ Scene boxOnFloorScene(bool with_floor = true) {
 }
 
 const Eigen::Isometry3d kObliquePose =
-    lookAt(Eigen::Vector3d(0.2, -0.4, 1.3), Eigen::Vector3d(2.0, 0.3, 0.2));
+    core::lookAtCameraPose(Eigen::Vector3d(0.2, -0.4, 1.3), Eigen::Vector3d(2.0, 0.3, 0.2));
 
 TEST(DepthRenderer, ObliqueFloorMatchesAnalyticPlane) {
   const CameraConfig cam = referenceCamera();
   const Scene scene = floorScene();
   // Tilted about two axes so that rows and columns both see a depth gradient.
-  Eigen::Isometry3d T = lookAt(Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d(3.0, 0.8, 0.0));
+  Eigen::Isometry3d T = core::lookAtCameraPose(Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d(3.0, 0.8, 0.0));
   T.rotate(Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitZ()));  // roll about the optical axis
   DepthRenderer r(cam);
   r.setScene(scene.mesh);
@@ -254,7 +242,7 @@ TEST(DepthRenderer, FrontoParallelWallReadsConstantDepth) {
   Tw.rotate(Eigen::AngleAxisd(-0.5 * M_PI, Eigen::Vector3d::UnitY()));
   Scene scene;
   scene.add(makePlaneMesh(3.0).transformed(Tw), std::make_shared<Square>(Tw, 3.0));
-  const Eigen::Isometry3d T = lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+  const Eigen::Isometry3d T = core::lookAtCameraPose(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
   DepthRenderer r(cam);
   r.setScene(scene.mesh);
   const DepthImage img = r.render(T);
@@ -302,7 +290,7 @@ TEST(DepthRenderer, SphereMatchesAnalyticSphere) {
   // 256 segments: the mesh lies within 0.05 mm of the sphere.
   scene.add(makeSphereMesh(radius, 256).transformed(Eigen::Isometry3d(Eigen::Translation3d(c))),
             std::make_shared<Sphere>(c, radius));
-  const Eigen::Isometry3d T = lookAt(Eigen::Vector3d(0.0, -0.3, 1.1), c);
+  const Eigen::Isometry3d T = core::lookAtCameraPose(Eigen::Vector3d(0.0, -0.3, 1.1), c);
   DepthRenderer r(cam);
   r.setScene(scene.mesh);
   const DepthImage img = r.render(T);
@@ -321,7 +309,7 @@ TEST(DepthRenderer, CameraInsideRoomSeesWalls) {
   const Eigen::Vector3d size(4.0, 3.0, 2.5);
   Scene scene;
   scene.add(makeBoxMesh(size).transformed(Tb), std::make_shared<Box>(Tb, size));
-  const Eigen::Isometry3d T = lookAt(Eigen::Vector3d(0, 0, 1.2), Eigen::Vector3d(1.0, 0.6, 0.7));
+  const Eigen::Isometry3d T = core::lookAtCameraPose(Eigen::Vector3d(0, 0, 1.2), Eigen::Vector3d(1.0, 0.6, 0.7));
   DepthRenderer r(cam);
   r.setScene(scene.mesh);
   const DepthImage img = r.render(T);
@@ -367,7 +355,7 @@ Scene wallAt(double x, double side = 4.0) {
   return s;
 }
 
-const Eigen::Isometry3d kAlongX = lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+const Eigen::Isometry3d kAlongX = core::lookAtCameraPose(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
 
 TEST(DepthRenderer, SurfacesOutsideClipRangeReadZero) {
   const CameraConfig cam = referenceCamera();  // near 0.05 m, far 5 m
