@@ -108,3 +108,23 @@ TEST(ArmPlanner, ReportsFailures) {
   EXPECT_EQ(planArmToGrasp(*m, Arm::Right, {}, *free_checker.checker, wrong, graspPose(), rng, config).status,
             ArmPlanStatus::InvalidInput);
 }
+
+TEST(ArmPlanner, SameSeedGivesTheSamePlan) {
+  // RRTConnect samples through our seeded sampler, so a seed fixes the plan (episodes replay).
+  auto m = model();
+  ASSERT_TRUE(m);
+  CollisionScene scene;
+  scene.boxes_W.push_back(wall());
+  auto built = ArmCollisionChecker::create(m, Arm::Right, {}, kTorso, scene);
+  ASSERT_TRUE(built.ok()) << built.error;
+  ArmPlannerConfig config;
+  config.time_budget_s = 10.0;
+  auto plan_with_seed = [&](std::uint64_t seed) {
+    apm::core::Rng rng(seed);
+    return planArmToGrasp(*m, Arm::Right, {}, *built.checker, homeArm(), graspPose(), rng, config);
+  };
+  const ArmPlan a = plan_with_seed(33), b = plan_with_seed(33);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]) << "waypoint " << i;
+}

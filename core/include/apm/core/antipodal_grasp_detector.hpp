@@ -1,0 +1,117 @@
+#pragma once
+// The default grasp detector: geometric antipodal grasps from the TSDF, behind VGN's contract
+// (grasp_detector.hpp). Section II-C of the paper with VGN's post-processing.
+//
+// 1. Contacts: every zero crossing between two observed voxels (a voxel edge with a sign change)
+//    near the target box, with the outward normal n = normalised TSDF gradient (central
+//    differences over observed voxels, Sobel-averaged over the 3 x 3 perpendicular neighbours).
+// 2. Pairs: from a contact p1, march inwards along -n1 (half-voxel steps, the crossing bisected;
+//    unobserved voxels read -1, i.e. as inside) to where the TSDF turns positive again: p2. The
+//    closing axis y is then the bisector of both inward normals and both contacts are found
+//    again along it from their midpoint (twice), which cancels the symmetric normal tilt a
+//    projective TSDF has near edges and rims. Kept if min_width_m <= width = |p2 - p1| <=
+//    gripper.maxWidth_m() and both normals lie in the friction cone (angle to y <= atan(mu)).
+//    Grasp centre c = (p1 + p2) / 2 (the origin of G; fingertips t past it, gripper_model.hpp).
+// 3. Orientations: approach_count approach directions z perpendicular to y (the first the one
+//    closest to straight down), those failing the orientation filters dropped, the rest tried
+//    most horizontal first; each must keep the gripper body (finger and palm box hulls sampled
+//    at body_sample_spacing_vox) out of occupied voxels (nearest voxel observed with tsdf < 0,
+//    confirmed by the trilinear observed TSDF < 0); samples in unobserved voxels count as
+//    partial obstacles (clearance below); outside the grid counts as free.
+// 4. Quality in [0, 1] = antipodality * support(p1) * support(p2) * clearance:
+//    antipodality = prod over both contacts of 1 - (angle / atan(mu))^2;
+//    support = share of a 3 x 3 patch around the contact (in its tangent plane, spacing
+//      support_spacing_vox) where the surface is observed (observed inside and outside, sign
+//      change); an unobserved patch point earns unobserved_surface_credit instead of 1;
+//    clearance = 1 - unknown_body_penalty * (share of body samples in unobserved voxels).
+//    A clean antipodal grasp on a fully observed face scores about 0.95-1.0 before smoothing.
+// 5. Quality volume ("for every voxel a grasp"): a voxel holds the best grasp whose centre lies
+//    within label_radius_vox (Chebyshev) of it (a grasp tolerates a centre 1-2 voxels off, and
+//    VGN's output is smooth at that scale; a one-voxel-thin sheet of centres would lose 60% of
+//    its quality to the smoothing); then, as VGN: Gaussian smoothing (sigma in voxels),
+//    masking to voxels within mask_distance_m of an observed surface voxel, threshold q_th,
+//    max-filter non-maximum suppression; a grasp keeps its exact pose, the smoothed quality and
+//    the voxel it was selected at (the stability tracker's key). One grasp per pair and sector.
+//    Sectors: VGN keeps one grasp per voxel, so a box's grasps across its two narrow sides (whose
+//    centres share the box's axis) and all approach directions but one would compete for the
+//    same voxels; the planner needs approach variety (reachability from goals all around), so
+//    there is one volume per approach_sectors azimuth sector of the approach direction (plus
+//    one for approaches steeper than 60 deg); approach_sectors = 1 is VGN's single volume.
+// Filters (reference): the centre lies inside the target box and more than
+// min_height_above_origin_m above the TSDF origin (both applied to candidates, before the volume,
+// so an inadmissible grasp cannot suppress an admissible neighbour); no approach from below
+// (z_W.z > max_approach_up_z); top grasps (z_W.z < -top_grasp_min_down_z) rejected when
+// reject_top_grasps: the reference code does so (approach more than 45 deg below horizontal),
+// the paper's text does not say it.
+// The returned grasps are checked once more exactly: no occupied voxel centre inside the finger
+// or palm boxes. Output: quality descending, then voxel index; deterministic.
+// Speed: pairs are evaluated in descending order of their quality bound, and a pair that can no
+// longer raise any voxel of the volume is skipped (exact: the output is the same). surface_stride
+// > 1 keeps every n-th contact for larger grids.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "apm/core/grasp_detector.hpp"
+#include "apm/core/gripper_model.hpp"
+
+namespace apm::core {
+
+struct AntipodalGraspDetectorConfig {
+  GripperModel gripper;
+  double friction_coefficient = 0.5;   // mu; friction cone half-angle atan(mu) = 26.6 deg
+  double min_width_m = 0.01;           // VGN's minimum width (1.33 voxels of 7.5 mm)
+  int approach_count = 12;             // approach directions around the closing axis (30 deg)
+  // Quality terms.
+  double support_spacing_vox = 1.0;         // patch spacing around each contact
+  double unobserved_surface_credit = 0.25;  // support earned by an unobserved patch point
+  double unknown_body_penalty = 1.0;        // clearance lost per share of body in unknown space
+  double body_sample_spacing_vox = 1.0;     // body collision samples at most this far apart
+  // VGN post-processing (reference values).
+  int approach_sectors = 8;         // quality volumes by approach azimuth (1 = VGN: one per voxel)
+  int label_radius_vox = 2;         // a voxel's grasp: the best one centred within this distance
+  double smoothing_sigma_vox = 1.0; // Gaussian smoothing of the quality volume
+  double mask_distance_m = 0.04;    // keep voxels this close to an observed surface voxel
+  double quality_threshold = 0.8;   // q_th (paper's best setting)
+  int nms_size_vox = 3;             // max-filter size of the non-maximum suppression
+  // Filters (reference).
+  double min_height_above_origin_m = 0.03;
+  double max_approach_up_z = 0.0;       // approach z_W.z above this = from below
+  bool reject_top_grasps = true;        // reference code; not in the paper's text
+  double top_grasp_min_down_z = 0.7071; // a top grasp: z_W.z < -this (45 deg below horizontal)
+  int surface_stride = 1;               // use every n-th contact (1 = all)
+
+  [[nodiscard]] std::string validate() const;  // empty when usable, else the offending field
+  bool operator==(const AntipodalGraspDetectorConfig&) const = default;
+};
+
+class AntipodalGraspDetector final : public GraspDetector {
+ public:
+  using Config = AntipodalGraspDetectorConfig;
+
+  // What one detection went through (tests, benchmarks, visualisation).
+  struct Detail {
+    std::vector<float> raw_quality;  // before smoothing, TsdfVolume::index layout
+    std::vector<float> quality;      // smoothed and masked, before threshold and NMS
+    std::size_t contacts = 0;        // surface points considered
+    std::size_t pairs = 0;           // antipodal pairs passing width, friction and position
+    std::size_t pairs_evaluated = 0; // pairs whose orientations were collision-checked
+    std::size_t candidates = 0;      // pairs with a collision-free orientation
+    std::size_t rejected_exact = 0;  // selected grasps dropped by the exact penetration check
+  };
+
+  // Throws std::invalid_argument if config.validate() fails.
+  explicit AntipodalGraspDetector(const Config& config = Config{});
+
+  [[nodiscard]] std::vector<Grasp> detect(const TsdfVolume& tsdf,
+                                          const Aabb& target_box_W) const override;
+  [[nodiscard]] std::vector<Grasp> detect(const TsdfVolume& tsdf, const Aabb& target_box_W,
+                                          Detail* detail) const;
+
+  [[nodiscard]] const Config& config() const { return config_; }
+
+ private:
+  Config config_;
+};
+
+}  // namespace apm::core
