@@ -1,0 +1,217 @@
+// Rear-side IG benchmarks on a fixed frame: the complex scene of seed 1, three rendered head
+// camera views (2 m from the rough target, 1.2 m high) integrated into the target TSDF, then the
+// reference's 36 candidate views (sphere of radius 0.5 * box height + 1.9 m, 18 azimuths x camera
+// heights 1.08 m and 1.42 m). printIgSummary (called by main.cpp after the benchmarks) times ours
+// against the per-ray reference (reference_ig.hpp) and checks the counts view by view.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "apm/core/information_gain.hpp"
+#include "apm/core/look_at.hpp"
+#include "apm/core/random.hpp"
+#include "apm/core/tsdf_volume.hpp"
+#include "apm/sim/depth_renderer.hpp"
+#include "apm/sim/scene.hpp"
+#include "apm/sim/scene_generator.hpp"
+#include "reference_ig.hpp"
+
+namespace apm::bench {
+namespace {
+
+struct IgFrame {
+  core::TsdfVolume volume;
+  core::Aabb rough;
+  core::CameraIntrinsics intrinsics;  // reference head camera, 320x240
+  std::vector<Eigen::Isometry3d> views;  // the 36 candidates
+  std::string error;                      // non-empty if the frame could not be made
+};
+
+std::vector<Eigen::Isometry3d> candidateViews(const core::Aabb& box) {
+  const Eigen::Vector3d c = box.center();
+  const double r = 0.5 * box.size().z() + 1.9;
+  std::vector<Eigen::Isometry3d> views;
+  for (const double h : {1.08, 1.42})
+    for (int a = 0; a < 18; ++a) {
+      const double phi = a * std::numbers::pi / 9.0;
+      const double dz = h - c.z();
+      const double rho = std::sqrt(std::max(0.0, r * r - dz * dz));
+      views.push_back(core::lookAtCameraPose(
+          c + Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), dz), c));
+    }
+  return views;
+}
+
+IgFrame makeFrame() {
+  IgFrame f;
+  try {
+    sim::SceneGenConfig sc;
+    sc.kind = sim::SceneKind::Complex;
+    sc.seed = 1;
+    const sim::Scene scene = sim::generateScene(sc);
+    f.rough = scene.target_rough_box;
+    const Eigen::Vector3d target = f.rough.center();
+    f.volume.reset(core::TsdfVolume::originForTarget(target, f.rough.min_m.z()));
+    core::CameraConfig camera;
+    f.intrinsics = camera.intrinsics;
+    sim::DepthRenderer renderer(camera);
+    renderer.setScene(sim::sceneWorldMesh(scene));
+    // Views from the robot's side: the bearing towards the start pose and +-25 deg.
+    const double bearing = std::atan2(-target.y(), -target.x());
+    for (const double off_deg : {-25.0, 0.0, 25.0}) {
+      const double a = bearing + off_deg * std::numbers::pi / 180.0;
+      const Eigen::Vector3d eye(target.x() + 2.0 * std::cos(a), target.y() + 2.0 * std::sin(a), 1.2);
+      const Eigen::Isometry3d T_W_C = core::lookAtCameraPose(eye, target);
+      f.volume.integrate(renderer.render(T_W_C), f.intrinsics, T_W_C);
+    }
+    f.views = candidateViews(f.rough);
+  } catch (const std::exception& e) {
+    f.error = e.what();
+  }
+  return f;
+}
+
+const IgFrame& frame() {
+  static const IgFrame f = makeFrame();
+  return f;
+}
+
+std::vector<Eigen::Isometry3d> firstViews(std::size_t n) {
+  const auto& v = frame().views;
+  return {v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min(n, v.size()))};
+}
+
+void BM_IG_Prepare(benchmark::State& state) {
+  const IgFrame& f = frame();
+  if (!f.error.empty()) return state.SkipWithError(f.error.c_str());
+  for (auto _ : state) {
+    core::RearSideInformationGain ig(f.volume, f.rough);
+    benchmark::DoNotOptimize(ig.countableVoxels());
+  }
+}
+BENCHMARK(BM_IG_Prepare)->Unit(benchmark::kMicrosecond);
+
+// Views scored with a prepared scorer; range(1) threads.
+void BM_IG_View(benchmark::State& state) {
+  const IgFrame& f = frame();
+  if (!f.error.empty()) return state.SkipWithError(f.error.c_str());
+  const core::RearSideInformationGain ig(f.volume, f.rough);
+  const auto views = firstViews(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(ig.gains(views, f.intrinsics, static_cast<int>(state.range(1))));
+  state.counters["views"] = static_cast<double>(views.size());
+}
+BENCHMARK(BM_IG_View)->ArgNames({"views", "threads"})->Args({1, 1})->Args({18, 1})->Args({36, 1})
+    ->Args({36, 2})->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_IG_Reference(benchmark::State& state) {
+  const IgFrame& f = frame();
+  if (!f.error.empty()) return state.SkipWithError(f.error.c_str());
+  const auto views = firstViews(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state)
+    for (const auto& v : views) benchmark::DoNotOptimize(referenceRearSideIg(f.volume, f.rough, v, f.intrinsics));
+}
+BENCHMARK(BM_IG_Reference)->ArgNames({"views"})->Arg(1)->Arg(36)->Unit(benchmark::kMicrosecond);
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+// Median over repeats of fn's wall time and main-thread CPU time, in ms.
+template <class Fn>
+std::pair<double, double> medianMs(int repeats, Fn&& fn) {
+  std::vector<double> wall, cpu;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = threadCpuMs();
+    fn();
+    cpu.push_back(threadCpuMs() - c0);
+    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
+
+}  // namespace
+
+void printIgSummary() {
+  const IgFrame& f = frame();
+  std::printf("\nRear-side IG (complex scene seed 1, 3 integrated views, %zu candidate views)\n",
+              f.views.size());
+  if (!f.error.empty()) {
+    std::printf("  frame unavailable: %s\n", f.error.c_str());
+    return;
+  }
+  const core::RearSideInformationGain ig(f.volume, f.rough);
+  std::printf("  TSDF: %zu of %zu voxels observed; %lld countable (-1 < tsdf < 0 in the widened box)\n",
+              f.volume.observedCount(), f.volume.voxelCount(),
+              static_cast<long long>(ig.countableVoxels()));
+
+  // Counts: the 36 candidates, then random views around the box (a wider check of the rule).
+  const auto ours = ig.gains(f.views, f.intrinsics, 1);
+  std::vector<std::int64_t> ref;
+  for (const auto& v : f.views) ref.push_back(referenceRearSideIg(f.volume, f.rough, v, f.intrinsics));
+  std::size_t same = 0;
+  for (std::size_t n = 0; n < ours.size(); ++n) same += ours[n] == ref[n] ? 1 : 0;
+  std::printf("  IG per view (ours):");
+  for (const auto g : ours) std::printf(" %lld", static_cast<long long>(g));
+  std::printf("\n  identical counts: %zu / %zu views -> %s\n", same, ours.size(),
+              same == ours.size() ? "yes" : "NO");
+  core::Rng rng(7);
+  std::vector<Eigen::Isometry3d> random_views;
+  const Eigen::Vector3d c = f.rough.center();
+  while (random_views.size() < 200) {
+    const Eigen::Vector3d eye = c + Eigen::Vector3d(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5),
+                                                    rng.uniform(-0.6, 1.0));
+    if ((eye - c).head<2>().norm() < 0.3) continue;
+    const Eigen::Vector3d look = c + Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
+                                                     rng.uniform(-0.1, 0.1));
+    random_views.push_back(core::lookAtCameraPose(eye, look));
+  }
+  const auto ours_random = ig.gains(random_views, f.intrinsics, 1);
+  std::size_t same_random = 0, nonzero_random = 0;
+  for (std::size_t n = 0; n < random_views.size(); ++n) {
+    same_random += ours_random[n] == referenceRearSideIg(f.volume, f.rough, random_views[n], f.intrinsics);
+    nonzero_random += ours_random[n] > 0;
+  }
+  std::printf("  identical counts on %zu random views (%zu with IG > 0): %zu -> %s\n",
+              random_views.size(), nonzero_random, same_random,
+              same_random == random_views.size() ? "yes" : "NO");
+
+  // Timings (median of repeats; wall / main-thread CPU).
+  const int reps = 21;
+  const auto one = firstViews(1);
+  const auto [ours1, ours1_cpu] = medianMs(reps * 10, [&] { benchmark::DoNotOptimize(ig.gains(one, f.intrinsics, 1)); });
+  const auto [ours36, ours36_cpu] = medianMs(reps, [&] { benchmark::DoNotOptimize(ig.gains(f.views, f.intrinsics, 1)); });
+  const auto [ours36_2t, ours36_2t_cpu] = medianMs(reps, [&] { benchmark::DoNotOptimize(ig.gains(f.views, f.intrinsics, 2)); });
+  const auto [prep, prep_cpu] = medianMs(reps, [&] {
+    core::RearSideInformationGain p(f.volume, f.rough);
+    benchmark::DoNotOptimize(p.countableVoxels());
+  });
+  const auto [ref1, ref1_cpu] = medianMs(reps, [&] { benchmark::DoNotOptimize(referenceRearSideIg(f.volume, f.rough, one[0], f.intrinsics)); });
+  const auto [ref36, ref36_cpu] = medianMs(5, [&] {
+    for (const auto& v : f.views) benchmark::DoNotOptimize(referenceRearSideIg(f.volume, f.rough, v, f.intrinsics));
+  });
+  (void)ours36_2t_cpu;
+  std::printf("  per view (view 0):   ours %.4f ms (CPU %.4f), reference %.3f ms (CPU %.3f) -> %.0fx\n",
+              ours1, ours1_cpu, ref1, ref1_cpu, ref1_cpu / std::max(ours1_cpu, 1e-9));
+  std::printf("  per %zu views:        ours %.3f ms (CPU %.3f), reference %.2f ms (CPU %.2f) -> %.0fx\n",
+              f.views.size(), ours36, ours36_cpu, ref36, ref36_cpu, ref36_cpu / std::max(ours36_cpu, 1e-9));
+  std::printf("  mean per view:       ours %.4f ms, reference %.3f ms (CPU)\n",
+              ours36_cpu / static_cast<double>(f.views.size()), ref36_cpu / static_cast<double>(f.views.size()));
+  std::printf("  %zu views, 2 threads: %.3f ms wall; preparation (voxel classes) %.3f ms; "
+              "prepare + %zu views single thread %.3f ms\n",
+              f.views.size(), ours36_2t, prep, f.views.size(), prep_cpu + ours36_cpu);
+}
+
+}  // namespace apm::bench

@@ -1,0 +1,136 @@
+#pragma once
+// Rear-side information gain IG_rear of candidate camera views (paper section II-C), with the
+// reference implementation's ray pattern (actpermoma.py, raycast_on_voxel_array_torch).
+//
+// The sampling rule (the bench's per-ray reference follows it literally, count for count):
+//  1. Pixels. The 8 corners of the rough target box are projected with the pinhole model; the
+//     pixel rectangle is [round(min u), round(max u)] x [round(min v), round(max v)] (round half
+//     to even, like np.round), clipped to the image [0, width-1] x [0, height-1]. Rays go through
+//     u = u_lo + a * step_u for a = 0, 1, ... while u <= u_hi (same for v; the reference's arange
+//     stops before u_hi). A box straddling the image plane is first clipped to optical
+//     z >= Config::kNearZ_m (its corners in front and its edges' crossings of that plane are
+//     projected); a box entirely behind it gives IG 0.
+//  2. Ray. d_C = pixelRay(u, v).normalized(), d_W = R_W_C * d_C (Eigen, as written), from the
+//     camera centre o_W. Ray parameters (metres along the ray) t_n = t_min + n * t_step for
+//     n = 0, 1, ... while t_n < t_max, with t_min = max(0, min corner z - ray_start_before_box_m),
+//     t_max = max corner z + ray_end_after_box_m, t_step = march_step_voxels * voxel.
+//  3. Sample. In offset grid units g_o = (o_W - origin_W) / voxel + kGridOffset, g_d = d_W / voxel,
+//     the sample is g = g_o + t_n * g_d and it reads voxel floor(g) - kGridOffset (the voxel
+//     containing the point, i.e. the one whose centre is nearest; the offset of 16 voxels keeps
+//     samples near the grid positive, so truncation is their floor); its value s_n is
+//     tsdfOrUnobserved (-1 when unobserved or outside), and also -1 where |tsdf| reaches observed_band_limit: the reference reads its grid through
+//     VGN's get_grid (Open3D ExtractVoxelPointCloud keeps -0.98 <= tsdf < 0.98 only), so far free
+//     space reads like unknown space and only the thin bands around observed surfaces remain.
+//  4. Cut. Samples are "negative" when s < 0 (inside the band behind a surface, unobserved, or
+//     outside the grid) and "positive" when s >= 0 (observed free space or exactly on it). The ray
+//     keeps samples s_0 .. s_c, where c is the first index with sign(s_c) != sign(s_c+1) (the
+//     reference's "up to and including the first crossing": its argmin picks the last sample
+//     before the flip); without a flip it keeps all. Unobserved space therefore reads like the
+//     inside of an object, as in the reference: a ray through unknown space reaches the band
+//     behind an observed surface from the far side (that band is the rear side the view would
+//     reveal) and is cut where it emerges into the positive band in front of that surface; a ray
+//     from the seen side is cut as it reaches the positive band, so a view of a seen face gains 0.
+//     (With observed_band_limit > 1 observed free space stays positive: rays entering it from
+//     outside the grid or from unknown space are cut there.)
+//     (Differences from the reference: a sample of exactly 0 is positive here, the reference's
+//     sign() makes it 0 and truncates rays oddly; t_min is clamped at 0; see also rule 5.)
+//  5. Count. A kept sample counts if -1 < s < 0 and the centre of its voxel lies inside the
+//     target box widened by box_margin_m (inclusive; the reference compares integer voxel indices,
+//     i.e. min corners, strictly). IG = number of distinct such voxels.
+//
+// Speed (same samples, fewer looked at): a class byte per voxel; rays culled in the image and
+// clipped (slab test) to the grid and to the bounding box of countable voxels, so only samples
+// from grid entry to that box's exit are looked at; exit at the cut; one reused bitset per
+// thread. (Skipping empty space with a brick distance field was measured slower: rays are short.)
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "apm/core/aabb.hpp"
+#include "apm/core/camera.hpp"
+#include "apm/core/tsdf_volume.hpp"
+
+namespace apm::core {
+
+struct InformationGainConfig {
+  static constexpr double kNearZ_m = 1e-6;  // near plane for projecting the target box (rule 1)
+  static constexpr double kGridOffset = 16.0;  // voxels added to grid coordinates (rule 3)
+
+  // Pixel step of the ray pattern. 0 = the reference's rule: about one voxel at the far range,
+  // step_u = fx * voxel / (pixel_step_range_m + box diagonal) (fy for v). > 0: this step in pixels.
+  double pixel_step_px = 0.0;
+  double pixel_step_range_m = 1.9;  // reference: min_z_dist (view sphere radius minus half height)
+  double ray_start_before_box_m = 0.3;  // t_min = nearest corner depth - this (reference)
+  double ray_end_after_box_m = 0.2;     // t_max = farthest corner depth + this (reference)
+  double march_step_voxels = 1.7320508075688772;  // sqrt(3) voxels along the ray (reference); <= 8
+  // Counting box: the target box grown per side (reference: 4 cm in x and y, 10 cm in z).
+  Eigen::Vector3d box_margin_m{0.04, 0.04, 0.10};
+  // Observed values outside [-limit, limit) read as unobserved (-1), as in the reference's grid
+  // (0.98, see rule 3); any value > 1 keeps every observed value.
+  double observed_band_limit = 0.98;
+  int num_threads = 1;  // views evaluated in parallel by gains(); 1 = no threads spawned
+
+  // Empty string when usable, otherwise what is wrong (field named).
+  [[nodiscard]] std::string validate() const;
+  bool operator==(const InformationGainConfig&) const = default;
+};
+
+// Precomputes what does not depend on the view (voxel classes, countable region), then scores
+// any number of views. Copies what it needs: the volume may change or go away afterwards.
+// Const calls are thread-safe.
+class RearSideInformationGain {
+ public:
+  using Config = InformationGainConfig;
+
+  // target_box_W: the rough target box (world). Throws std::invalid_argument for a bad config or
+  // an empty / non-finite box.
+  RearSideInformationGain(const TsdfVolume& volume, const Aabb& target_box_W,
+                          const Config& config = Config{});
+
+  // IG_rear of one view (T_W_C: optical frame -> world). Throws std::invalid_argument for bad
+  // intrinsics or a non-finite pose.
+  [[nodiscard]] std::int64_t gain(const Eigen::Isometry3d& T_W_C,
+                                  const CameraIntrinsics& intrinsics) const;
+  // IG_rear of many views, in order; num_threads <= 0 uses config().num_threads.
+  [[nodiscard]] std::vector<std::int64_t> gains(const std::vector<Eigen::Isometry3d>& T_W_C,
+                                                const CameraIntrinsics& intrinsics,
+                                                int num_threads = 0) const;
+
+  // Voxels that some view could count (-1 < tsdf < 0, centre in the widened box).
+  [[nodiscard]] std::int64_t countableVoxels() const { return countable_; }
+  [[nodiscard]] const Config& config() const { return config_; }
+  [[nodiscard]] const Aabb& countBox_W() const { return count_box_W_; }
+
+ private:
+  std::int64_t gainWith(const Eigen::Isometry3d& T_W_C, const CameraIntrinsics& intrinsics,
+                        std::vector<std::uint64_t>& visited) const;
+
+  Config config_;
+  Aabb target_box_W_;
+  Aabb count_box_W_;
+  int res_;
+  double voxel_m_;
+  Eigen::Vector3d origin_W_;
+  std::vector<std::uint8_t> cls_;  // per voxel: kNegative | kCountable bits
+  std::int64_t countable_ = 0;
+  Eigen::Vector3i count_lo_{0, 0, 0}, count_hi_{-1, -1, -1};  // index bounds of countable voxels
+};
+
+// One-off conveniences (precompute + score).
+[[nodiscard]] std::int64_t rearSideInformationGain(const TsdfVolume& volume, const Aabb& target_box_W,
+                                                   const Eigen::Isometry3d& T_W_C,
+                                                   const CameraIntrinsics& intrinsics,
+                                                   const InformationGainConfig& config = {});
+[[nodiscard]] std::vector<std::int64_t> rearSideInformationGains(
+    const TsdfVolume& volume, const Aabb& target_box_W, const std::vector<Eigen::Isometry3d>& T_W_C,
+    const CameraIntrinsics& intrinsics, const InformationGainConfig& config = {});
+
+// The pixel steps (u, v) the config gives for this box (rule 1 above).
+[[nodiscard]] Eigen::Vector2d informationGainPixelStep(const InformationGainConfig& config,
+                                                       const CameraIntrinsics& intrinsics,
+                                                       double voxel_m, const Aabb& target_box_W);
+
+}  // namespace apm::core
