@@ -1,0 +1,69 @@
+#pragma once
+// The perception state every policy shares: the target TSDF (placed on the rough target box as
+// the reference does), the navigation map (centred on the target), the grasp-detector port and
+// the grasp stability tracker. integrate() and detect() report their wall time.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apm/core/aabb.hpp"
+#include "apm/core/grasp_detector.hpp"
+#include "apm/core/grasp_stability.hpp"
+#include "apm/core/navigation_map.hpp"
+#include "apm/core/observation.hpp"
+#include "apm/core/tsdf_volume.hpp"
+
+namespace apm::core {
+
+struct PerceptionConfig {
+  TsdfVolumeConfig tsdf;
+  NavigationMapConfig navigation;  // centre_W is replaced by the target's xy
+  GraspStabilityConfig stability;
+  // The base's own footprint is free (its floor is hidden from the head camera); 0 = off.
+  double base_free_radius_m = 0.27;  // TIAGo++ base radius
+
+  [[nodiscard]] std::string validate() const;
+};
+
+struct GraspDetection {
+  std::vector<Grasp> detected;  // this step's grasps, best first
+  std::vector<bool> stable;     // per detected grasp
+  std::vector<Grasp> stable_grasps;  // the stable ones, tracker order (quality descending)
+  std::vector<int> stable_to_detected;  // per stable grasp, its index into detected
+  double time_ms = 0.0;
+};
+
+class Perception {
+ public:
+  using Config = PerceptionConfig;
+
+  // detector: the port (null -> the default AntipodalGraspDetector).
+  // Throws std::invalid_argument for a bad config or an empty target box.
+  Perception(const Aabb& rough_target_W, std::shared_ptr<const GraspDetector> detector,
+             const Config& config = Config{});
+
+  // Integrates the depth image into the TSDF and the navigation map; returns the time in ms.
+  double integrate(const Observation& observation);
+  // Detects grasps on the TSDF and updates the stability tracker.
+  GraspDetection detect();
+  // After a failed grasp: TSDF and grasp history cleared (the navigation map is kept).
+  void resetTarget();
+  // Everything cleared.
+  void reset();
+
+  [[nodiscard]] const Aabb& roughTarget_W() const { return target_W_; }
+  [[nodiscard]] Eigen::Vector3d targetCentre_W() const { return target_W_.center(); }
+  [[nodiscard]] const TsdfVolume& tsdf() const { return tsdf_; }
+  [[nodiscard]] const NavigationMap& navigationMap() const { return navmap_; }
+  [[nodiscard]] const Config& config() const { return config_; }
+
+ private:
+  Config config_;
+  Aabb target_W_;
+  std::shared_ptr<const GraspDetector> detector_;
+  TsdfVolume tsdf_;
+  NavigationMap navmap_;
+  GraspStabilityTracker stability_;
+};
+
+}  // namespace apm::core

@@ -1,0 +1,228 @@
+#include "apm/core/actpermoma_policy.hpp"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+
+namespace apm::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Views along different paths through the same cell have bit-identical look-at poses, so the
+// camera position (quantised to 1 um) identifies a view.
+using ViewKey = std::array<std::int64_t, 3>;
+ViewKey viewKey(const Eigen::Isometry3d& T_W_C) {
+  const Eigen::Vector3d t = T_W_C.translation() * 1e6;
+  return {std::llround(t.x()), std::llround(t.y()), std::llround(t.z())};
+}
+
+}  // namespace
+
+std::string ActPerMoMaConfig::validate() const {
+  std::string err;
+  if (auto e = perception.validate(); !e.empty()) err += "perception: " + e;
+  if (auto e = goals.validate(); !e.empty()) err += "goals: " + e + " ";
+  if (auto e = astar.validate(); !e.empty()) err += "astar: " + e + " ";
+  if (auto e = views.validate(); !e.empty()) err += "views: " + e + " ";
+  if (auto e = ig.validate(); !e.empty()) err += "ig: " + e + " ";
+  if (auto e = utility.validate(); !e.empty()) err += "utility: " + e + " ";
+  if (auto e = momentum.validate(); !e.empty()) err += "momentum: " + e + " ";
+  if (!(motion.max_step_m > 0.0)) err += "motion.max_step_m ";
+  if (!(ig_weight >= 0.0)) err += "ig_weight ";
+  if (!(exec_weight >= 0.0)) err += "exec_weight ";
+  if (!(arm_activation_radius_m >= 0.0)) err += "arm_activation_radius_m ";
+  if (max_views < 1) err += "max_views ";
+  if (!(ig_only_grasp_radius_m >= 0.0)) err += "ig_only_grasp_radius_m ";
+  return err;
+}
+
+ActPerMoMaPolicy::ActPerMoMaPolicy(const Aabb& rough_target_W,
+                                   std::shared_ptr<const ReachabilitySource> reach,
+                                   std::shared_ptr<const GraspDetector> detector,
+                                   const Config& config)
+    : config_(config),
+      reach_(std::move(reach)),
+      perception_(rough_target_W, std::move(detector), config.perception),
+      astar_(config.astar),
+      momentum_(config.momentum) {
+  if (const std::string err = config.validate(); !err.empty())
+    throw std::invalid_argument("ActPerMoMaConfig: " + err);
+  if (config_.no_weights) config_.utility.distance_weighting = false;
+}
+
+std::string ActPerMoMaPolicy::name() const {
+  if (config_.ig_only) return "ActPerMoMa-IG-only";
+  if (config_.no_weights) return "ActPerMoMa-no-weights";
+  return "ActPerMoMa";
+}
+
+void ActPerMoMaPolicy::reset() {
+  perception_.reset();
+  momentum_.reset();
+  coverage_.reset();
+  step_index_ = 0;
+  views_used_ = 0;
+}
+
+Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
+  const auto t_step = Clock::now();
+  snap = StepSnapshot{};
+  snap.step_index = step_index_++;
+  snap.base_W = obs.base;
+  snap.T_W_C = obs.T_W_C;
+  const Eigen::Vector3d target_W = perception_.targetCentre_W();
+  const Eigen::Vector2d target_xy = target_W.head<2>();
+  const Eigen::Vector2d robot_xy = obs.base.position();
+
+  // 1-2. Perception.
+  snap.timings.integrate_ms = perception_.integrate(obs);
+  ++views_used_;
+  snap.covered_azimuth_rad =
+      coverage_.add(azimuthAround(obs.T_W_C.translation().head<2>(), target_xy));
+  const GraspDetection det = perception_.detect();
+  snap.timings.detect_ms = det.time_ms;
+  snap.grasps = snapshotGrasps(det.detected, det.stable);
+
+  // 3. Mode and goals.
+  auto t0 = Clock::now();
+  snap.mode = !det.stable_grasps.empty() &&
+                      snap.covered_azimuth_rad >= config_.grasp_mode_min_coverage_rad
+                  ? GoalMode::Grasp
+                  : GoalMode::Explore;
+  const OccupancyGrid grid = perception_.navigationMap().grid();
+  const std::vector<BaseGoal> goals = sampleBaseGoals(target_xy, snap.mode, grid, config_.goals);
+  snap.timings.goals_ms = msSince(t0);
+
+  // 4. A*.
+  t0 = Clock::now();
+  GoalPaths planned = planToFeasibleGoals(astar_, grid, goals, robot_xy, snap.goals);
+  std::vector<std::size_t> path_goal;  // snapshot path -> goal index
+  for (std::size_t g = 0; g < goals.size(); ++g) {
+    const PathResult& r = planned.results[g];
+    if (!r.solved()) continue;
+    SnapshotPath p;
+    p.goal_index = static_cast<int>(g);
+    p.points_W = r.path.points_W;
+    p.length_m = r.path.length_m();
+    p.turn_direction = turnDirection(p.points_W, robot_xy, target_xy);
+    snap.paths.push_back(std::move(p));
+    path_goal.push_back(g);
+  }
+  snap.timings.astar_ms = msSince(t0);
+
+  // 5-6a. Views, IG (each distinct view once), J_IG.
+  t0 = Clock::now();
+  if (!snap.paths.empty()) {
+    const RearSideInformationGain ig(perception_.tsdf(), perception_.roughTarget_W(), config_.ig);
+    std::vector<std::vector<PathView>> path_views(snap.paths.size());
+    std::map<ViewKey, std::size_t> unique_index;
+    std::vector<Eigen::Isometry3d> unique_poses;
+    for (std::size_t p = 0; p < snap.paths.size(); ++p) {
+      viewsAlongPath(planned.results[path_goal[p]].path, target_W, config_.views, path_views[p]);
+      for (const PathView& v : path_views[p])
+        if (unique_index.emplace(viewKey(v.T_W_C), unique_poses.size()).second)
+          unique_poses.push_back(v.T_W_C);
+    }
+    const std::vector<std::int64_t> gains = ig.gains(unique_poses, obs.intrinsics);
+    std::vector<ViewGain> vg;
+    for (std::size_t p = 0; p < snap.paths.size(); ++p) {
+      SnapshotPath& sp = snap.paths[p];
+      vg.clear();
+      for (const PathView& v : path_views[p]) {
+        const double gain = static_cast<double>(gains[unique_index.at(viewKey(v.T_W_C))]);
+        vg.push_back({gain, v.path_distance_m, v.position_index});
+        sp.views.push_back({v.T_W_C, gain,
+                            std::max(v.path_distance_m, config_.utility.min_distance_m),
+                            v.position_index});
+      }
+      sp.j_ig = pathInformationUtility(vg, config_.utility);
+    }
+  }
+  snap.timings.ig_ms = msSince(t0);
+
+  // 6b. J_exec in grasp mode.
+  t0 = Clock::now();
+  const bool use_exec = snap.mode == GoalMode::Grasp && !config_.ig_only && reach_ != nullptr;
+  std::vector<ExecUtility> exec(snap.paths.size());
+  if (use_exec) {
+    for (std::size_t p = 0; p < snap.paths.size(); ++p) {
+      SnapshotPath& sp = snap.paths[p];
+      const BaseGoal& goal = goals[path_goal[p]];
+      exec[p] = pathExecutionUtility(*reach_, det.stable_grasps, goal.pose_W.position(), target_xy,
+                                     sp.length_m, config_.utility);
+      sp.j_exec = exec[p].j_exec;
+      sp.best_reach = exec[p].best_reach;
+      if (exec[p].best_grasp >= 0) {
+        sp.best_grasp_index = det.stable_to_detected[static_cast<std::size_t>(exec[p].best_grasp)];
+        SnapshotGrasp& sg = snap.grasps[static_cast<std::size_t>(sp.best_grasp_index)];
+        sg.best_reach = std::max(sg.best_reach, exec[p].best_reach);
+      }
+    }
+  }
+  snap.timings.reach_ms = msSince(t0);
+
+  // 7. tau* with momentum.
+  std::vector<MomentumCandidate> candidates;
+  for (std::size_t p = 0; p < snap.paths.size(); ++p) {
+    SnapshotPath& sp = snap.paths[p];
+    sp.utility = config_.ig_weight * sp.j_ig + config_.exec_weight * sp.j_exec;
+    const BaseGoal& goal = goals[path_goal[p]];
+    candidates.push_back({goal.index, sp.utility, sp.turn_direction,
+                          (goal.pose_W.position() - robot_xy).norm()});
+  }
+  const double momentum = snap.mode == GoalMode::Grasp ? config_.momentum.grasp_mode_momentum
+                                                       : config_.momentum.explore_momentum;
+  snap.chosen_path =
+      momentum_.select(candidates, momentum, azimuthAround(robot_xy, target_xy));
+
+  // 8. Decision.
+  Decision d;
+  if (snap.chosen_path < 0) {
+    d = abortDecision(AbortReason::NoPath, obs.base, target_W);
+  } else {
+    const auto c = static_cast<std::size_t>(snap.chosen_path);
+    const SnapshotPath& sp = snap.paths[c];
+    const BaseGoal& goal = goals[path_goal[c]];
+    bool grasp = false;
+    if (!config_.ig_only) {
+      grasp = use_exec && sp.best_grasp_index >= 0 && sp.j_exec > config_.exec_threshold &&
+              (goal.pose_W.position() - robot_xy).norm() <= config_.arm_activation_radius_m;
+      if (grasp) {
+        d.grasp_index = sp.best_grasp_index;
+        d.grasp = det.stable_grasps[static_cast<std::size_t>(exec[c].best_grasp)];
+      }
+    } else if (snap.mode == GoalMode::Grasp &&
+               (target_xy - robot_xy).norm() <= config_.ig_only_grasp_radius_m) {
+      grasp = true;
+      d.grasp = det.stable_grasps.front();  // best quality
+      d.grasp_index = det.stable_to_detected.front();
+    }
+    if (grasp) {
+      d.kind = DecisionKind::Grasp;
+      d.look_at_W = target_W;
+      // The arm is activated where the robot stands, at the yaw reaching best from there.
+      double yaw = facingYaw(robot_xy, target_xy);
+      if (reach_) {
+        const ReachQuery q = bestReach(*reach_, d.grasp.T_W_G, robot_xy, target_xy, config_.utility);
+        if (q.score > 0.0) yaw = q.yaw_rad;
+      }
+      d.next_base_W = Pose2{robot_xy.x(), robot_xy.y(), yaw};
+    } else if (views_used_ >= config_.max_views) {
+      d = abortDecision(AbortReason::ViewBudget, obs.base, target_W);
+    } else {
+      d = moveAlong(planned.results[path_goal[c]].path, obs.base, target_W, config_.motion);
+    }
+  }
+  snap.decision = d;
+  snap.timings.total_ms = msSince(t_step);
+  return d;
+}
+
+}  // namespace apm::core

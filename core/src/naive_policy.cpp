@@ -1,0 +1,102 @@
+#include "apm/core/naive_policy.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "apm/core/momentum.hpp"
+
+namespace apm::core {
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+}  // namespace
+
+NaivePolicy::NaivePolicy(const Aabb& rough_target_W, std::shared_ptr<const GraspDetector> detector,
+                         const Config& config)
+    : config_(config),
+      perception_(rough_target_W, std::move(detector), config.perception),
+      astar_(config.astar) {}
+
+void NaivePolicy::reset() {
+  perception_.reset();
+  step_index_ = 0;
+  views_used_ = 0;
+}
+
+Decision NaivePolicy::step(const Observation& obs, StepSnapshot& snap) {
+  const auto t_step = Clock::now();
+  snap = StepSnapshot{};
+  snap.step_index = step_index_++;
+  snap.base_W = obs.base;
+  snap.T_W_C = obs.T_W_C;
+  snap.mode = GoalMode::Grasp;
+  const Eigen::Vector3d target_W = perception_.targetCentre_W();
+  const Eigen::Vector2d target_xy = target_W.head<2>();
+  const Eigen::Vector2d robot_xy = obs.base.position();
+
+  snap.timings.integrate_ms = perception_.integrate(obs);
+  ++views_used_;
+  const GraspDetection det = perception_.detect();
+  snap.timings.detect_ms = det.time_ms;
+  snap.grasps = snapshotGrasps(det.detected, det.stable);
+
+  if (!det.stable_grasps.empty() && (target_xy - robot_xy).norm() <= config_.grasp_radius_m) {
+    Decision d;
+    d.kind = DecisionKind::Grasp;
+    d.grasp = det.stable_grasps.front();
+    d.grasp_index = det.stable_to_detected.front();
+    d.next_base_W = Pose2{robot_xy.x(), robot_xy.y(), facingYaw(robot_xy, target_xy)};
+    d.look_at_W = target_W;
+    snap.decision = d;
+    snap.timings.total_ms = msSince(t_step);
+    return d;
+  }
+
+  // The goal straight toward the robot first, then the ring (nearest azimuth first).
+  auto t0 = Clock::now();
+  const OccupancyGrid grid = perception_.navigationMap().grid();
+  BaseGoalConfig gc = config_.goals;
+  gc.grasp_radius_m = config_.approach_radius_m;
+  gc.first_azimuth_rad = azimuthAround(robot_xy, target_xy);
+  const std::vector<BaseGoal> goals = sampleBaseGoals(target_xy, GoalMode::Grasp, grid, gc);
+  snap.timings.goals_ms = msSince(t0);
+  t0 = Clock::now();
+  GoalPaths planned = planToFeasibleGoals(astar_, grid, goals, robot_xy, snap.goals);
+  int chosen_goal = -1;
+  double best_turn = 1e9;
+  for (std::size_t g = 0; g < goals.size(); ++g) {
+    if (!planned.results[g].solved()) continue;
+    const double turn = std::abs(wrapAngle(goals[g].azimuth_rad - gc.first_azimuth_rad));
+    if (turn < best_turn - 1e-12) {
+      best_turn = turn;
+      chosen_goal = static_cast<int>(g);
+    }
+  }
+  for (std::size_t g = 0; g < goals.size(); ++g) {
+    if (!planned.results[g].solved()) continue;
+    SnapshotPath p;
+    p.goal_index = static_cast<int>(g);
+    p.points_W = planned.results[g].path.points_W;
+    p.length_m = planned.results[g].path.length_m();
+    p.turn_direction = turnDirection(p.points_W, robot_xy, target_xy);
+    if (static_cast<int>(g) == chosen_goal) snap.chosen_path = static_cast<int>(snap.paths.size());
+    snap.paths.push_back(std::move(p));
+  }
+  snap.timings.astar_ms = msSince(t0);
+
+  Decision d;
+  if (chosen_goal < 0)
+    d = abortDecision(AbortReason::NoPath, obs.base, target_W);
+  else if (views_used_ >= config_.max_views)
+    d = abortDecision(AbortReason::ViewBudget, obs.base, target_W);
+  else
+    d = moveAlong(planned.results[static_cast<std::size_t>(chosen_goal)].path, obs.base, target_W,
+                  config_.motion);
+  snap.decision = d;
+  snap.timings.total_ms = msSince(t_step);
+  return d;
+}
+
+}  // namespace apm::core
