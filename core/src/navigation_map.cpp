@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -54,11 +55,20 @@ NavigationMap::NavigationMap(const Config& config) : config_(config) {
   nxy_ = config_.cellsXY();
   nz_ = config_.cellsZ();
   origin_W_ = gridOrigin_W();
+  scale_ = Eigen::Vector3d(config_.cell_m, config_.cell_m, config_.voxel_z_m);
   const std::size_t n = static_cast<std::size_t>(nxy_) * static_cast<std::size_t>(nxy_) *
                         static_cast<std::size_t>(nz_);
   log_odds_.assign(n, 0.0f);
-  mark_.assign(n, 0);
   floor_seen_.assign(static_cast<std::size_t>(nxy_) * static_cast<std::size_t>(nxy_), 0);
+  const int pxy = nxy_ + 2, pz = nz_ + 2;
+  mark_stride_x_ = pz;
+  mark_stride_y_ = static_cast<std::ptrdiff_t>(pxy) * pz;
+  mark_.assign(static_cast<std::size_t>(pxy) * static_cast<std::size_t>(mark_stride_y_), 0);
+  for (int iy = 0; iy < pxy; ++iy)
+    for (int ix = 0; ix < pxy; ++ix)
+      for (int iz = 0; iz < pz; ++iz)
+        if (ix == 0 || iy == 0 || iz == 0 || ix == pxy - 1 || iy == pxy - 1 || iz == pz - 1)
+          mark_[static_cast<std::size_t>(iy * mark_stride_y_ + ix * mark_stride_x_ + iz)] = kPad;
 }
 
 Eigen::Vector3d NavigationMap::gridOrigin_W() const {
@@ -71,87 +81,138 @@ void NavigationMap::reset() {
   std::fill(floor_seen_.begin(), floor_seen_.end(), std::uint8_t{0});
 }
 
-template <class Visit>
-void NavigationMap::walkVoxels(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
-                               Visit&& visit) const {
-  // Grid coordinates: voxel (ix, iy, iz) covers [ix, ix + 1) x [iy, iy + 1) x [iz, iz + 1).
-  const Eigen::Vector3d scale(config_.cell_m, config_.cell_m, config_.voxel_z_m);
-  const Eigen::Vector3d g0 = (from_W - origin_W_).cwiseQuotient(scale);
-  const Eigen::Vector3d g1 = (to_W - origin_W_).cwiseQuotient(scale);
-  const Eigen::Vector3d dir = g1 - g0;
-  const Eigen::Vector3i n(nxy_, nxy_, nz_);
+namespace {
+
+// One Amanatides-Woo walk, set up: the next boundary crossing per axis (t_max), the crossing
+// spacing (t_delta), the pointer step per axis, the current mark and the end voxel's mark.
+struct WalkState {
+  double t_max[3];
+  double t_delta[3];
+  double t_exit;
+  std::ptrdiff_t step[3];
+  std::uint8_t* m;
+  const std::uint8_t* end;  // nullptr if the segment does not end inside the grid
+};
+
+constexpr std::uint8_t kPadMark = 0x80;
+
+// The walk loop: the textbook axis choice (smallest t_max, ties to the lower axis), step for step.
+// It needs no bounds checks: a step onto the padding of the mark grid ends the walk, as a step
+// out of the grid ends the textbook walk (rounding can put the last crossing before t_exit).
+void runWalk(const WalkState& w, std::uint8_t pass_mark, std::uint8_t end_mark) {
+  std::uint8_t* m = w.m;
+  const std::uint8_t* const end = w.end;
+  double tx = w.t_max[0], ty = w.t_max[1], tz = w.t_max[2];
+  const double dx = w.t_delta[0], dy = w.t_delta[1], dz = w.t_delta[2], t_exit = w.t_exit;
+  const std::ptrdiff_t sx = w.step[0], sy = w.step[1], sz = w.step[2];
+#define APM_NAV_STEP(t, d, s)      \
+  {                                \
+    if ((t) > t_exit) return;      \
+    m += (s);                      \
+    if (*m & kPadMark) return;     \
+    (t) += (d);                    \
+  }
+  for (;;) {
+    if (m == end) {
+      *m = static_cast<std::uint8_t>(*m | end_mark);
+      return;
+    }
+    *m = static_cast<std::uint8_t>(*m | pass_mark);
+    if (ty < tx) {
+      if (tz < ty) APM_NAV_STEP(tz, dz, sz) else APM_NAV_STEP(ty, dy, sy)
+    } else {
+      if (tz < tx) APM_NAV_STEP(tz, dz, sz) else APM_NAV_STEP(tx, dx, sx)
+    }
+  }
+#undef APM_NAV_STEP
+}
+
+}  // namespace
+
+void NavigationMap::walk(const Eigen::Vector3d& g0, const Eigen::Vector3d& g1,
+                         std::uint8_t pass_mark, std::uint8_t end_mark) {
+  // The arithmetic (clipping, start voxel, t_max, t_delta) is that of the textbook walk, so the
+  // voxel set does not depend on how the loop is written; only the bookkeeping is cheaper (a
+  // pointer into the padded mark grid, no bounds checks, no end-voxel coordinate compare).
+  const double dir[3] = {g1.x() - g0.x(), g1.y() - g0.y(), g1.z() - g0.z()};
+  const double gs[3] = {g0.x(), g0.y(), g0.z()};
+  const int n[3] = {nxy_, nxy_, nz_};
   double t_enter = 0.0, t_exit = 1.0;
   for (int a = 0; a < 3; ++a) {
     if (dir[a] == 0.0) {
-      if (g0[a] < 0.0 || g0[a] >= n[a]) return;
+      if (gs[a] < 0.0 || gs[a] >= n[a]) return;
       continue;
     }
-    double ta = (0.0 - g0[a]) / dir[a], tb = (n[a] - g0[a]) / dir[a];
+    double ta = (0.0 - gs[a]) / dir[a], tb = (n[a] - gs[a]) / dir[a];
     if (ta > tb) std::swap(ta, tb);
     t_enter = std::max(t_enter, ta);
     t_exit = std::min(t_exit, tb);
   }
   if (t_enter > t_exit) return;
-  const Eigen::Vector3d p = g0 + t_enter * dir;
-  Eigen::Vector3i v;
-  Eigen::Vector3i step;
-  Eigen::Vector3d t_max, t_delta;
+  const std::ptrdiff_t stride[3] = {mark_stride_x_, mark_stride_y_, 1};
+  WalkState w;
+  w.t_exit = t_exit;
+  std::ptrdiff_t offset = 0;
   for (int a = 0; a < 3; ++a) {
-    v[a] = std::clamp(static_cast<int>(std::floor(p[a])), 0, n[a] - 1);
+    const double p = gs[a] + t_enter * dir[a];
+    const int v = std::clamp(static_cast<int>(std::floor(p)), 0, n[a] - 1);
+    offset += (v + 1) * stride[a];  // + 1: padding
     if (dir[a] > 0.0) {
-      step[a] = 1;
-      t_delta[a] = 1.0 / dir[a];
-      t_max[a] = t_enter + (v[a] + 1 - p[a]) / dir[a];
+      w.step[a] = stride[a];
+      w.t_delta[a] = 1.0 / dir[a];
+      w.t_max[a] = t_enter + (v + 1 - p) / dir[a];
     } else if (dir[a] < 0.0) {
-      step[a] = -1;
-      t_delta[a] = -1.0 / dir[a];
-      t_max[a] = t_enter + (v[a] - p[a]) / dir[a];
+      w.step[a] = -stride[a];
+      w.t_delta[a] = -1.0 / dir[a];
+      w.t_max[a] = t_enter + (v - p) / dir[a];
     } else {
-      step[a] = 0;
-      t_delta[a] = std::numeric_limits<double>::infinity();
-      t_max[a] = std::numeric_limits<double>::infinity();
+      w.step[a] = 0;
+      w.t_delta[a] = std::numeric_limits<double>::infinity();
+      w.t_max[a] = std::numeric_limits<double>::infinity();
     }
   }
-  // The end voxel, if the segment ends inside the grid.
-  bool end_inside = t_exit >= 1.0;
-  Eigen::Vector3i e(-1, -1, -1);
-  if (end_inside) {
+  // The end voxel, if the segment ends inside the grid (else a pointer the walk never reaches).
+  w.m = mark_.data() + offset;
+  w.end = nullptr;
+  if (t_exit >= 1.0) {
+    std::ptrdiff_t e_offset = 0;
+    bool inside = true;
     for (int a = 0; a < 3; ++a) {
-      e[a] = static_cast<int>(std::floor(g1[a]));
-      if (e[a] < 0 || e[a] >= n[a]) end_inside = false;
+      const int e = static_cast<int>(std::floor(g1[a]));
+      if (e < 0 || e >= n[a]) inside = false;
+      e_offset += (e + 1) * stride[a];
     }
+    if (inside) w.end = mark_.data() + e_offset;
   }
-  const int max_steps = n.sum() + 3;
-  for (int s = 0; s < max_steps; ++s) {
-    if (end_inside && v == e) {
-      visit(v, true);
-      return;
-    }
-    visit(v, false);
-    int a = 0;
-    if (t_max[1] < t_max[a]) a = 1;
-    if (t_max[2] < t_max[a]) a = 2;
-    if (t_max[a] > t_exit) return;
-    v[a] += step[a];
-    if (v[a] < 0 || v[a] >= n[a]) return;
-    t_max[a] += t_delta[a];
-  }
+  runWalk(w, pass_mark, end_mark);
 }
 
-void NavigationMap::touch(const Eigen::Vector3i& c, std::uint8_t m) {
-  const std::size_t idx = index(c.x(), c.y(), c.z());
-  if (mark_[idx] == 0) touched_.push_back(static_cast<std::uint32_t>(idx));
-  mark_[idx] = std::max(mark_[idx], m);
-}
-
-void NavigationMap::traceRay(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
-                             bool end_is_hit) {
-  walkVoxels(from_W, to_W, [&](const Eigen::Vector3i& v, bool is_end) {
-    if (!is_end)
-      touch(v, 1);
-    else if (end_is_hit)
-      touch(v, 2);
-  });
+void NavigationMap::applyMarks() {
+  const float hit = config_.log_odds_hit, miss = config_.log_odds_miss;
+  const float lo = config_.log_odds_min, hi = config_.log_odds_max;
+  const std::size_t nz = static_cast<std::size_t>(nz_);
+  for (int iy = 0; iy < nxy_; ++iy) {
+    for (int ix = 0; ix < nxy_; ++ix) {
+      std::uint8_t* mk = mark_.data() + (iy + 1) * mark_stride_y_ + (ix + 1) * mark_stride_x_ + 1;
+      // Skip untouched columns a word at a time.
+      std::uint64_t any = 0;
+      std::size_t k = 0;
+      for (; k + 8 <= nz; k += 8) {
+        std::uint64_t w;
+        std::memcpy(&w, mk + k, 8);
+        any |= w;
+      }
+      for (; k < nz; ++k) any |= mk[k];
+      if (any == 0) continue;
+      float* l = log_odds_.data() + index(ix, iy, 0);
+      for (std::size_t iz = 0; iz < nz; ++iz) {
+        const std::uint8_t mz = mk[iz];
+        if (mz == 0) continue;
+        l[iz] = std::clamp(l[iz] + ((mz & kHit) ? hit : miss), lo, hi);
+        mk[iz] = 0;
+      }
+    }
+  }
 }
 
 void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& intrinsics,
@@ -165,9 +226,9 @@ void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& i
   if (!T_W_C.matrix().allFinite())
     throw std::invalid_argument("NavigationMap::integrate: T_W_C must be finite");
   const Eigen::Vector3d o = T_W_C.translation();
+  const Eigen::Vector3d g_o = toGrid(o);
   const Eigen::Matrix3d R = T_W_C.linear();
   const int stride = config_.pixel_stride;
-  touched_.clear();
   const int cols = (depth.width_px + stride - 1) / stride;
   const int rows = (depth.height_px + stride - 1) / stride;
   const bool fill = config_.surface_fill_max_gap_m > 0.0;
@@ -175,14 +236,69 @@ void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& i
   if (fill)
     ends_.assign(static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows),
                  Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  // Rays from the camera: when both ends lie inside the grid, the textbook clipping gives
+  // t_enter = 0 and t_exit = 1 exactly (fl is monotone), so the start voxel and the numerators of
+  // the first crossings are the same for every ray of the image; only the end voxel and the
+  // divisions by the direction remain per ray. Otherwise the general walk runs.
+  const int n[3] = {nxy_, nxy_, nz_};
+  const std::ptrdiff_t mstride[3] = {mark_stride_x_, mark_stride_y_, 1};
+  bool cam_inside = true;
+  std::ptrdiff_t cam_offset = 0;
+  double num_pos[3], num_neg[3];
+  for (int a = 0; a < 3; ++a) {
+    if (!(g_o[a] >= 0.0 && g_o[a] < n[a])) cam_inside = false;
+    const int c = cam_inside ? static_cast<int>(std::floor(g_o[a])) : 0;
+    cam_offset += (c + 1) * mstride[a];
+    num_pos[a] = c + 1 - g_o[a];
+    num_neg[a] = c - g_o[a];
+  }
+  const auto walkFromCamera = [&](const Eigen::Vector3d& p_W, std::uint8_t end_mark) {
+    const Eigen::Vector3d g1 = toGrid(p_W);
+    if (!cam_inside || !(g1.x() >= 0.0 && g1.x() < n[0] && g1.y() >= 0.0 && g1.y() < n[1] &&
+                         g1.z() >= 0.0 && g1.z() < n[2])) {
+      walk(g_o, g1, kMiss, end_mark);
+      return;
+    }
+    const Eigen::Vector3d dir = g1 - g_o;
+    WalkState w;
+    w.t_exit = 1.0;
+    std::ptrdiff_t e_offset = 0;
+    for (int a = 0; a < 3; ++a) {
+      e_offset += (static_cast<int>(std::floor(g1[a])) + 1) * mstride[a];
+      if (dir[a] > 0.0) {
+        w.step[a] = mstride[a];
+        w.t_delta[a] = 1.0 / dir[a];
+        w.t_max[a] = num_pos[a] / dir[a];
+      } else if (dir[a] < 0.0) {
+        w.step[a] = -mstride[a];
+        w.t_delta[a] = -1.0 / dir[a];
+        w.t_max[a] = num_neg[a] / dir[a];
+      } else {
+        w.step[a] = 0;
+        w.t_delta[a] = std::numeric_limits<double>::infinity();
+        w.t_max[a] = std::numeric_limits<double>::infinity();
+      }
+    }
+    w.m = mark_.data() + cam_offset;
+    w.end = mark_.data() + e_offset;
+    runWalk(w, kMiss, end_mark);
+  };
+  // Pixel ray components per sampled column and row (as CameraIntrinsics::pixelRay).
+  ray_x_.resize(static_cast<std::size_t>(cols));
+  ray_y_.resize(static_cast<std::size_t>(rows));
+  for (int c = 0; c < cols; ++c) ray_x_[static_cast<std::size_t>(c)] = intrinsics.pixelRay(c * stride, 0).x();
+  for (int r = 0; r < rows; ++r) ray_y_[static_cast<std::size_t>(r)] = intrinsics.pixelRay(0, r * stride).y();
   for (int v = 0; v < depth.height_px; v += stride) {
+    const float* row = depth.depth_m.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width_px);
+    const double ry = ray_y_[static_cast<std::size_t>(v / stride)];
     for (int u = 0; u < depth.width_px; u += stride) {
-      const double d = depth.at(u, v);
+      const double d = row[u];
       if (!(d > 0.0) || !std::isfinite(d)) continue;
-      const Eigen::Vector3d ray_W = R * intrinsics.pixelRay(u, v);
-      const double length = d * ray_W.norm();
+      const Eigen::Vector3d ray_W = R * Eigen::Vector3d(ray_x_[static_cast<std::size_t>(u / stride)], ry, 1.0);
+      const double ray_norm = ray_W.norm();
+      const double length = d * ray_norm;
       if (length > config_.max_range_m) {
-        traceRay(o, o + ray_W * (config_.max_range_m / ray_W.norm()), false);
+        walkFromCamera(o + ray_W * (config_.max_range_m / ray_norm), 0);
         continue;
       }
       const Eigen::Vector3d p = o + d * ray_W;
@@ -192,11 +308,10 @@ void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& i
         if (ix >= 0 && iy >= 0 && ix < nxy_ && iy < nxy_)
           floor_seen_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nxy_) +
                       static_cast<std::size_t>(ix)] = 1;
-        traceRay(o, p, false);
-        // The floor point's own voxel was marked as traversed only if the ray left it before p;
-        // traceRay stops at the end voxel, so it is never cleared by its own floor hit.
+        // The end voxel gets nothing, so a floor point never clears its own voxel.
+        walkFromCamera(p, 0);
       } else {
-        traceRay(o, p, true);
+        walkFromCamera(p, kHit);
         if (fill)
           ends_[static_cast<std::size_t>(v / stride) * static_cast<std::size_t>(cols) +
                 static_cast<std::size_t>(u / stride)] = p.cast<float>();
@@ -209,9 +324,8 @@ void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& i
     // top from across the room) has no holes between the sparse ray end points.
     const double gap2 = config_.surface_fill_max_gap_m * config_.surface_fill_max_gap_m;
     const auto hitLine = [&](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-      if (!a.allFinite() || !b.allFinite() || (a - b).cast<double>().squaredNorm() > gap2) return;
-      walkVoxels(a.cast<double>(), b.cast<double>(),
-                 [&](const Eigen::Vector3i& c, bool) { touch(c, 2); });
+      if (!b.allFinite() || (a - b).cast<double>().squaredNorm() > gap2) return;
+      walk(toGrid(a.cast<double>()), toGrid(b.cast<double>()), kHit, kHit);
     };
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c) {
@@ -221,13 +335,7 @@ void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& i
         if (r + 1 < rows) hitLine(a, ends_[static_cast<std::size_t>(r + 1) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)]);
       }
   }
-  for (const std::uint32_t idx : touched_) {
-    float& l = log_odds_[idx];
-    l = std::clamp(l + (mark_[idx] == 2 ? config_.log_odds_hit : config_.log_odds_miss),
-                   config_.log_odds_min, config_.log_odds_max);
-    mark_[idx] = 0;
-  }
-  touched_.clear();
+  applyMarks();
 }
 
 void NavigationMap::markFree(const Eigen::Vector2d& centre_W, double radius_m) {

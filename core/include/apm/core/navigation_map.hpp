@@ -100,22 +100,33 @@ class NavigationMap {
   }
 
  private:
-  // Calls visit(voxel, is_end_voxel) for each voxel of the segment inside the grid, in order.
-  template <class Visit>
-  void walkVoxels(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, Visit&& visit) const;
-  void touch(const Eigen::Vector3i& voxel, std::uint8_t mark);
-  void traceRay(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, bool end_is_hit);
+  // Per-image marks (kMiss | kHit; hit wins) over the voxel grid padded by one voxel on every
+  // side; the padding voxels carry kPad, so a walk needs no bounds checks: it ends when it
+  // steps onto a padding voxel.
+  static constexpr std::uint8_t kMiss = 1, kHit = 2, kPad = 0x80;
+  // Amanatides-Woo walk of the segment g0 -> g1 (grid coordinates: voxel (ix, iy, iz) covers
+  // [ix, ix + 1) x [iy, iy + 1) x [iz, iz + 1)) clipped to the grid box: every voxel before the
+  // end voxel gets pass_mark, the end voxel (if the segment ends inside the grid) end_mark.
+  void walk(const Eigen::Vector3d& g0, const Eigen::Vector3d& g1, std::uint8_t pass_mark,
+            std::uint8_t end_mark);
+  [[nodiscard]] Eigen::Vector3d toGrid(const Eigen::Vector3d& p_W) const {
+    return (p_W - origin_W_).cwiseQuotient(scale_);
+  }
+  // Applies the marks to the log-odds and clears them.
+  void applyMarks();
 
   Config config_;
   int nxy_;
   int nz_;
   Eigen::Vector3d origin_W_;
+  Eigen::Vector3d scale_;               // voxel size (cell_m, cell_m, voxel_z_m)
   std::vector<float> log_odds_;         // column-major in z: index()
   std::vector<std::uint8_t> floor_seen_;
-  // Per-image update marks: 0 untouched, 1 miss, 2 hit.
-  std::vector<std::uint8_t> mark_;
-  std::vector<std::uint32_t> touched_;
+  std::vector<std::uint8_t> mark_;      // padded grid, (nxy + 2)^2 columns of nz + 2
+  std::ptrdiff_t mark_stride_x_ = 0;    // padded strides (z: 1)
+  std::ptrdiff_t mark_stride_y_ = 0;
   std::vector<Eigen::Vector3f> ends_;
+  std::vector<double> ray_x_, ray_y_;  // pixel ray components per sampled column / row
 };
 
 }  // namespace apm::core
