@@ -1,10 +1,15 @@
 // One full ActPerMoMa planning step (integrate + detect + goals + A* + IG + reachability) on the
 // first frame of the rendered complex scene (seed 1), per-stage times as counters (ms, mean over
-// iterations). Registrations only; main() is bench/planner/main.cpp.
+// iterations; median and maximum of the total). Registrations only; main() is
+// bench/planner/main.cpp.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
+#include <set>
+#include <vector>
 
 #include "apm/core/actpermoma_policy.hpp"
 #include "apm/core/look_at.hpp"
@@ -51,20 +56,24 @@ const ComplexFrame& complexFrame() {
   return frame;
 }
 
+// Args: threads (TSDF integration and IG), ig_rule (1 = the policy's default pixel step per view,
+// 0 = the reference's fixed-range step at every view: the IG cost before PixelStepRule::PerView),
+// az_views (1 = views every 20 deg of azimuth along paths, 0 = the default every 0.4 m).
 void BM_PolicyStep_Complex(benchmark::State& state) {
   const ComplexFrame& f = complexFrame();
   const auto reach = std::make_shared<AnalyticReach>();
   apm::core::ActPerMoMaConfig cfg;
   cfg.ig.num_threads = static_cast<int>(state.range(0));
   cfg.perception.tsdf.num_threads = static_cast<int>(state.range(0));
+  if (state.range(1) == 0) cfg.ig.pixel_step_rule = apm::core::PixelStepRule::FixedRange;
+  if (state.range(2) == 1) cfg.views.sampling = apm::core::ViewSampling::EveryAzimuthStep;
   apm::core::StageTimings sum;
-  std::size_t paths = 0;
-  std::size_t views = 0;
+  std::vector<double> totals;
+  apm::core::StepSnapshot snap;
   for (auto _ : state) {
     state.PauseTiming();
     // A fresh policy per step: the step on the first frame, not a TSDF that keeps growing.
     apm::core::ActPerMoMaPolicy policy(f.target_W, reach, nullptr, cfg);
-    apm::core::StepSnapshot snap;
     state.ResumeTiming();
     const apm::core::Decision d = policy.step(f.obs, snap);
     benchmark::DoNotOptimize(d.next_base_W.x_m);
@@ -76,10 +85,18 @@ void BM_PolicyStep_Complex(benchmark::State& state) {
     sum.ig_ms += t.ig_ms;
     sum.reach_ms += t.reach_ms;
     sum.total_ms += t.total_ms;
-    paths = snap.paths.size();
-    views = 0;
-    for (const auto& p : snap.paths) views += p.views.size();
+    totals.push_back(t.total_ms);
   }
+  std::size_t views = 0;
+  std::set<std::array<double, 3>> distinct;
+  for (const auto& p : snap.paths) {
+    views += p.views.size();
+    for (const auto& v : p.views) {
+      const Eigen::Vector3d t = v.T_W_C.translation();
+      distinct.insert({t.x(), t.y(), t.z()});
+    }
+  }
+  std::sort(totals.begin(), totals.end());
   const auto n = static_cast<double>(state.iterations());
   state.counters["integrate_ms"] = sum.integrate_ms / n;
   state.counters["detect_ms"] = sum.detect_ms / n;
@@ -88,9 +105,17 @@ void BM_PolicyStep_Complex(benchmark::State& state) {
   state.counters["ig_ms"] = sum.ig_ms / n;
   state.counters["reach_ms"] = sum.reach_ms / n;
   state.counters["total_ms"] = sum.total_ms / n;
-  state.counters["paths"] = static_cast<double>(paths);
+  state.counters["total_med_ms"] = totals.empty() ? 0.0 : totals[totals.size() / 2];
+  state.counters["total_max_ms"] = totals.empty() ? 0.0 : totals.back();
+  state.counters["paths"] = static_cast<double>(snap.paths.size());
   state.counters["views"] = static_cast<double>(views);
+  state.counters["distinct"] = static_cast<double>(distinct.size());
+  state.counters["chosen"] = static_cast<double>(snap.chosen_path);
 }
-BENCHMARK(BM_PolicyStep_Complex)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PolicyStep_Complex)
+    ->ArgNames({"threads", "ig_rule", "az_views"})
+    ->Args({1, 0, 0})->Args({1, 1, 0})->Args({1, 1, 1})
+    ->Args({2, 0, 0})->Args({2, 1, 0})->Args({2, 1, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <utility>
 #include <cmath>
 #include <limits>
@@ -59,6 +60,8 @@ std::string InformationGainConfig::validate() const {
     return "pixel_step_px must be 0 (automatic) or >= 0.01";
   if (!finite(pixel_step_range_m) || pixel_step_range_m <= 0.0)
     return "pixel_step_range_m must be > 0";
+  if (pixel_step_rule != PixelStepRule::FixedRange && pixel_step_rule != PixelStepRule::PerView)
+    return "pixel_step_rule must be FixedRange or PerView";
   if (!finite(ray_start_before_box_m)) return "ray_start_before_box_m must be finite";
   if (!finite(ray_end_after_box_m)) return "ray_end_after_box_m must be finite";
   if (!finite(march_step_voxels) || march_step_voxels < 0.01 || march_step_voxels > 8.0)
@@ -71,15 +74,37 @@ std::string InformationGainConfig::validate() const {
   return {};
 }
 
-Eigen::Vector2d informationGainPixelStep(const InformationGainConfig& config,
-                                         const CameraIntrinsics& intrinsics, double voxel_m,
-                                         const Aabb& target_box_W) {
+namespace {
+
+Eigen::Vector2d pixelStepAt(const InformationGainConfig& config, const CameraIntrinsics& intrinsics,
+                            double voxel_m, const Aabb& target_box_W, double d_m) {
   if (config.pixel_step_px > 0.0) return {config.pixel_step_px, config.pixel_step_px};
   // Reference (compute_ray_steps): about one voxel apart at the far side of the box.
-  const double range_m = config.pixel_step_range_m + target_box_W.size().norm();
+  const double range_m = d_m + target_box_W.size().norm();
   // Floor of 0.01 px keeps the ray count bounded for extreme intrinsics.
   return {std::max(0.01, intrinsics.fx_px * voxel_m / range_m),
           std::max(0.01, intrinsics.fy_px * voxel_m / range_m)};
+}
+
+}  // namespace
+
+Eigen::Vector2d informationGainPixelStep(const InformationGainConfig& config,
+                                         const CameraIntrinsics& intrinsics, double voxel_m,
+                                         const Aabb& target_box_W, const Eigen::Vector3d& eye_W) {
+  double d_m = config.pixel_step_range_m;
+  if (config.pixel_step_rule == PixelStepRule::PerView) {
+    // The view's min_z_dist (reference: sphere radius = min_z_dist + half the box height). At
+    // least one voxel, so that range > 0 even for a degenerate box.
+    d_m = std::max((eye_W - target_box_W.center()).norm() - 0.5 * target_box_W.size().z(),
+                   voxel_m);
+  }
+  return pixelStepAt(config, intrinsics, voxel_m, target_box_W, d_m);
+}
+
+Eigen::Vector2d informationGainPixelStep(const InformationGainConfig& config,
+                                         const CameraIntrinsics& intrinsics, double voxel_m,
+                                         const Aabb& target_box_W) {
+  return pixelStepAt(config, intrinsics, voxel_m, target_box_W, config.pixel_step_range_m);
 }
 
 RearSideInformationGain::RearSideInformationGain(const TsdfVolume& volume, const Aabb& target_box_W,
@@ -154,22 +179,24 @@ std::vector<std::int64_t> RearSideInformationGain::gains(const std::vector<Eigen
   const int wanted = num_threads > 0 ? num_threads : config_.num_threads;
   const auto threads = static_cast<std::size_t>(
       std::clamp<std::size_t>(static_cast<std::size_t>(std::max(wanted, 1)), 1, T_W_C.size()));
-  // Static contiguous chunks: each view's count is independent, so results never depend on the
-  // thread count.
-  const auto work = [&](std::size_t begin, std::size_t end) {
-    std::vector<std::uint64_t> visited(words);
-    for (std::size_t n = begin; n < end; ++n) out[n] = gainWith(T_W_C[n], intrinsics, visited);
-  };
   if (threads == 1) {
-    work(0, T_W_C.size());
+    std::vector<std::uint64_t> visited(words);
+    for (std::size_t n = 0; n < T_W_C.size(); ++n) out[n] = gainWith(T_W_C[n], intrinsics, visited);
     return out;
   }
+  // Views handed out one at a time (their costs differ several-fold with distance); each view's
+  // count is independent, so results never depend on the thread count or the schedule.
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    std::vector<std::uint64_t> visited(words);
+    for (std::size_t n = next.fetch_add(1, std::memory_order_relaxed); n < T_W_C.size();
+         n = next.fetch_add(1, std::memory_order_relaxed))
+      out[n] = gainWith(T_W_C[n], intrinsics, visited);
+  };
   std::vector<std::thread> pool;
   pool.reserve(threads - 1);
-  const std::size_t count = T_W_C.size();
-  for (std::size_t t = 1; t < threads; ++t)
-    pool.emplace_back(work, t * count / threads, (t + 1) * count / threads);
-  work(0, count / threads);
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
   for (auto& th : pool) th.join();
   return out;
 }
@@ -227,7 +254,8 @@ std::int64_t RearSideInformationGain::gainWith(const Eigen::Isometry3d& T_W_C,
   while (n_samples > 0 && t_min + static_cast<double>(n_samples - 1) * t_step >= t_max) --n_samples;
   while (t_min + static_cast<double>(n_samples) * t_step < t_max) ++n_samples;
 
-  const Eigen::Vector2d step = informationGainPixelStep(config_, in, voxel_m_, target_box_W_);
+  const Eigen::Vector2d step =
+      informationGainPixelStep(config_, in, voxel_m_, target_box_W_, T_W_C.translation());
   const Eigen::Matrix3d R_W_C = T_W_C.linear();
   // Offset grid coordinates (rule 3): marched samples lie within one sample (<= 8 voxels) of the
   // grid, so they are positive and truncation is their floor.

@@ -249,5 +249,56 @@ TEST(InformationGain, RejectsBadInput) {
   EXPECT_THROW((void)ig.gain(nan_pose, CameraIntrinsics{}), std::invalid_argument);
 }
 
+
+TEST(InformationGain, PerViewPixelStepIsTheReferenceRuleAtEachViewsRange) {
+  const Aabb target = box(0.0, 0.0, 0.0, 0.1, 0.2, 0.2);  // diagonal 0.3, half height 0.1
+  const CameraIntrinsics in;
+  EXPECT_EQ(InformationGainConfig{}.pixel_step_rule, PixelStepRule::FixedRange);
+  InformationGainConfig per;
+  per.pixel_step_rule = PixelStepRule::PerView;
+  const Eigen::Vector3d c = target.center();
+  // On the reference's sphere (radius min_z_dist + half height) the reference's step.
+  const Eigen::Vector2d at_sphere =
+      informationGainPixelStep(per, in, 0.0075, target, c + Eigen::Vector3d(0.0, 2.0, 0.0));
+  EXPECT_NEAR(at_sphere.x(), informationGainPixelStep({}, in, 0.0075, target).x(), 1e-12);
+  // Nearer: one voxel at that view's range; the view-independent overload stays the reference's.
+  const Eigen::Vector2d near =
+      informationGainPixelStep(per, in, 0.0075, target, c + Eigen::Vector3d(0.6, 0.0, 0.8));
+  EXPECT_NEAR(near.x(), 230.5 * 0.0075 / (0.9 + 0.3), 1e-12);
+  EXPECT_NEAR(near.y(), near.x(), 1e-12);
+  EXPECT_NEAR(informationGainPixelStep(per, in, 0.0075, target).x(), 230.5 * 0.0075 / 2.2, 1e-12);
+  // Inside the box: D floored at one voxel.
+  EXPECT_NEAR(informationGainPixelStep(per, in, 0.0075, target, c).x(),
+              230.5 * 0.0075 / (0.0075 + 0.3), 1e-12);
+  // A fixed step wins over both rules.
+  per.pixel_step_px = 2.0;
+  EXPECT_EQ(informationGainPixelStep(per, in, 0.0075, target, c), Eigen::Vector2d(2.0, 2.0));
+  InformationGainConfig bad;
+  bad.pixel_step_rule = static_cast<PixelStepRule>(7);
+  EXPECT_FALSE(bad.validate().empty());
+}
+
+TEST(InformationGain, PerViewPixelStepCountsMatchTheReferenceAtItsRangeAndThinOutNearer) {
+  const TsdfVolume vol = makeVolume(slab);
+  const Aabb target = box(0.05, 0.10, 0.10, 0.25, 0.20, 0.20);
+  InformationGainConfig per;
+  per.pixel_step_rule = PixelStepRule::PerView;
+  const RearSideInformationGain ig_fixed(vol, target);
+  const RearSideInformationGain ig_per(vol, target, per);
+  // From +x (the unobserved side) at the reference's range: the same step, the same count.
+  const Eigen::Vector3d c = target.center();
+  const Eigen::Vector3d far_eye = c + Eigen::Vector3d(1.9 + 0.05, 0.0, 0.0);
+  EXPECT_EQ(ig_per.gain(rearView(far_eye), CameraIntrinsics{}),
+            ig_fixed.gain(rearView(far_eye), CameraIntrinsics{}));
+  // From 0.8 m: fewer rays, a count between half the reference's and the reference's (the fixed
+  // rule spaces these rays a third of a voxel apart and samples voxels many times over).
+  const Eigen::Vector3d near_eye = c + Eigen::Vector3d(0.8, 0.0, 0.0);
+  const std::int64_t a = ig_fixed.gain(rearView(near_eye), CameraIntrinsics{});
+  const std::int64_t b = ig_per.gain(rearView(near_eye), CameraIntrinsics{});
+  EXPECT_GT(a, 0);
+  EXPECT_GT(b, a / 2);
+  EXPECT_LE(b, a);
+}
+
 }  // namespace
 }  // namespace apm::core

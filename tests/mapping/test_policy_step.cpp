@@ -5,6 +5,8 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <numbers>
+#include <string>
 #include <vector>
 
 #include "apm/core/actpermoma_policy.hpp"
@@ -223,6 +225,75 @@ TEST(PolicyStep, AblationsAndBaselinesReturnValidDecisions) {
   ASSERT_GE(snap.chosen_path, 0);
   for (const auto& p : snap.paths)
     EXPECT_LE(p.j_ig, snap.paths[static_cast<std::size_t>(snap.chosen_path)].j_ig);
+}
+
+
+// The policy's per-view pixel step (PixelStepRule::PerView) against the reference's fixed-range
+// step (FixedRange) and a dense pattern (0.25 px, the count the ray pattern samples), in the
+// rendered complex scene after the policy's first and fourth step:
+//  - on the reference's own views (its sphere, radius min_z_dist + half the box height) the two
+//    rules give the same step, so the counts are identical;
+//  - on the policy's path views (nearer) PerView samples each view like the reference samples its
+//    sphere views: its share of the dense count is within 0.15 of the reference's share there,
+//    and its counts are 65-100% of FixedRange's (which over-samples near views).
+TEST(PolicyStep, PerViewPixelStepKeepsTheReferenceSamplingOnTheSceneViews) {
+  World& w = world();
+  core::ActPerMoMaPolicy policy(w.target(), std::make_shared<AnalyticReach>(), nullptr,
+                                deterministicConfig());
+  ASSERT_EQ(policy.config().ig.pixel_step_rule, core::PixelStepRule::PerView);
+  core::InformationGainConfig fixed = policy.config().ig;
+  fixed.pixel_step_rule = core::PixelStepRule::FixedRange;
+  core::InformationGainConfig dense = fixed;
+  dense.pixel_step_px = 0.25;
+  const Eigen::Vector3d c = w.target().center();
+  const double r = 0.5 * w.target().size().z() + fixed.pixel_step_range_m;
+  std::vector<Eigen::Isometry3d> sphere;
+  for (const double h : {1.08, 1.42})
+    for (int k = 0; k < 18; ++k) {
+      const double phi = k * std::numbers::pi / 9.0, dz = h - c.z();
+      const double rho = std::sqrt(r * r - dz * dz);
+      sphere.push_back(core::lookAtCameraPose(
+          c + Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), dz), c));
+    }
+  const auto sum = [](const std::vector<std::int64_t>& v) {
+    double s = 0.0;
+    for (const auto x : v) s += static_cast<double>(x);
+    return s;
+  };
+  core::Pose2 base = w.start();
+  for (int s = 0; s < 4; ++s) {
+    core::StepSnapshot snap;
+    const core::Observation obs = w.observe(base);
+    const core::Decision d = policy.step(obs, snap);
+    ASSERT_EQ(d.kind, core::DecisionKind::Move);
+    base = d.next_base_W;
+    if (s != 0 && s != 3) continue;
+    SCOPED_TRACE("step " + std::to_string(s));
+    const core::TsdfVolume& tsdf = policy.perception().tsdf();
+    const core::RearSideInformationGain ig_fixed(tsdf, w.target(), fixed);
+    const core::RearSideInformationGain ig_per(tsdf, w.target(), policy.config().ig);
+    const core::RearSideInformationGain ig_dense(tsdf, w.target(), dense);
+
+    const auto sphere_fixed = ig_fixed.gains(sphere, obs.intrinsics);
+    EXPECT_EQ(ig_per.gains(sphere, obs.intrinsics), sphere_fixed);
+    const double sphere_share = sum(sphere_fixed) / sum(ig_dense.gains(sphere, obs.intrinsics, 2));
+
+    std::vector<Eigen::Isometry3d> views, sub;
+    for (const auto& p : snap.paths)
+      for (const auto& v : p.views) views.push_back(v.T_W_C);
+    ASSERT_GT(views.size(), 50u);
+    for (std::size_t n = 0; n < views.size(); n += 7) sub.push_back(views[n]);
+    const double per = sum(ig_per.gains(views, obs.intrinsics));
+    const double ref = sum(ig_fixed.gains(views, obs.intrinsics));
+    EXPECT_GE(per, 0.65 * ref);
+    EXPECT_LE(per, ref);
+    const double path_share =
+        sum(ig_per.gains(sub, obs.intrinsics)) / sum(ig_dense.gains(sub, obs.intrinsics, 2));
+    EXPECT_NEAR(path_share, sphere_share, 0.15);
+    std::cout << "[ ig ] step " << s << ": path views PerView/FixedRange " << per / ref
+              << "; share of the dense count: PerView on path views " << path_share
+              << ", reference on its sphere " << sphere_share << "\n";
+  }
 }
 
 }  // namespace

@@ -36,7 +36,15 @@ struct ActPerMoMaConfig {
   BaseGoalConfig goals;
   GridAStarConfig astar;
   PathViewConfig views;
-  InformationGainConfig ig;
+  // The reference's IG ray pattern with the pixel step taken at each view's own range
+  // (PixelStepRule::PerView; see information_gain.hpp): the reference scores only views on its
+  // 1.9 m view sphere, where its fixed step is one voxel at the view's range; views along paths
+  // stand nearer. PixelStepRule::FixedRange gives the reference's step at every distance.
+  InformationGainConfig ig = [] {
+    InformationGainConfig c;
+    c.pixel_step_rule = PixelStepRule::PerView;
+    return c;
+  }();
   PathUtilityConfig utility;
   MomentumConfig momentum;
   BaseMotionConfig motion;

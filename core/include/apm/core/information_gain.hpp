@@ -55,14 +55,27 @@
 
 namespace apm::core {
 
+// How the automatic pixel step (pixel_step_px = 0) is chosen; both aim at rays about one voxel
+// apart at the far side of the box, step = fx * voxel / (D + box diagonal) (fy for v):
+//  FixedRange: D = pixel_step_range_m for every view (reference compute_ray_steps, D = min_z_dist).
+//    The reference scores only views on its view sphere of radius min_z_dist + half the box
+//    height around the box centre, so there this is "one voxel at the view's own range".
+//  PerView: D = this view's distance to the box centre minus half the box height (>= 0): the
+//    reference's own rule at each view's range (on the reference's sphere D = min_z_dist, the same
+//    step). Views along paths stand nearer than the sphere (goals at 0.75-1 m), where the fixed
+//    rule spaces rays well below a voxel, sampling the same voxels many times over.
+enum class PixelStepRule : std::uint8_t { FixedRange, PerView };
+
 struct InformationGainConfig {
   static constexpr double kNearZ_m = 1e-6;  // near plane for projecting the target box (rule 1)
   static constexpr double kGridOffset = 16.0;  // voxels added to grid coordinates (rule 3)
 
-  // Pixel step of the ray pattern. 0 = the reference's rule: about one voxel at the far range,
-  // step_u = fx * voxel / (pixel_step_range_m + box diagonal) (fy for v). > 0: this step in pixels.
+  // Pixel step of the ray pattern. 0 = automatic (pixel_step_rule; the reference's rule by
+  // default: about one voxel at the far range, step_u = fx * voxel / (pixel_step_range_m + box
+  // diagonal), fy for v). > 0: this step in pixels for every view.
   double pixel_step_px = 0.0;
   double pixel_step_range_m = 1.9;  // reference: min_z_dist (view sphere radius minus half height)
+  PixelStepRule pixel_step_rule = PixelStepRule::FixedRange;  // used when pixel_step_px = 0
   double ray_start_before_box_m = 0.3;  // t_min = nearest corner depth - this (reference)
   double ray_end_after_box_m = 0.2;     // t_max = farthest corner depth + this (reference)
   double march_step_voxels = 1.7320508075688772;  // sqrt(3) voxels along the ray (reference); <= 8
@@ -128,7 +141,13 @@ class RearSideInformationGain {
     const TsdfVolume& volume, const Aabb& target_box_W, const std::vector<Eigen::Isometry3d>& T_W_C,
     const CameraIntrinsics& intrinsics, const InformationGainConfig& config = {});
 
-// The pixel steps (u, v) the config gives for this box (rule 1 above).
+// The pixel steps (u, v) the config gives for this box (rule 1 above) for a view at camera
+// position eye_W (only PixelStepRule::PerView reads it).
+[[nodiscard]] Eigen::Vector2d informationGainPixelStep(const InformationGainConfig& config,
+                                                       const CameraIntrinsics& intrinsics,
+                                                       double voxel_m, const Aabb& target_box_W,
+                                                       const Eigen::Vector3d& eye_W);
+// The same for D = pixel_step_range_m: the step of every view under FixedRange.
 [[nodiscard]] Eigen::Vector2d informationGainPixelStep(const InformationGainConfig& config,
                                                        const CameraIntrinsics& intrinsics,
                                                        double voxel_m, const Aabb& target_box_W);
