@@ -1,7 +1,6 @@
 #include "apm/core/actpermoma_policy.hpp"
 
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -9,11 +8,6 @@
 
 namespace apm::core {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // Views along different paths through the same cell have bit-identical look-at poses, so the
 // camera position (quantised to 1 um) identifies a view.
@@ -72,26 +66,20 @@ void ActPerMoMaPolicy::reset() {
 }
 
 Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
-  const auto t_step = Clock::now();
-  snap = StepSnapshot{};
-  snap.step_index = step_index_++;
-  snap.base_W = obs.base;
-  snap.T_W_C = obs.T_W_C;
-  const Eigen::Vector3d target_W = perception_.targetCentre_W();
-  const Eigen::Vector2d target_xy = target_W.head<2>();
-  const Eigen::Vector2d robot_xy = obs.base.position();
+  const auto t_step = StepClock::now();
+  const StepStart start = beginStep(perception_, obs, step_index_++, snap);
+  ++views_used_;
+  const Eigen::Vector3d& target_W = start.target_W;
+  const Eigen::Vector2d& target_xy = start.target_xy;
+  const Eigen::Vector2d& robot_xy = start.robot_xy;
+  const GraspDetection& det = start.detection;
 
   // 1-2. Perception.
-  snap.timings.integrate_ms = perception_.integrate(obs);
-  ++views_used_;
   snap.covered_azimuth_rad =
       coverage_.add(azimuthAround(obs.T_W_C.translation().head<2>(), target_xy));
-  const GraspDetection det = perception_.detect();
-  snap.timings.detect_ms = det.time_ms;
-  snap.grasps = snapshotGrasps(det.detected, det.stable);
 
   // 3. Mode and goals.
-  auto t0 = Clock::now();
+  auto t0 = StepClock::now();
   snap.mode = !det.stable_grasps.empty() &&
                       snap.covered_azimuth_rad >= config_.grasp_mode_min_coverage_rad
                   ? GoalMode::Grasp
@@ -101,7 +89,7 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   snap.timings.goals_ms = msSince(t0);
 
   // 4. A*.
-  t0 = Clock::now();
+  t0 = StepClock::now();
   GoalPaths planned = planToFeasibleGoals(astar_, grid, goals, robot_xy, snap.goals);
   std::vector<std::size_t> path_goal;  // snapshot path -> goal index
   for (std::size_t g = 0; g < goals.size(); ++g) {
@@ -118,7 +106,7 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   snap.timings.astar_ms = msSince(t0);
 
   // 5-6a. Views, IG (each distinct view once), J_IG.
-  t0 = Clock::now();
+  t0 = StepClock::now();
   if (!snap.paths.empty()) {
     const RearSideInformationGain ig(perception_.tsdf(), perception_.roughTarget_W(), config_.ig);
     std::vector<std::vector<PathView>> path_views(snap.paths.size());
@@ -148,7 +136,7 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   snap.timings.ig_ms = msSince(t0);
 
   // 6b. J_exec in grasp mode.
-  t0 = Clock::now();
+  t0 = StepClock::now();
   const bool use_exec = snap.mode == GoalMode::Grasp && !config_.ig_only && reach_ != nullptr;
   std::vector<ExecUtility> exec(snap.paths.size());
   if (use_exec) {

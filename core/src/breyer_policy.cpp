@@ -1,16 +1,9 @@
 #include "apm/core/breyer_policy.hpp"
 
-#include <chrono>
 
 #include "apm/core/momentum.hpp"
 
 namespace apm::core {
-namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-}  // namespace
 
 BreyerPolicy::BreyerPolicy(const Aabb& rough_target_W,
                            std::shared_ptr<const ReachabilitySource> reach,
@@ -27,25 +20,19 @@ void BreyerPolicy::reset() {
 }
 
 Decision BreyerPolicy::step(const Observation& obs, StepSnapshot& snap) {
-  const auto t_step = Clock::now();
-  snap = StepSnapshot{};
-  snap.step_index = step_index_++;
-  snap.base_W = obs.base;
-  snap.T_W_C = obs.T_W_C;
-  const Eigen::Vector3d target_W = perception_.targetCentre_W();
-  const Eigen::Vector2d target_xy = target_W.head<2>();
-  const Eigen::Vector2d robot_xy = obs.base.position();
-
-  snap.timings.integrate_ms = perception_.integrate(obs);
+  const auto t_step = StepClock::now();
+  const StepStart start = beginStep(perception_, obs, step_index_++, snap);
   ++views_used_;
-  const GraspDetection det = perception_.detect();
-  snap.timings.detect_ms = det.time_ms;
-  snap.grasps = snapshotGrasps(det.detected, det.stable);
+  const Eigen::Vector3d& target_W = start.target_W;
+  const Eigen::Vector2d& target_xy = start.target_xy;
+  const Eigen::Vector2d& robot_xy = start.robot_xy;
+  const GraspDetection& det = start.detection;
+
   const bool have_grasp = !det.stable_grasps.empty();
   snap.mode = have_grasp ? GoalMode::Grasp : GoalMode::Explore;
 
   // Grasp from here if reachable.
-  auto t0 = Clock::now();
+  auto t0 = StepClock::now();
   int grasp_here = -1;
   double yaw_here = facingYaw(robot_xy, target_xy);
   if (have_grasp && reach_) {
@@ -75,11 +62,11 @@ Decision BreyerPolicy::step(const Observation& obs, StepSnapshot& snap) {
     return d;
   }
 
-  t0 = Clock::now();
+  t0 = StepClock::now();
   const OccupancyGrid grid = perception_.navigationMap().grid();
   const std::vector<BaseGoal> goals = sampleBaseGoals(target_xy, snap.mode, grid, config_.goals);
   snap.timings.goals_ms = msSince(t0);
-  t0 = Clock::now();
+  t0 = StepClock::now();
   GoalPaths planned = planToFeasibleGoals(astar_, grid, goals, robot_xy, snap.goals);
   std::vector<std::size_t> path_goal;
   for (std::size_t g = 0; g < goals.size(); ++g) {
@@ -95,7 +82,7 @@ Decision BreyerPolicy::step(const Observation& obs, StepSnapshot& snap) {
   snap.timings.astar_ms = msSince(t0);
 
   // Score each reachable goal: its single view's IG (NBV), or the best R once a grasp exists.
-  t0 = Clock::now();
+  t0 = StepClock::now();
   double best_score = -1.0;
   if (!snap.paths.empty()) {
     const RearSideInformationGain ig(perception_.tsdf(), perception_.roughTarget_W(), config_.ig);

@@ -1,17 +1,10 @@
 #include "apm/core/naive_policy.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include "apm/core/momentum.hpp"
 
 namespace apm::core {
-namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-}  // namespace
 
 NaivePolicy::NaivePolicy(const Aabb& rough_target_W, std::shared_ptr<const GraspDetector> detector,
                          const Config& config)
@@ -26,43 +19,32 @@ void NaivePolicy::reset() {
 }
 
 Decision NaivePolicy::step(const Observation& obs, StepSnapshot& snap) {
-  const auto t_step = Clock::now();
-  snap = StepSnapshot{};
-  snap.step_index = step_index_++;
-  snap.base_W = obs.base;
-  snap.T_W_C = obs.T_W_C;
-  snap.mode = GoalMode::Grasp;
-  const Eigen::Vector3d target_W = perception_.targetCentre_W();
-  const Eigen::Vector2d target_xy = target_W.head<2>();
-  const Eigen::Vector2d robot_xy = obs.base.position();
-
-  snap.timings.integrate_ms = perception_.integrate(obs);
+  const auto t_step = StepClock::now();
+  const StepStart start = beginStep(perception_, obs, step_index_++, snap);
   ++views_used_;
-  const GraspDetection det = perception_.detect();
-  snap.timings.detect_ms = det.time_ms;
-  snap.grasps = snapshotGrasps(det.detected, det.stable);
+  snap.mode = GoalMode::Grasp;
+  const Eigen::Vector3d& target_W = start.target_W;
+  const Eigen::Vector2d& target_xy = start.target_xy;
+  const Eigen::Vector2d& robot_xy = start.robot_xy;
+  const GraspDetection& det = start.detection;
+
 
   if (!det.stable_grasps.empty() && (target_xy - robot_xy).norm() <= config_.grasp_radius_m) {
-    Decision d;
-    d.kind = DecisionKind::Grasp;
-    d.grasp = det.stable_grasps.front();
-    d.grasp_index = det.stable_to_detected.front();
-    d.next_base_W = Pose2{robot_xy.x(), robot_xy.y(), facingYaw(robot_xy, target_xy)};
-    d.look_at_W = target_W;
+    Decision d = graspBestStableHere(det, robot_xy, target_W);
     snap.decision = d;
     snap.timings.total_ms = msSince(t_step);
     return d;
   }
 
   // The goal straight toward the robot first, then the ring (nearest azimuth first).
-  auto t0 = Clock::now();
+  auto t0 = StepClock::now();
   const OccupancyGrid grid = perception_.navigationMap().grid();
   BaseGoalConfig gc = config_.goals;
   gc.grasp_radius_m = config_.approach_radius_m;
   gc.first_azimuth_rad = azimuthAround(robot_xy, target_xy);
   const std::vector<BaseGoal> goals = sampleBaseGoals(target_xy, GoalMode::Grasp, grid, gc);
   snap.timings.goals_ms = msSince(t0);
-  t0 = Clock::now();
+  t0 = StepClock::now();
   GoalPaths planned = planToFeasibleGoals(astar_, grid, goals, robot_xy, snap.goals);
   int chosen_goal = -1;
   double best_turn = 1e9;

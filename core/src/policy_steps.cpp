@@ -1,5 +1,6 @@
 #include "apm/core/policy_steps.hpp"
 
+#include <chrono>
 #include <cmath>
 
 namespace apm::core {
@@ -70,6 +71,38 @@ std::vector<SnapshotGrasp> snapshotGrasps(const std::vector<Grasp>& detected,
     out.push_back({detected[i].T_W_G, detected[i].quality, detected[i].width_m,
                    i < stable.size() && stable[i], 0.0});
   return out;
+}
+
+double msSince(StepClock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(StepClock::now() - t0).count();
+}
+
+StepStart beginStep(Perception& perception, const Observation& obs, int step_index,
+                    StepSnapshot& snap) {
+  snap = StepSnapshot{};
+  snap.step_index = step_index;
+  snap.base_W = obs.base;
+  snap.T_W_C = obs.T_W_C;
+  StepStart s;
+  s.target_W = perception.targetCentre_W();
+  s.target_xy = s.target_W.head<2>();
+  s.robot_xy = obs.base.position();
+  snap.timings.integrate_ms = perception.integrate(obs);
+  s.detection = perception.detect();
+  snap.timings.detect_ms = s.detection.time_ms;
+  snap.grasps = snapshotGrasps(s.detection.detected, s.detection.stable);
+  return s;
+}
+
+Decision graspBestStableHere(const GraspDetection& detection, const Eigen::Vector2d& robot_xy,
+                             const Eigen::Vector3d& target_W) {
+  Decision d;
+  d.kind = DecisionKind::Grasp;
+  d.grasp = detection.stable_grasps.front();  // best quality first
+  d.grasp_index = detection.stable_to_detected.front();
+  d.next_base_W = Pose2{robot_xy.x(), robot_xy.y(), facingYaw(robot_xy, target_W.head<2>())};
+  d.look_at_W = target_W;
+  return d;
 }
 
 }  // namespace apm::core

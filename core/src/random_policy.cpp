@@ -1,16 +1,9 @@
 #include "apm/core/random_policy.hpp"
 
-#include <chrono>
 
 #include "apm/core/momentum.hpp"
 
 namespace apm::core {
-namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-}  // namespace
 
 RandomPolicy::RandomPolicy(const Aabb& rough_target_W,
                            std::shared_ptr<const GraspDetector> detector, const Config& config)
@@ -27,39 +20,28 @@ void RandomPolicy::reset() {
 }
 
 Decision RandomPolicy::step(const Observation& obs, StepSnapshot& snap) {
-  const auto t_step = Clock::now();
-  snap = StepSnapshot{};
-  snap.step_index = step_index_++;
-  snap.base_W = obs.base;
-  snap.T_W_C = obs.T_W_C;
-  const Eigen::Vector3d target_W = perception_.targetCentre_W();
-  const Eigen::Vector2d target_xy = target_W.head<2>();
-  const Eigen::Vector2d robot_xy = obs.base.position();
-
-  snap.timings.integrate_ms = perception_.integrate(obs);
+  const auto t_step = StepClock::now();
+  const StepStart start = beginStep(perception_, obs, step_index_++, snap);
   ++views_used_;
-  const GraspDetection det = perception_.detect();
-  snap.timings.detect_ms = det.time_ms;
-  snap.grasps = snapshotGrasps(det.detected, det.stable);
+  const Eigen::Vector3d& target_W = start.target_W;
+  const Eigen::Vector2d& target_xy = start.target_xy;
+  const Eigen::Vector2d& robot_xy = start.robot_xy;
+  const GraspDetection& det = start.detection;
+
   snap.mode = det.stable_grasps.empty() ? GoalMode::Explore : GoalMode::Grasp;
 
   if (!det.stable_grasps.empty() && (target_xy - robot_xy).norm() <= config_.grasp_radius_m) {
-    Decision d;
-    d.kind = DecisionKind::Grasp;
-    d.grasp = det.stable_grasps.front();
-    d.grasp_index = det.stable_to_detected.front();
-    d.next_base_W = Pose2{robot_xy.x(), robot_xy.y(), facingYaw(robot_xy, target_xy)};
-    d.look_at_W = target_W;
+    Decision d = graspBestStableHere(det, robot_xy, target_W);
     snap.decision = d;
     snap.timings.total_ms = msSince(t_step);
     return d;
   }
 
-  auto t0 = Clock::now();
+  auto t0 = StepClock::now();
   const OccupancyGrid grid = perception_.navigationMap().grid();
   const std::vector<BaseGoal> goals = sampleBaseGoals(target_xy, snap.mode, grid, config_.goals);
   snap.timings.goals_ms = msSince(t0);
-  t0 = Clock::now();
+  t0 = StepClock::now();
   GoalPaths planned = planToFeasibleGoals(astar_, grid, goals, robot_xy, snap.goals);
   std::vector<std::size_t> solved;
   for (std::size_t g = 0; g < goals.size(); ++g) {

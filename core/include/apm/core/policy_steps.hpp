@@ -1,6 +1,7 @@
 #pragma once
-// Small pieces the policies share: facing the target, the move along a path, the A* stage over
-// candidate goals, and grasping helpers.
+// Small pieces the policies share: stage timing, the opening of a step, facing the target, the
+// move along a path, the A* stage over candidate goals, and grasping helpers.
+#include <chrono>
 #include <vector>
 
 #include <Eigen/Core>
@@ -9,10 +10,32 @@
 #include "apm/core/base_goals.hpp"
 #include "apm/core/decision.hpp"
 #include "apm/core/grid_path.hpp"
+#include "apm/core/observation.hpp"
+#include "apm/core/perception.hpp"
 #include "apm/core/pose2.hpp"
 #include "apm/core/step_snapshot.hpp"
 
 namespace apm::core {
+
+using StepClock = std::chrono::steady_clock;
+[[nodiscard]] double msSince(StepClock::time_point t0);
+
+// What every policy's step starts with: a fresh snapshot (index, poses), the view integrated and
+// the grasps detected (with stability), both timed into the snapshot.
+struct StepStart {
+  Eigen::Vector3d target_W;
+  Eigen::Vector2d target_xy;
+  Eigen::Vector2d robot_xy;
+  GraspDetection detection;
+};
+[[nodiscard]] StepStart beginStep(Perception& perception, const Observation& obs, int step_index,
+                                  StepSnapshot& snap);
+
+// Grasp decision for the best stable grasp (detection must have one), executed where the robot
+// stands, facing the target.
+[[nodiscard]] Decision graspBestStableHere(const GraspDetection& detection,
+                                           const Eigen::Vector2d& robot_xy,
+                                           const Eigen::Vector3d& target_W);
 
 struct BaseMotionConfig {
   double max_step_m = 0.3;   // reference: at most 0.3 m per step
