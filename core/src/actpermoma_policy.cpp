@@ -61,14 +61,11 @@ void ActPerMoMaPolicy::reset() {
   perception_.reset();
   momentum_.reset();
   coverage_.reset();
-  step_index_ = 0;
-  views_used_ = 0;
 }
 
 Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const auto t_step = StepClock::now();
-  const StepStart start = beginStep(perception_, obs, step_index_++, snap);
-  ++views_used_;
+  const StepStart start = beginStep(perception_, obs, snap);
   const Eigen::Vector3d& target_W = start.target_W;
   const Eigen::Vector2d& target_xy = start.target_xy;
   const Eigen::Vector2d& robot_xy = start.robot_xy;
@@ -202,7 +199,7 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
         if (q.score > 0.0) yaw = q.yaw_rad;
       }
       d.next_base_W = Pose2{robot_xy.x(), robot_xy.y(), yaw};
-    } else if (views_used_ >= config_.max_views) {
+    } else if (perception_.viewsIntegrated() >= config_.max_views) {
       d = abortDecision(AbortReason::ViewBudget, obs.base, target_W);
     } else {
       d = moveAlong(planned.results[path_goal[c]].path, obs.base, target_W, config_.motion);

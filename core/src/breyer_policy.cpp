@@ -15,14 +15,11 @@ BreyerPolicy::BreyerPolicy(const Aabb& rough_target_W,
 
 void BreyerPolicy::reset() {
   perception_.reset();
-  step_index_ = 0;
-  views_used_ = 0;
 }
 
 Decision BreyerPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const auto t_step = StepClock::now();
-  const StepStart start = beginStep(perception_, obs, step_index_++, snap);
-  ++views_used_;
+  const StepStart start = beginStep(perception_, obs, snap);
   const Eigen::Vector3d& target_W = start.target_W;
   const Eigen::Vector2d& target_xy = start.target_xy;
   const Eigen::Vector2d& robot_xy = start.robot_xy;
@@ -120,7 +117,7 @@ Decision BreyerPolicy::step(const Observation& obs, StepSnapshot& snap) {
   Decision d;
   if (snap.chosen_path < 0)
     d = abortDecision(AbortReason::NoPath, obs.base, target_W);
-  else if (views_used_ >= config_.max_views)
+  else if (perception_.viewsIntegrated() >= config_.max_views)
     d = abortDecision(AbortReason::ViewBudget, obs.base, target_W);
   else
     d = moveAlong(planned.results[path_goal[static_cast<std::size_t>(snap.chosen_path)]].path,

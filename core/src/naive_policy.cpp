@@ -14,14 +14,11 @@ NaivePolicy::NaivePolicy(const Aabb& rough_target_W, std::shared_ptr<const Grasp
 
 void NaivePolicy::reset() {
   perception_.reset();
-  step_index_ = 0;
-  views_used_ = 0;
 }
 
 Decision NaivePolicy::step(const Observation& obs, StepSnapshot& snap) {
   const auto t_step = StepClock::now();
-  const StepStart start = beginStep(perception_, obs, step_index_++, snap);
-  ++views_used_;
+  const StepStart start = beginStep(perception_, obs, snap);
   snap.mode = GoalMode::Grasp;
   const Eigen::Vector3d& target_W = start.target_W;
   const Eigen::Vector2d& target_xy = start.target_xy;
@@ -71,7 +68,7 @@ Decision NaivePolicy::step(const Observation& obs, StepSnapshot& snap) {
   Decision d;
   if (chosen_goal < 0)
     d = abortDecision(AbortReason::NoPath, obs.base, target_W);
-  else if (views_used_ >= config_.max_views)
+  else if (perception_.viewsIntegrated() >= config_.max_views)
     d = abortDecision(AbortReason::ViewBudget, obs.base, target_W);
   else
     d = moveAlong(planned.results[static_cast<std::size_t>(chosen_goal)].path, obs.base, target_W,

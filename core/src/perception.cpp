@@ -55,6 +55,7 @@ double Perception::integrate(const Observation& obs) {
   navmap_.integrate(obs.depth, obs.intrinsics, obs.T_W_C);
   if (config_.base_free_radius_m > 0.0)
     navmap_.markFree(obs.base.position(), config_.base_free_radius_m);
+  ++views_integrated_;
   return msSince(t0);
 }
 
@@ -88,6 +89,7 @@ void Perception::resetTarget() {
 void Perception::reset() {
   resetTarget();
   navmap_.reset();
+  views_integrated_ = 0;
 }
 
 }  // namespace apm::core

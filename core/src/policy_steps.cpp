@@ -77,10 +77,9 @@ double msSince(StepClock::time_point t0) {
   return std::chrono::duration<double, std::milli>(StepClock::now() - t0).count();
 }
 
-StepStart beginStep(Perception& perception, const Observation& obs, int step_index,
-                    StepSnapshot& snap) {
+StepStart beginStep(Perception& perception, const Observation& obs, StepSnapshot& snap) {
   snap = StepSnapshot{};
-  snap.step_index = step_index;
+  snap.step_index = perception.viewsIntegrated();
   snap.base_W = obs.base;
   snap.T_W_C = obs.T_W_C;
   StepStart s;

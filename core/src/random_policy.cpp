@@ -15,14 +15,11 @@ RandomPolicy::RandomPolicy(const Aabb& rough_target_W,
 void RandomPolicy::reset() {
   perception_.reset();
   rng_ = Rng(config_.seed);
-  step_index_ = 0;
-  views_used_ = 0;
 }
 
 Decision RandomPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const auto t_step = StepClock::now();
-  const StepStart start = beginStep(perception_, obs, step_index_++, snap);
-  ++views_used_;
+  const StepStart start = beginStep(perception_, obs, snap);
   const Eigen::Vector3d& target_W = start.target_W;
   const Eigen::Vector2d& target_xy = start.target_xy;
   const Eigen::Vector2d& robot_xy = start.robot_xy;
@@ -59,7 +56,7 @@ Decision RandomPolicy::step(const Observation& obs, StepSnapshot& snap) {
   Decision d;
   if (solved.empty()) {
     d = abortDecision(AbortReason::NoPath, obs.base, target_W);
-  } else if (views_used_ >= config_.max_views) {
+  } else if (perception_.viewsIntegrated() >= config_.max_views) {
     d = abortDecision(AbortReason::ViewBudget, obs.base, target_W);
   } else {
     snap.chosen_path =

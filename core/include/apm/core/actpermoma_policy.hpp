@@ -78,7 +78,7 @@ class ActPerMoMaPolicy final : public Policy {
 
   [[nodiscard]] const Config& config() const { return config_; }
   [[nodiscard]] const Perception& perception() const { return perception_; }
-  [[nodiscard]] int viewsUsed() const { return views_used_; }
+  [[nodiscard]] int viewsUsed() const { return perception_.viewsIntegrated(); }
 
  private:
   Config config_;
@@ -87,8 +87,6 @@ class ActPerMoMaPolicy final : public Policy {
   GridAStar astar_;
   MomentumSelector momentum_;
   AzimuthCoverage coverage_;
-  int step_index_ = 0;
-  int views_used_ = 0;
 };
 
 }  // namespace apm::core

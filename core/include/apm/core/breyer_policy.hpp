@@ -47,8 +47,6 @@ class BreyerPolicy final : public Policy {
   std::shared_ptr<const ReachabilitySource> reach_;
   Perception perception_;
   GridAStar astar_;
-  int step_index_ = 0;
-  int views_used_ = 0;
 };
 
 }  // namespace apm::core

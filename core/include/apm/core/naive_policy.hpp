@@ -36,8 +36,6 @@ class NaivePolicy final : public Policy {
   Config config_;
   Perception perception_;
   GridAStar astar_;
-  int step_index_ = 0;
-  int views_used_ = 0;
 };
 
 }  // namespace apm::core

@@ -44,6 +44,9 @@ class Perception {
 
   // Integrates the depth image into the TSDF and the navigation map; returns the time in ms.
   double integrate(const Observation& observation);
+  // Views integrated since the last reset() (resetTarget() keeps the count: the view budget
+  // spans the episode).
+  [[nodiscard]] int viewsIntegrated() const { return views_integrated_; }
   // Detects grasps on the TSDF and updates the stability tracker.
   GraspDetection detect();
   // After a failed grasp: TSDF and grasp history cleared (the navigation map is kept).
@@ -58,6 +61,7 @@ class Perception {
   [[nodiscard]] const Config& config() const { return config_; }
 
  private:
+  int views_integrated_ = 0;
   Config config_;
   Aabb target_W_;
   std::shared_ptr<const GraspDetector> detector_;

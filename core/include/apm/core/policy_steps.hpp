@@ -20,15 +20,15 @@ namespace apm::core {
 using StepClock = std::chrono::steady_clock;
 [[nodiscard]] double msSince(StepClock::time_point t0);
 
-// What every policy's step starts with: a fresh snapshot (index, poses), the view integrated and
-// the grasps detected (with stability), both timed into the snapshot.
+// What every policy's step starts with: a fresh snapshot (step index = views integrated before
+// this one, poses), the view integrated and the grasps detected (with stability), both timed.
 struct StepStart {
   Eigen::Vector3d target_W;
   Eigen::Vector2d target_xy;
   Eigen::Vector2d robot_xy;
   GraspDetection detection;
 };
-[[nodiscard]] StepStart beginStep(Perception& perception, const Observation& obs, int step_index,
+[[nodiscard]] StepStart beginStep(Perception& perception, const Observation& obs,
                                   StepSnapshot& snap);
 
 // Grasp decision for the best stable grasp (detection must have one), executed where the robot

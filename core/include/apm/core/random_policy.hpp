@@ -39,8 +39,6 @@ class RandomPolicy final : public Policy {
   Perception perception_;
   GridAStar astar_;
   Rng rng_;
-  int step_index_ = 0;
-  int views_used_ = 0;
 };
 
 }  // namespace apm::core
