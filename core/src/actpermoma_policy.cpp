@@ -88,18 +88,8 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   // 4. A*.
   t0 = StepClock::now();
   GoalPaths planned = planToFeasibleGoals(astar_, grid, goals, robot_xy, snap.goals);
-  std::vector<std::size_t> path_goal;  // snapshot path -> goal index
-  for (std::size_t g = 0; g < goals.size(); ++g) {
-    const PathResult& r = planned.results[g];
-    if (!r.solved()) continue;
-    SnapshotPath p;
-    p.goal_index = static_cast<int>(g);
-    p.points_W = r.path.points_W;
-    p.length_m = r.path.length_m();
-    p.turn_direction = turnDirection(p.points_W, robot_xy, target_xy);
-    snap.paths.push_back(std::move(p));
-    path_goal.push_back(g);
-  }
+  const std::vector<std::size_t> path_goal =  // snapshot path -> goal index
+      snapshotSolvedPaths(planned, robot_xy, target_xy, snap.paths);
   snap.timings.astar_ms = msSince(t0);
 
   // 5-6a. Views, IG (each distinct view once), J_IG.

@@ -53,16 +53,10 @@ Decision NaivePolicy::step(const Observation& obs, StepSnapshot& snap) {
       chosen_goal = static_cast<int>(g);
     }
   }
-  for (std::size_t g = 0; g < goals.size(); ++g) {
-    if (!planned.results[g].solved()) continue;
-    SnapshotPath p;
-    p.goal_index = static_cast<int>(g);
-    p.points_W = planned.results[g].path.points_W;
-    p.length_m = planned.results[g].path.length_m();
-    p.turn_direction = turnDirection(p.points_W, robot_xy, target_xy);
-    if (static_cast<int>(g) == chosen_goal) snap.chosen_path = static_cast<int>(snap.paths.size());
-    snap.paths.push_back(std::move(p));
-  }
+  const std::vector<std::size_t> path_goal =
+      snapshotSolvedPaths(planned, robot_xy, target_xy, snap.paths);
+  for (std::size_t p = 0; p < path_goal.size(); ++p)
+    if (static_cast<int>(path_goal[p]) == chosen_goal) snap.chosen_path = static_cast<int>(p);
   snap.timings.astar_ms = msSince(t0);
 
   Decision d;

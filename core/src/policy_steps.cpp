@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "apm/core/momentum.hpp"
+
 namespace apm::core {
 
 const char* toString(DecisionKind kind) {
@@ -61,6 +63,25 @@ GoalPaths planToFeasibleGoals(GridAStar& astar, const OccupancyGrid& observed,
   for (std::size_t i = 0; i < goals.size(); ++i)
     snapshot_goals.push_back({goals[i], all.results[i].status});
   return all;
+}
+
+std::vector<std::size_t> snapshotSolvedPaths(const GoalPaths& planned,
+                                             const Eigen::Vector2d& robot_xy,
+                                             const Eigen::Vector2d& target_xy,
+                                             std::vector<SnapshotPath>& out) {
+  std::vector<std::size_t> goal_of_path;
+  for (std::size_t g = 0; g < planned.results.size(); ++g) {
+    const PathResult& r = planned.results[g];
+    if (!r.solved()) continue;
+    SnapshotPath p;
+    p.goal_index = static_cast<int>(g);
+    p.points_W = r.path.points_W;
+    p.length_m = r.path.length_m();
+    p.turn_direction = turnDirection(p.points_W, robot_xy, target_xy);
+    out.push_back(std::move(p));
+    goal_of_path.push_back(g);
+  }
+  return goal_of_path;
 }
 
 std::vector<SnapshotGrasp> snapshotGrasps(const std::vector<Grasp>& detected,

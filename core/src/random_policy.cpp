@@ -40,17 +40,8 @@ Decision RandomPolicy::step(const Observation& obs, StepSnapshot& snap) {
   snap.timings.goals_ms = msSince(t0);
   t0 = StepClock::now();
   GoalPaths planned = planToFeasibleGoals(astar_, grid, goals, robot_xy, snap.goals);
-  std::vector<std::size_t> solved;
-  for (std::size_t g = 0; g < goals.size(); ++g) {
-    if (!planned.results[g].solved()) continue;
-    solved.push_back(g);
-    SnapshotPath p;
-    p.goal_index = static_cast<int>(g);
-    p.points_W = planned.results[g].path.points_W;
-    p.length_m = planned.results[g].path.length_m();
-    p.turn_direction = turnDirection(p.points_W, robot_xy, target_xy);
-    snap.paths.push_back(std::move(p));
-  }
+  const std::vector<std::size_t> solved =
+      snapshotSolvedPaths(planned, robot_xy, target_xy, snap.paths);
   snap.timings.astar_ms = msSince(t0);
 
   Decision d;

@@ -57,6 +57,12 @@ struct BaseMotionConfig {
                                             const Eigen::Vector2d& robot_W,
                                             std::vector<SnapshotGoal>& snapshot_goals);
 
+// Snapshot entries for the solved paths, in goal order (appended to `out`); returns the goal
+// index of each entry.
+std::vector<std::size_t> snapshotSolvedPaths(const GoalPaths& planned,
+                                             const Eigen::Vector2d& robot_xy,
+                                             const Eigen::Vector2d& target_xy,
+                                             std::vector<SnapshotPath>& out);
 // Snapshot entries for this step's detections.
 [[nodiscard]] std::vector<SnapshotGrasp> snapshotGrasps(const std::vector<Grasp>& detected,
                                                         const std::vector<bool>& stable);
