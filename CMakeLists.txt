@@ -27,6 +27,7 @@ add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(robot)
+add_subdirectory(experiments)
 add_subdirectory(apps)
 
 if(APM_BUILD_TESTS)

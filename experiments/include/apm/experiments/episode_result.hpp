@@ -1,0 +1,70 @@
+#pragma once
+// What one episode is (policy, scene kind, seed, hyperparameter overrides) and how it ended, as
+// plain values: the sweep, the SQLite store and the reports all read these and nothing else.
+//
+// Outcomes follow the paper's metrics (III-A): SR counts Success, AR counts Abort (no executable
+// grasp within the view budget), GFR counts every other outcome (the episode ended in a grasp
+// attempt that failed, with its reason).
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "apm/sim/scene.hpp"
+
+namespace apm::experiments {
+
+enum class EpisodeOutcome : std::uint8_t {
+  Success,    // target lifted 5 cm with the gripper, fingers not fully closed
+  Slipped,    // closed on the target but it did not come up with the gripper
+  Collided,   // arm or gripper hits the scene along the approach (FCL, ground truth)
+  Missed,     // the fingers closed fully: nothing (or not the target) between them
+  NoIk,       // no arm configuration reaches the grasp from the chosen base pose
+  NoArmPlan,  // IK exists but no collision-free arm motion within the budget
+  Abort,      // no executable grasp within the view budget (or no path at all)
+};
+// "success", "slipped", "collided", "missed", "no_ik", "no_arm_plan", "abort".
+[[nodiscard]] const char* toString(EpisodeOutcome outcome);
+// Throws std::invalid_argument naming the string if unknown.
+[[nodiscard]] EpisodeOutcome episodeOutcomeFromString(const std::string& name);
+// Every outcome except Success and Abort: what GFR counts.
+[[nodiscard]] bool isGraspFailure(EpisodeOutcome outcome);
+
+// Hyperparameters a sweep may override (Table I); unset keeps the policy's default.
+struct PolicyOverrides {
+  std::optional<double> quality_threshold;  // q_th (detector and stability)
+  std::optional<int> stable_window;         // n_stab
+  std::optional<double> ig_weight;          // w_IG
+  std::optional<double> momentum;           // grasp-mode momentum (explore = half, as the reference)
+  bool operator==(const PolicyOverrides&) const = default;
+};
+
+// Policy names: "naive", "random", "breyer", "actpermoma", "actpermoma_ig_only",
+// "actpermoma_no_weights".
+struct EpisodeSpec {
+  std::string policy = "actpermoma";
+  sim::SceneKind scene_kind = sim::SceneKind::Simple;
+  std::uint64_t seed = 0;
+  PolicyOverrides overrides;
+  bool operator==(const EpisodeSpec&) const = default;
+};
+
+// A cell of a results table: the policy plus its overrides, e.g. "actpermoma",
+// "actpermoma q=0.7", "actpermoma n_stab=5 w_ig=3 momentum=0" (fixed order, shortest decimals).
+[[nodiscard]] std::string cellLabel(const EpisodeSpec& spec);
+
+struct EpisodeResult {
+  EpisodeSpec spec;
+  EpisodeOutcome outcome = EpisodeOutcome::Abort;
+  std::string detail;           // why, in words (abort reason, judge's finding, planner status)
+  int views = 0;                // v_total: depth images integrated
+  double base_distance_m = 0.0; // d_total: path length driven by the base
+  int steps = 0;                // planning steps
+  int grasp_attempts = 0;       // 0 or 1 (the episode ends at its first attempt)
+  double grasp_quality = 0.0;   // of the attempted grasp; 0 without an attempt
+  double plan_ms_mean = 0.0;    // planning step time
+  double plan_ms_max = 0.0;
+  double wall_s = 0.0;          // whole episode incl. rendering and physics
+  std::string config_json;      // the full configuration the episode ran with
+};
+
+}  // namespace apm::experiments
