@@ -51,6 +51,7 @@ json toJson(const core::NavigationMap::Config& c) {
           {"max_obstacle_z_m", c.max_obstacle_z_m},
           {"max_range_m", c.max_range_m},
           {"pixel_stride", c.pixel_stride},
+          {"surface_fill_max_gap_m", c.surface_fill_max_gap_m},
           {"log_odds_hit", c.log_odds_hit},
           {"log_odds_miss", c.log_odds_miss},
           {"log_odds_min", c.log_odds_min},
@@ -110,6 +111,7 @@ void fromJson(const json& j, core::NavigationMap::Config& out) {
   r.number("max_obstacle_z_m", c.max_obstacle_z_m);
   r.number("max_range_m", c.max_range_m);
   r.integer("pixel_stride", c.pixel_stride);
+  r.number("surface_fill_max_gap_m", c.surface_fill_max_gap_m);
   r.number("log_odds_hit", c.log_odds_hit);
   r.number("log_odds_miss", c.log_odds_miss);
   r.number("log_odds_min", c.log_odds_min);

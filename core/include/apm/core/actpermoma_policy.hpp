@@ -59,6 +59,7 @@ struct ActPerMoMaConfig {
   bool no_weights = false;               // ablation: no path-length scaling
 
   [[nodiscard]] std::string validate() const;  // empty if valid, else the offending fields
+  bool operator==(const ActPerMoMaConfig&) const = default;
 };
 
 class ActPerMoMaPolicy final : public Policy {

@@ -30,6 +30,7 @@ struct BreyerPolicyConfig {
   BaseMotionConfig motion;
   double fallback_grasp_radius_m = 0.85;
   int max_views = 30;
+  bool operator==(const BreyerPolicyConfig&) const = default;
 };
 
 class BreyerPolicy final : public Policy {

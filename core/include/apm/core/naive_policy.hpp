@@ -21,6 +21,7 @@ struct NaivePolicyConfig {
   double approach_radius_m = 0.75;  // where it stops (the grasp-mode radius)
   double grasp_radius_m = 0.85;     // reference arm_activation_radius_goal
   int max_views = 30;
+  bool operator==(const NaivePolicyConfig&) const = default;
 };
 
 class NaivePolicy final : public Policy {

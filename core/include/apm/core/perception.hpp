@@ -23,6 +23,7 @@ struct PerceptionConfig {
   double base_free_radius_m = 0.27;  // TIAGo++ base radius
 
   [[nodiscard]] std::string validate() const;
+  bool operator==(const PerceptionConfig&) const = default;
 };
 
 struct GraspDetection {

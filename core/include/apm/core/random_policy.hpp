@@ -23,6 +23,7 @@ struct RandomPolicyConfig {
   double grasp_radius_m = 0.85;
   int max_views = 30;
   std::uint64_t seed = 0;
+  bool operator==(const RandomPolicyConfig&) const = default;
 };
 
 class RandomPolicy final : public Policy {

@@ -4,6 +4,8 @@
 // keeps its default; an unknown field, a field of the wrong type, or a config that fails its
 // validate() throws std::runtime_error naming the struct and the field, e.g.
 // "TsdfVolume::Config.size_m: expected a number".
+// The planner's structs (ActPerMoMaConfig and all it nests, the baselines' configs, the grasp
+// detector's) are in planner_config_json.hpp, included here so fromJson<T> below sees them.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +13,7 @@
 #include "apm/core/camera.hpp"
 #include "apm/core/navigation_map.hpp"
 #include "apm/core/tsdf_volume.hpp"
+#include "apm/io/planner_config_json.hpp"
 
 namespace apm::io {
 
