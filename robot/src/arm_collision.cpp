@@ -150,6 +150,7 @@ ArmCollisionChecker::BuildResult ArmCollisionChecker::create(
   }
   const Eigen::Isometry3d T_GL_G = gripper_chain.chain.forward(JointVector(0));
   for (const UrdfShape& s : urdf.findLink(gripper_link)->collisions) {
+    if (!config.include_gripper_shapes) break;
     impl->T_G_gripper_shapes.push_back(T_GL_G.inverse() * s.T_link_shape);
     impl->arm_objects.push_back(std::make_unique<Object>(fclShape(s, config.padding_m)));
   }

@@ -31,6 +31,9 @@ struct ArmCollisionConfig {
   double arm_link_radius_m = 0.055;  // TIAGo arm links are about 0.1 m thick
   double wrist_length_m = 0.07;      // last capsule: arm_7 origin this far along its z
   double padding_m = 0.01;           // added to every arm shape
+  // The URDF's gripper boxes (palm hull and the space the open fingers sweep). Off when the
+  // gripper is checked separately with its own finger model (the simulator's grasp judge).
+  bool include_gripper_shapes = true;
   std::vector<std::string> body_links{"base_link", "torso_fixed_link", "torso_lift_link",
                                       "head_2_link"};
   int allowed_pair_samples = 300;        // random configurations probed for always-colliding pairs
