@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apm/app/command_line.hpp"
+#include "apm/app/episode_command.hpp"
 #include "apm/app/mapping_demo.hpp"
 #include "apm/io/config_json.hpp"
 #include "apm/sim/scene.hpp"
@@ -25,6 +26,16 @@ commands:
           --config FILE                         JSON config (see config.json in an output folder);
                                                 flags override it
           --out DIR                             output folder (default out/demo)
+  episode one whole episode in the internal simulator: the policy looks around, drives, grasps;
+          the grasp is judged by physics (Bullet) against the scene's ground truth
+          --policy naive|random|breyer|actpermoma|actpermoma_ig_only|actpermoma_no_weights
+                                                (default actpermoma)
+          --scene simple|complex|complex_hard   scene kind (default simple)
+          --seed N                              scene and episode seed (default 0)
+          --views N                             view budget (default 30)
+          --reachability FILE                   reachability map cache (default
+                                                cache/reachability_tiago_dual.bin; built if missing)
+          --out DIR                             write DIR/episode.json (result + every step)
   help    this text
 )";
 
@@ -50,12 +61,14 @@ int main(int argc, char** argv) {
   try {
     const std::vector<std::string> args(argv + 1, argv + argc);
     const auto cl = apm::app::parseCommandLine(
-        args, {"scene", "seed", "views", "arc-deg", "config", "out"}, {"noise", "help"});
+        args, {"scene", "seed", "views", "arc-deg", "config", "out", "policy", "reachability"},
+        {"noise", "help"});
     if (cl.command.empty() || cl.command == "help" || apm::app::hasSwitch(cl, "help")) {
       std::cout << kUsage;
       return cl.command.empty() && !apm::app::hasSwitch(cl, "help") ? 2 : 0;
     }
     if (cl.command == "demo") return runDemo(cl);
+    if (cl.command == "episode") return apm::app::runEpisodeCommand(cl, std::cout, std::cerr);
     std::cerr << "actpermoma: unknown command '" << cl.command << "'\n" << kUsage;
     return 2;
   } catch (const std::exception& e) {

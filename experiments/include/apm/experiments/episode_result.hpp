@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "apm/sim/scene.hpp"
 
@@ -40,6 +41,10 @@ struct PolicyOverrides {
 
 // Policy names: "naive", "random", "breyer", "actpermoma", "actpermoma_ig_only",
 // "actpermoma_no_weights".
+// In that order (the paper's table order, which the reports follow).
+[[nodiscard]] const std::vector<std::string>& policyNames();
+[[nodiscard]] bool isKnownPolicy(const std::string& name);
+
 struct EpisodeSpec {
   std::string policy = "actpermoma";
   sim::SceneKind scene_kind = sim::SceneKind::Simple;
@@ -47,6 +52,9 @@ struct EpisodeSpec {
   PolicyOverrides overrides;
   bool operator==(const EpisodeSpec&) const = default;
 };
+// Empty when the spec can run: known policy, overrides finite and in range (q_th in [0, 1],
+// n_stab >= 1, w_IG >= 0, momentum >= 0); otherwise what is wrong, naming the field.
+[[nodiscard]] std::string validateEpisodeSpec(const EpisodeSpec& spec);
 
 // A cell of a results table: the policy plus its overrides, e.g. "actpermoma",
 // "actpermoma q=0.7", "actpermoma n_stab=5 w_ig=3 momentum=0" (fixed order, shortest decimals).
@@ -65,6 +73,11 @@ struct EpisodeResult {
   double plan_ms_max = 0.0;
   double wall_s = 0.0;          // whole episode incl. rendering and physics
   std::string config_json;      // the full configuration the episode ran with
+  bool operator==(const EpisodeResult&) const = default;
 };
+
+// Empty when the record can be stored: a valid spec, finite non-negative numbers, counts >= 0,
+// grasp_attempts 0 or 1; otherwise what is wrong, naming the field.
+[[nodiscard]] std::string validateEpisodeResult(const EpisodeResult& result);
 
 }  // namespace apm::experiments

@@ -41,6 +41,10 @@ class EpisodeRunner {
 
   // Throws std::invalid_argument for an unknown policy or an invalid override.
   [[nodiscard]] EpisodeResult run(const EpisodeSpec& spec, EpisodeLog* log = nullptr) const;
+  // The same on a given scene (spec.scene_kind and spec.seed are recorded; the seed still drives
+  // the policy's and the grasp's random streams).
+  [[nodiscard]] EpisodeResult runScene(const sim::Scene& scene, const EpisodeSpec& spec,
+                                       EpisodeLog* log = nullptr) const;
   [[nodiscard]] const EpisodeRunnerConfig& config() const { return config_; }
 
  private:

@@ -1,0 +1,68 @@
+#include "apm/app/episode_command.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <stdexcept>
+
+#include "apm/experiments/episode_json.hpp"
+#include "apm/io/config_json.hpp"
+#include "apm/io/snapshot_json.hpp"
+#include "apm/robot/reachability_cache.hpp"
+#include "apm/robot/tiago_model.hpp"
+
+namespace apm::app {
+
+std::shared_ptr<const experiments::EpisodeRunner> makeEpisodeRunner(
+    const std::string& reachability_path, std::ostream& log, experiments::EpisodeRunnerConfig config) {
+  const auto loaded = robot::TiagoModel::load();
+  if (!loaded.ok()) throw std::runtime_error("robot model: " + loaded.error);
+  if (!std::filesystem::exists(reachability_path))
+    log << "reachability map " << reachability_path << " missing: building it (about 4 min)\n";
+  auto cached = robot::loadOrBuildReachabilityMap(reachability_path, *loaded.model);
+  if (!cached.ok()) throw std::runtime_error("reachability map: " + cached.error);
+  if (cached.rebuilt) log << "reachability map rebuilt (" << cached.rebuild_reason << ")\n";
+  auto map = std::make_shared<const robot::ReachabilityMap>(std::move(cached.map));
+  return std::make_shared<const experiments::EpisodeRunner>(loaded.model, std::move(map), config);
+}
+
+int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& log) {
+  experiments::EpisodeSpec spec;
+  spec.policy = stringFlag(cl, "policy").value_or("actpermoma");
+  if (!experiments::isKnownPolicy(spec.policy))
+    throw std::invalid_argument("--policy: unknown policy '" + spec.policy + "'");
+  if (const auto kind = stringFlag(cl, "scene")) spec.scene_kind = sim::sceneKindFromName(*kind);
+  if (const auto seed = intFlag(cl, "seed", 0, INT64_MAX)) spec.seed = static_cast<std::uint64_t>(*seed);
+  experiments::EpisodeRunnerConfig config;
+  if (const auto views = intFlag(cl, "views", 1, 1000)) config.max_views = static_cast<int>(*views);
+  const auto runner = makeEpisodeRunner(
+      stringFlag(cl, "reachability").value_or(kDefaultReachabilityPath), log, config);
+
+  experiments::EpisodeLog episode_log;
+  const experiments::EpisodeResult result = runner->run(spec, &episode_log);
+
+  for (const auto& s : episode_log.steps) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "step %2d  base (%6.2f, %6.2f, %5.2f)  %-7s  paths %2zu  grasps %2zu  %-5s  %5.1f ms\n",
+                  s.step_index, s.base_W.x_m, s.base_W.y_m, s.base_W.yaw_rad,
+                  s.mode == core::GoalMode::Explore ? "explore" : "grasp", s.paths.size(),
+                  s.grasps.size(), core::toString(s.decision.kind), s.timings.total_ms);
+    out << line;
+  }
+  out << "outcome " << experiments::toString(result.outcome) << ": " << result.detail << "\n"
+      << std::fixed << std::setprecision(2) << "views " << result.views << ", base distance "
+      << result.base_distance_m << " m, planning " << result.plan_ms_mean << " ms/step (max "
+      << result.plan_ms_max << "), episode " << result.wall_s << " s\n";
+  if (const auto dir = stringFlag(cl, "out")) {
+    std::filesystem::create_directories(*dir);
+    nlohmann::json steps = nlohmann::json::array();
+    for (const auto& s : episode_log.steps) steps.push_back(io::toJson(s));
+    const std::string path = (std::filesystem::path(*dir) / "episode.json").string();
+    io::writeJsonFile(path, {{"result", experiments::toJson(result)}, {"steps", std::move(steps)}});
+    out << "log written to " << path << "\n";
+  }
+  return 0;
+}
+
+}  // namespace apm::app

@@ -1,0 +1,34 @@
+#pragma once
+// JSON form of EpisodeSpec and EpisodeResult, for logs, the server and hand-written plans.
+// Reading is strict: unknown fields, wrong types, unknown policy/scene/outcome strings and missing
+// required fields throw std::invalid_argument naming the field ("EpisodeResult.spec.seed: ...").
+//
+//   spec:   {"policy": "actpermoma", "scene_kind": "complex", "seed": 7,
+//            "overrides": {"quality_threshold": 0.7, "stable_window": 5, "ig_weight": 3,
+//                          "momentum": 0}}          overrides and each of its fields optional
+//   result: {"spec": {...}, "outcome": "slipped", "detail": "...", "views": 12,
+//            "base_distance_m": 3.1, "steps": 14, "grasp_attempts": 1, "grasp_quality": 0.91,
+//            "plan_ms_mean": 80.5, "plan_ms_max": 120.0, "wall_s": 30.2, "config_json": "{...}"}
+//            every field required
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "apm/experiments/episode_result.hpp"
+
+namespace apm::experiments {
+
+[[nodiscard]] nlohmann::json toJson(const PolicyOverrides& overrides);
+[[nodiscard]] nlohmann::json toJson(const EpisodeSpec& spec);
+// Throws std::invalid_argument for a record validateEpisodeResult rejects (JSON has no NaN).
+[[nodiscard]] nlohmann::json toJson(const EpisodeResult& result);
+
+// `context` prefixes the field names in errors.
+[[nodiscard]] PolicyOverrides policyOverridesFromJson(const nlohmann::json& j,
+                                                      const std::string& context = "overrides");
+[[nodiscard]] EpisodeSpec episodeSpecFromJson(const nlohmann::json& j,
+                                              const std::string& context = "EpisodeSpec");
+[[nodiscard]] EpisodeResult episodeResultFromJson(const nlohmann::json& j,
+                                                  const std::string& context = "EpisodeResult");
+
+}  // namespace apm::experiments

@@ -1,0 +1,160 @@
+#include "apm/experiments/episode_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "apm/core/random.hpp"
+#include "apm/robot/reachability_map.hpp"
+#include "apm/robot/tiago_model.hpp"
+#include "apm/robot/tiago_reachability.hpp"
+#include "apm/sim/depth_noise.hpp"
+#include "apm/sim/depth_renderer.hpp"
+#include "apm/sim/scene_generator.hpp"
+#include "grasp_execution.hpp"
+#include "policy_factory.hpp"
+#include "robot_motion.hpp"
+
+namespace apm::experiments {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+nlohmann::json toJson(const EpisodeRunnerConfig& c) {
+  return {{"max_views", c.max_views},
+          {"start_distance_m", c.start_distance_m},
+          {"depth_noise", c.depth_noise},
+          {"arm_plan_budget_s", c.arm_plan_budget_s}};
+}
+
+// The start pose: start_distance_m from the rough target along the generator's start bearing,
+// facing the target (the generator puts the table 2 m from the start; the target sits on it).
+core::Pose2 startPose(const sim::Scene& scene, double distance_m) {
+  const Eigen::Vector2d target = scene.target_rough_box.center().head<2>();
+  Eigen::Vector2d away = scene.robot_start.position() - target;
+  if (away.norm() < 1e-9) away = Eigen::Vector2d::UnitX();
+  const Eigen::Vector2d p = target + distance_m * away.normalized();
+  return {p.x(), p.y(), std::atan2(-away.y(), -away.x())};
+}
+
+}  // namespace
+
+std::string EpisodeRunnerConfig::validate() const {
+  std::string err;
+  if (max_views < 1 || max_views > 1000) err += "max_views must be in [1, 1000]; ";
+  if (!(start_distance_m >= 0.5 && start_distance_m <= 5.0))
+    err += "start_distance_m must be in [0.5, 5]; ";
+  if (!(arm_plan_budget_s > 0.0 && arm_plan_budget_s <= 60.0))
+    err += "arm_plan_budget_s must be in (0, 60]; ";
+  return err;
+}
+
+EpisodeRunner::EpisodeRunner(std::shared_ptr<const robot::TiagoModel> model,
+                             std::shared_ptr<const robot::ReachabilityMap> reachability,
+                             EpisodeRunnerConfig config)
+    : model_(std::move(model)), reachability_(std::move(reachability)), config_(config) {
+  if (!model_) throw std::invalid_argument("EpisodeRunner: no robot model");
+  if (const auto err = config_.validate(); !err.empty())
+    throw std::invalid_argument("EpisodeRunnerConfig: " + err);
+}
+
+EpisodeRunner::~EpisodeRunner() = default;
+
+EpisodeResult EpisodeRunner::run(const EpisodeSpec& spec, EpisodeLog* log) const {
+  sim::SceneGenConfig scene_config;
+  scene_config.kind = spec.scene_kind;
+  scene_config.seed = spec.seed;
+  return runScene(sim::generateScene(scene_config), spec, log);
+}
+
+EpisodeResult EpisodeRunner::runScene(const sim::Scene& scene, const EpisodeSpec& spec,
+                                      EpisodeLog* log) const {
+  const auto t_episode = Clock::now();
+  EpisodeResult result;
+  result.spec = spec;
+  const core::Aabb& rough = scene.target_rough_box;
+  const Eigen::Vector3d target_W = rough.center();
+
+  std::shared_ptr<const core::ReachabilitySource> reach;
+  if (reachability_) reach = std::make_shared<robot::TiagoReachability>(reachability_);
+  BuiltPolicy built = makePolicy(spec, rough, reach, config_.max_views);
+  result.config_json = nlohmann::json{{"runner", toJson(config_)}, {"policy", built.config}}.dump();
+
+  const core::CameraConfig camera;  // the reference's 320x240 head camera
+  sim::DepthRenderer renderer(camera);
+  renderer.setScene(sim::sceneWorldMesh(scene));
+  const RobotMotion motion(*model_, RobotMotionConfig{});
+  GraspExecutionConfig grasp_config;
+  grasp_config.arm_planner.time_budget_s = config_.arm_plan_budget_s;
+  // Own streams per purpose, derived from the episode seed.
+  core::Rng grasp_rng(spec.seed ^ 0x6772617370ULL);  // "grasp"
+  core::Rng noise_rng(spec.seed ^ 0x6e6f697365ULL);  // "noise"
+
+  robot::HeadBaseState state = motion.restingState(startPose(scene, config_.start_distance_m),
+                                                   target_W);
+  double plan_ms_sum = 0.0;
+  bool finished = false;
+  // The policy aborts itself when its view budget is spent; the cap guards against a policy
+  // that would not.
+  for (int step = 0; step <= config_.max_views && !finished; ++step) {
+    core::Observation obs;
+    obs.base = state.base;
+    obs.T_W_C = motion.cameraPose(state);
+    obs.intrinsics = camera.intrinsics;
+    obs.depth = renderer.render(obs.T_W_C);
+    if (config_.depth_noise) {
+      sim::DepthNoiseConfig noise;
+      noise.enabled = true;
+      sim::applyDepthNoise(obs.depth, noise, noise_rng);
+    }
+
+    core::StepSnapshot snap;
+    const core::Decision decision = built.policy->step(obs, snap);
+    ++result.steps;
+    ++result.views;
+    plan_ms_sum += snap.timings.total_ms;
+    result.plan_ms_max = std::max(result.plan_ms_max, snap.timings.total_ms);
+    if (log) log->steps.push_back(snap);
+
+    switch (decision.kind) {
+      case core::DecisionKind::Move: {
+        const MotionResult moved = motion.moveTo(state, decision.next_base_W, decision.look_at_W);
+        result.base_distance_m += moved.base_distance_m;
+        state = moved.state;
+        break;
+      }
+      case core::DecisionKind::Grasp: {
+        // The base turns (holonomic: and steps) to the pose the policy activates the arm from;
+        // its yaw is the one that reaches best, not the one facing the target, so the base is
+        // placed directly rather than through the camera controller (which faces the target).
+        result.base_distance_m += (decision.next_base_W.position() - state.base.position()).norm();
+        state.base = decision.next_base_W;
+        result.grasp_attempts = 1;
+        result.grasp_quality = decision.grasp.quality;
+        const GraspExecutionResult executed = executeGrasp(
+            model_, reachability_.get(), scene, state.base, decision.grasp, grasp_rng, grasp_config);
+        result.outcome = executed.outcome;
+        result.detail = executed.detail;
+        finished = true;
+        break;
+      }
+      case core::DecisionKind::Abort:
+        result.outcome = EpisodeOutcome::Abort;
+        result.detail = std::string("policy aborted: ") + core::toString(decision.abort_reason);
+        finished = true;
+        break;
+    }
+  }
+  if (!finished) {
+    result.outcome = EpisodeOutcome::Abort;
+    result.detail = "view budget of " + std::to_string(config_.max_views) + " spent";
+  }
+  result.plan_ms_mean = result.steps ? plan_ms_sum / result.steps : 0.0;
+  result.wall_s = secondsSince(t_episode);
+  return result;
+}
+
+}  // namespace apm::experiments

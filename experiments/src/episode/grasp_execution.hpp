@@ -1,0 +1,65 @@
+#pragma once
+// Executes a policy's Grasp in the simulator: pick the arm the reachability map rates higher (the
+// other is tried when the first has no IK), IK with the torso free to find the torso height,
+// OMPL + FCL arm motion from the home configuration to the pre-grasp (5 cm back) and on to the
+// grasp against the simulator's true geometry (the target excluded: the gripper closes on it),
+// then the Bullet judge (gripper sweep along the approach, closing, 5 cm lift) decides the outcome.
+#include <memory>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "apm/core/grasp.hpp"
+#include "apm/core/gripper_model.hpp"
+#include "apm/core/pose2.hpp"
+#include "apm/core/random.hpp"
+#include "apm/experiments/episode_result.hpp"
+#include "apm/robot/arm_collision.hpp"
+#include "apm/robot/arm_planner.hpp"
+#include "apm/robot/reachability_map.hpp"
+#include "apm/robot/tiago_model.hpp"
+#include "apm/sim/grasp_judge.hpp"
+#include "apm/sim/scene.hpp"
+
+namespace apm::experiments {
+
+struct GraspExecutionConfig {
+  robot::ArmPlannerConfig arm_planner;  // RRTConnect budget, pre-grasp offset 0.05 m, IK
+  robot::IkConfig torso_ik;             // IK over torso + arm, to choose the torso height
+  // The robot model's default capsules (0.055 m + 0.01 m padding) are sized for free-space
+  // planning; a side grasp of an 8 cm tall object puts the wrist 4 cm above the table, and the
+  // TIAGo forearm and wrist (the segments that come near it) are about 7 cm thick.
+  robot::ArmCollisionConfig arm_collision = [] {
+    robot::ArmCollisionConfig c;
+    c.arm_link_radius_m = 0.035;
+    c.padding_m = 0.005;
+    // The gripper is the judge's: it sweeps the finger model the detector planned the grasp
+    // with along the approach against the same ground truth (the URDF's finger-space box would
+    // collide with whatever the fingers close around).
+    c.include_gripper_shapes = false;
+    return c;
+  }();
+  sim::GraspJudgeConfig judge;
+  core::GripperModel gripper;
+  [[nodiscard]] std::string validate() const;
+};
+
+struct GraspExecutionResult {
+  EpisodeOutcome outcome = EpisodeOutcome::NoIk;
+  std::string detail;
+  std::string arm;         // "left" / "right" (the arm tried last)
+  double torso_m = 0.0;    // chosen torso height
+  double planning_s = 0.0; // arm planning time
+};
+
+// The arm's home (tucked) joints, the same values for both arms (their URDF origins mirror).
+[[nodiscard]] robot::JointVector homeArmJoints();
+
+// base: where the base stands when the arm is activated; grasp: VGN-convention grasp in world.
+[[nodiscard]] GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>& model,
+                                                const robot::ReachabilityMap* reachability,
+                                                const sim::Scene& scene, const core::Pose2& base,
+                                                const core::Grasp& grasp, core::Rng& rng,
+                                                const GraspExecutionConfig& config);
+
+}  // namespace apm::experiments

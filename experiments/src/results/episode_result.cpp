@@ -1,0 +1,103 @@
+#include "apm/experiments/episode_result.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "apm/experiments/number_format.hpp"
+
+namespace apm::experiments {
+namespace {
+
+constexpr std::array<std::pair<EpisodeOutcome, const char*>, 7> kOutcomeNames{{
+    {EpisodeOutcome::Success, "success"},
+    {EpisodeOutcome::Slipped, "slipped"},
+    {EpisodeOutcome::Collided, "collided"},
+    {EpisodeOutcome::Missed, "missed"},
+    {EpisodeOutcome::NoIk, "no_ik"},
+    {EpisodeOutcome::NoArmPlan, "no_arm_plan"},
+    {EpisodeOutcome::Abort, "abort"},
+}};
+
+bool finiteAtLeastZero(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+const char* toString(EpisodeOutcome outcome) {
+  for (const auto& [o, name] : kOutcomeNames)
+    if (o == outcome) return name;
+  throw std::invalid_argument("toString: EpisodeOutcome value " +
+                              std::to_string(static_cast<int>(outcome)) + " out of range");
+}
+
+EpisodeOutcome episodeOutcomeFromString(const std::string& name) {
+  for (const auto& [o, n] : kOutcomeNames)
+    if (name == n) return o;
+  throw std::invalid_argument("unknown episode outcome '" + name +
+                              "' (known: success, slipped, collided, missed, no_ik, "
+                              "no_arm_plan, abort)");
+}
+
+bool isGraspFailure(EpisodeOutcome outcome) {
+  return outcome != EpisodeOutcome::Success && outcome != EpisodeOutcome::Abort;
+}
+
+const std::vector<std::string>& policyNames() {
+  static const std::vector<std::string> names = {"naive",      "random",
+                                                 "breyer",     "actpermoma",
+                                                 "actpermoma_ig_only", "actpermoma_no_weights"};
+  return names;
+}
+
+bool isKnownPolicy(const std::string& name) {
+  const auto& names = policyNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::string validateEpisodeSpec(const EpisodeSpec& spec) {
+  if (!isKnownPolicy(spec.policy)) return "policy: unknown policy '" + spec.policy + "'";
+  const PolicyOverrides& o = spec.overrides;
+  if (o.quality_threshold &&
+      !(std::isfinite(*o.quality_threshold) && *o.quality_threshold >= 0.0 &&
+        *o.quality_threshold <= 1.0))
+    return "overrides.quality_threshold: must lie in [0, 1]";
+  if (o.stable_window && *o.stable_window < 1) return "overrides.stable_window: must be >= 1";
+  if (o.ig_weight && !finiteAtLeastZero(*o.ig_weight))
+    return "overrides.ig_weight: must be finite and >= 0";
+  if (o.momentum && !finiteAtLeastZero(*o.momentum))
+    return "overrides.momentum: must be finite and >= 0";
+  return {};
+}
+
+std::string cellLabel(const EpisodeSpec& spec) {
+  std::string label = spec.policy;
+  const PolicyOverrides& o = spec.overrides;
+  if (o.quality_threshold) label += " q=" + shortestDecimal(*o.quality_threshold);
+  if (o.stable_window) label += " n_stab=" + std::to_string(*o.stable_window);
+  if (o.ig_weight) label += " w_ig=" + shortestDecimal(*o.ig_weight);
+  if (o.momentum) label += " momentum=" + shortestDecimal(*o.momentum);
+  return label;
+}
+
+std::string validateEpisodeResult(const EpisodeResult& r) {
+  if (std::string err = validateEpisodeSpec(r.spec); !err.empty()) return "spec." + err;
+  const auto outcome_index = static_cast<std::size_t>(r.outcome);
+  if (outcome_index >= kOutcomeNames.size()) return "outcome: value out of range";
+  if (r.views < 0) return "views: must be >= 0";
+  if (r.steps < 0) return "steps: must be >= 0";
+  if (r.grasp_attempts != 0 && r.grasp_attempts != 1) return "grasp_attempts: must be 0 or 1";
+  const std::array<std::pair<const char*, double>, 5> reals{{
+      {"base_distance_m", r.base_distance_m},
+      {"grasp_quality", r.grasp_quality},
+      {"plan_ms_mean", r.plan_ms_mean},
+      {"plan_ms_max", r.plan_ms_max},
+      {"wall_s", r.wall_s},
+  }};
+  for (const auto& [name, v] : reals)
+    if (!finiteAtLeastZero(v)) return std::string(name) + ": must be finite and >= 0";
+  return {};
+}
+
+}  // namespace apm::experiments

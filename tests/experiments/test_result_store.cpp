@@ -1,0 +1,230 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include <sqlite3.h>
+
+#include "apm/experiments/result_store.hpp"
+#include "synthetic_episode.hpp"
+#include "temp_dir.hpp"
+
+namespace apm::experiments {
+namespace {
+
+using test::syntheticEpisode;
+using test::TempDir;
+
+EpisodeSpec spec(const std::string& policy, sim::SceneKind kind, std::uint64_t seed) {
+  EpisodeSpec s;
+  s.policy = policy;
+  s.scene_kind = kind;
+  s.seed = seed;
+  return s;
+}
+
+std::string readBytes(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+// The message of a std::runtime_error thrown by opening `path`, or "" when it opens.
+std::string openError(const std::filesystem::path& path,
+                      ResultStore::Open mode = ResultStore::Open::CreateIfMissing) {
+  try {
+    const ResultStore store(path, mode);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void sql(const std::filesystem::path& path, const char* statement) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* msg = nullptr;
+  const int rc = sqlite3_exec(db, statement, nullptr, nullptr, &msg);
+  const std::string what = msg ? msg : "";
+  sqlite3_free(msg);
+  sqlite3_close(db);
+  ASSERT_EQ(rc, SQLITE_OK) << what;
+}
+
+TEST(ResultStore, RoundTripsEveryFieldOnARealFile) {
+  const TempDir dir;
+  const auto path = dir / "results.db";
+  std::vector<EpisodeResult> in;
+  EpisodeResult big = syntheticEpisode(spec("breyer", sim::SceneKind::ComplexHard,
+                                            std::numeric_limits<std::uint64_t>::max()), false);
+  big.spec.overrides.quality_threshold = 0.7;
+  big.spec.overrides.stable_window = 5;
+  big.spec.overrides.ig_weight = 3.0;
+  big.spec.overrides.momentum = 0.0;
+  big.config_json = "{\"a\":1}";
+  big.detail = std::string("nul \0 inside", 12);
+  in.push_back(big);
+  for (std::uint64_t seed = 0; seed < 5; ++seed)
+    in.push_back(syntheticEpisode(spec("naive", sim::SceneKind::Simple, seed), false));
+  {
+    ResultStore store(path);
+    store.insert(in, "key-1");
+    EXPECT_EQ(store.size(), in.size());
+  }
+  ASSERT_TRUE(std::filesystem::is_regular_file(path));
+  const ResultStore store(path, ResultStore::Open::ExistingOnly);  // reopening keeps the rows
+  const std::vector<EpisodeResult> out = store.all();
+  ASSERT_EQ(out.size(), in.size());
+  // all() sorts by scene kind, cell, seed: the naive simple rows come first.
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(out[i], in[i + 1]);
+  EXPECT_EQ(out[5], big);
+  EXPECT_TRUE(store.contains(big.spec));
+  EXPECT_TRUE(store.contains(in[3].spec));
+  EpisodeSpec other = big.spec;
+  other.overrides.momentum = 700.0;  // another cell
+  EXPECT_FALSE(store.contains(other));
+  EXPECT_FALSE(store.contains(spec("naive", sim::SceneKind::Complex, 0)));
+}
+
+TEST(ResultStore, QueryFiltersByPolicyCellSceneAndSweepKey) {
+  const TempDir dir;
+  ResultStore store(dir / "r.db");
+  EpisodeSpec q7 = spec("actpermoma", sim::SceneKind::Complex, 1);
+  q7.overrides.quality_threshold = 0.7;
+  store.insert({syntheticEpisode(spec("actpermoma", sim::SceneKind::Complex, 1), false),
+                syntheticEpisode(q7, false),
+                syntheticEpisode(spec("actpermoma", sim::SceneKind::Simple, 1), false)},
+               "a");
+  store.insert(syntheticEpisode(spec("naive", sim::SceneKind::Complex, 2), false), "b");
+  ResultFilter f;
+  f.policy = "actpermoma";
+  EXPECT_EQ(store.query(f).size(), 3U);
+  f.scene_kind = sim::SceneKind::Complex;
+  EXPECT_EQ(store.query(f).size(), 2U);
+  f.cell_label = "actpermoma q=0.7";
+  ASSERT_EQ(store.query(f).size(), 1U);
+  EXPECT_EQ(store.query(f)[0].spec, q7);
+  ResultFilter by_key;
+  by_key.sweep_key = "b";
+  ASSERT_EQ(store.query(by_key).size(), 1U);
+  EXPECT_EQ(store.query(by_key)[0].spec.policy, "naive");
+  EXPECT_EQ(store.all().size(), 4U);
+}
+
+TEST(ResultStore, UniqueKeyRejectsDuplicatesAndTheWholeBatch) {
+  const TempDir dir;
+  ResultStore store(dir / "r.db");
+  const EpisodeResult a = syntheticEpisode(spec("random", sim::SceneKind::Simple, 7), false);
+  store.insert(a);
+  EpisodeResult again = a;
+  again.outcome = EpisodeOutcome::Success;  // same key, other numbers: still a duplicate
+  EXPECT_THROW(store.insert(again), DuplicateEpisodeError);
+  // A batch with one duplicate stores nothing of the batch.
+  const EpisodeResult fresh = syntheticEpisode(spec("random", sim::SceneKind::Simple, 8), false);
+  try {
+    store.insert({fresh, a});
+    FAIL() << "expected DuplicateEpisodeError";
+  } catch (const DuplicateEpisodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("cell 'random', scene simple, seed 7"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(store.contains(fresh.spec));
+  EXPECT_THROW(store.insert({fresh, fresh}), DuplicateEpisodeError);
+  EXPECT_EQ(store.size(), 1U);
+  ASSERT_EQ(store.all().size(), 1U);
+  EXPECT_EQ(store.all()[0], a);
+}
+
+TEST(ResultStore, InvalidResultsAreNotStored) {
+  const TempDir dir;
+  ResultStore store(dir / "r.db");
+  EpisodeResult r = syntheticEpisode(spec("naive", sim::SceneKind::Simple, 1), false);
+  r.base_distance_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(store.insert(r), std::invalid_argument);
+  r = syntheticEpisode(spec("naive", sim::SceneKind::Simple, 1), false);
+  r.spec.policy = "unknown";
+  EXPECT_THROW(store.insert(r), std::invalid_argument);
+  EXPECT_EQ(store.size(), 0U);
+}
+
+TEST(ResultStore, NonDatabaseFileIsRejectedWithThePathAndLeftUntouched) {
+  const TempDir dir;
+  const auto path = dir / "notes.db";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "these are my notes, not a database\n";
+    for (int i = 0; i < 200; ++i) f << "line " << i << "\n";
+  }
+  const std::string before = readBytes(path);
+  const std::string err = openError(path);
+  EXPECT_NE(err.find(path.string()), std::string::npos) << err;
+  EXPECT_NE(err.find("not a database"), std::string::npos) << err;
+  EXPECT_EQ(readBytes(path), before);
+  EXPECT_FALSE(std::filesystem::exists(dir / "notes.db-wal"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "notes.db-journal"));
+}
+
+TEST(ResultStore, WrongSchemaVersionIsRejectedAndLeftUntouched) {
+  const TempDir dir;
+  const auto path = dir / "old.db";
+  { ResultStore store(path); }
+  sql(path, "PRAGMA user_version = 7");
+  const std::string before = readBytes(path);
+  const std::string err = openError(path);
+  EXPECT_NE(err.find(path.string()), std::string::npos) << err;
+  EXPECT_NE(err.find("schema version 7"), std::string::npos) << err;
+  EXPECT_EQ(readBytes(path), before);
+}
+
+TEST(ResultStore, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
+  const TempDir dir;
+  const auto path = dir / "other.db";
+  sql(path, "CREATE TABLE contacts (name TEXT); INSERT INTO contacts VALUES ('x');");
+  const std::string before = readBytes(path);
+  const std::string err = openError(path);
+  EXPECT_NE(err.find(path.string()), std::string::npos) << err;
+  EXPECT_NE(err.find("another program"), std::string::npos) << err;
+  EXPECT_EQ(readBytes(path), before);
+
+  // Our version number but not our table.
+  const auto path2 = dir / "fake.db";
+  sql(path2, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = 1;");
+  const std::string err2 = openError(path2);
+  EXPECT_NE(err2.find(path2.string()), std::string::npos) << err2;
+  EXPECT_NE(err2.find("other columns"), std::string::npos) << err2;
+}
+
+TEST(ResultStore, MissingFileWithExistingOnlyAndUnopenablePaths) {
+  const TempDir dir;
+  const auto path = dir / "absent.db";
+  const std::string err = openError(path, ResultStore::Open::ExistingOnly);
+  EXPECT_NE(err.find(path.string()), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(path));
+  const auto nodir = dir / "no" / "such" / "dir" / "r.db";
+  EXPECT_NE(openError(nodir).find(nodir.string()), std::string::npos);
+  EXPECT_NE(openError(dir.path()).find("not a regular file"), std::string::npos);
+}
+
+TEST(ResultStore, ConcurrentInsertsFromSeveralThreads) {
+  const TempDir dir;
+  ResultStore store(dir / "r.db");
+  constexpr int kThreads = 4;
+  constexpr std::uint64_t kPerThread = 50;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&store, t] {
+      for (std::uint64_t i = 0; i < kPerThread; ++i)
+        store.insert(syntheticEpisode(
+            spec("actpermoma", sim::SceneKind::Complex, static_cast<std::uint64_t>(t) * kPerThread + i),
+            false));
+    });
+  for (auto& t : threads) t.join();
+  const auto all = store.all();
+  ASSERT_EQ(all.size(), kThreads * kPerThread);
+  for (std::uint64_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].spec.seed, i);  // sorted, all there
+}
+
+}  // namespace
+}  // namespace apm::experiments
