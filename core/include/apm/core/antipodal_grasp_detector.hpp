@@ -74,8 +74,12 @@ struct AntipodalGraspDetectorConfig {
   double mask_distance_m = 0.04;    // keep voxels this close to an observed surface voxel
   double quality_threshold = 0.8;   // q_th (paper's best setting)
   int nms_size_vox = 3;             // max-filter size of the non-maximum suppression
-  // Filters (reference).
-  double min_height_above_origin_m = 0.03;
+  // Filters (reference, but the centre height). The reference keeps grasps more than 0.03 m above
+  // the TSDF origin (which sits 0.01 m above the table); with our grasp centre at the contacts'
+  // midpoint that drops every side grasp of an object under 8 cm (foam brick, pudding and
+  // gelatin boxes lying): measured in episodes, aborts in complex scenes fell from 8 to 2 of 10
+  // with 0.01. The gripper's clearance from the table is checked by the judge.
+  double min_height_above_origin_m = 0.01;
   double max_approach_up_z = 0.0;       // approach z_W.z above this = from below
   bool reject_top_grasps = true;        // reference code; not in the paper's text
   double top_grasp_min_down_z = 0.7071; // a top grasp: z_W.z < -this (45 deg below horizontal)
