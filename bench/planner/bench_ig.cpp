@@ -187,6 +187,28 @@ void printIgSummary() {
   std::printf("  identical counts on %zu random views (%zu with IG > 0): %zu -> %s\n",
               random_views.size(), nonzero_random, same_random,
               same_random == random_views.size() ? "yes" : "NO");
+  // Cameras in and next to the grid (0.3 m cube around the box): for many of them (about 40%)
+  // blocks of the grid lie behind the camera, which the ray-range splatting cannot handle, so
+  // they take the slab-test path.
+  std::vector<Eigen::Isometry3d> near_views;
+  while (near_views.size() < 150) {
+    const Eigen::Vector3d eye = c + Eigen::Vector3d(rng.uniform(-0.18, 0.18), rng.uniform(-0.18, 0.18),
+                                                    rng.uniform(-0.1, 0.25));
+    if ((eye - c).norm() < 0.02) continue;
+    const Eigen::Vector3d look = c + Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
+                                                     rng.uniform(-0.1, 0.1));
+    if ((look - eye).norm() < 0.02) continue;
+    near_views.push_back(core::lookAtCameraPose(eye, look));
+  }
+  const auto ours_near = ig.gains(near_views, f.intrinsics, 1);
+  std::size_t same_near = 0, nonzero_near = 0;
+  for (std::size_t n = 0; n < near_views.size(); ++n) {
+    same_near += ours_near[n] == referenceRearSideIg(f.volume, f.rough, near_views[n], f.intrinsics);
+    nonzero_near += ours_near[n] > 0;
+  }
+  std::printf("  identical counts on %zu views from in or next to the grid (%zu with IG > 0): %zu -> %s\n",
+              near_views.size(), nonzero_near, same_near,
+              same_near == near_views.size() ? "yes" : "NO");
 
   // Timings (median of repeats; wall / main-thread CPU).
   const int reps = 21;

@@ -1,14 +1,18 @@
 // One full ActPerMoMa planning step (integrate + detect + goals + A* + IG + reachability) on the
 // first frame of the rendered complex scene (seed 1), per-stage times as counters (ms, mean over
-// iterations; median and maximum of the total). Registrations only; main() is
-// bench/planner/main.cpp.
+// iterations; median and maximum of the total). main() is bench/planner/main.cpp; it calls
+// printStepTable() afterwards: per-stage medians of single-threaded and all-threads steps side
+// by side, for the first step and for steps in grasp mode of an episode in the same scene.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <set>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "apm/core/actpermoma_policy.hpp"
@@ -119,3 +123,185 @@ BENCHMARK(BM_PolicyStep_Complex)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+namespace apm::bench {
+namespace {
+
+constexpr double kCameraHeight_m = 1.2;
+
+// The complex scene (seed 1) with a camera that follows the base, as tests/mapping does.
+struct EpisodeWorld {
+  sim::Scene scene;
+  core::CameraConfig camera;
+  std::unique_ptr<sim::DepthRenderer> renderer;
+
+  EpisodeWorld() {
+    sim::SceneGenConfig cfg;
+    cfg.kind = sim::SceneKind::Complex;
+    cfg.seed = 1;
+    scene = sim::generateScene(cfg);
+    renderer = std::make_unique<sim::DepthRenderer>(camera);
+    renderer->setScene(sim::sceneWorldMesh(scene));
+  }
+  core::Observation observe(const core::Pose2& base) const {
+    core::Observation obs;
+    obs.base = base;
+    obs.T_W_C = core::lookAtCameraPose({base.x_m, base.y_m, kCameraHeight_m},
+                                       scene.target_rough_box.center());
+    obs.depth = renderer->render(obs.T_W_C);
+    obs.intrinsics = camera.intrinsics;
+    return obs;
+  }
+  core::Pose2 start() const {
+    core::Pose2 p = scene.robot_start;
+    const Eigen::Vector2d d = scene.target_rough_box.center().head<2>() - p.position();
+    p.yaw_rad = std::atan2(d.y(), d.x());
+    return p;
+  }
+};
+
+core::ActPerMoMaConfig tableConfig(int threads) {
+  core::ActPerMoMaConfig cfg;
+  cfg.astar.max_time_per_goal_s = 0.0;  // no wall-clock budget: the same episode in every run
+  cfg.ig.num_threads = threads;
+  cfg.perception.tsdf.num_threads = threads;
+  return cfg;
+}
+
+constexpr int kStages = 7;
+constexpr std::array<const char*, kStages> kStageNames = {
+    "integrate", "detect", "goals", "A*", "IG", "reachability", "total"};
+std::array<double, kStages> stages(const core::StageTimings& t) {
+  return {t.integrate_ms, t.detect_ms, t.goals_ms, t.astar_ms, t.ig_ms, t.reach_ms, t.total_ms};
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+  return v[std::min(k, v.size() - 1)];
+}
+
+// Per-stage times of one step over repetitions.
+struct StageSamples {
+  std::array<std::vector<double>, kStages> ms;
+  void add(const core::StageTimings& t) {
+    const auto s = stages(t);
+    for (int i = 0; i < kStages; ++i) ms[static_cast<std::size_t>(i)].push_back(s[static_cast<std::size_t>(i)]);
+  }
+};
+
+struct Scenario {
+  std::string title;
+  int step = 0;  // index into the episode's observations
+  StageSamples one, all;
+};
+
+void printScenario(const Scenario& sc, int all_threads) {
+  std::printf("\n  %s\n", sc.title.c_str());
+  std::printf("    %-14s %20s %26s %8s\n", "stage", "1 thread median ms",
+              ("all threads (" + std::to_string(all_threads) + ") median ms").c_str(), "ratio");
+  for (int i = 0; i < kStages; ++i) {
+    const double a = quantile(sc.one.ms[static_cast<std::size_t>(i)], 0.5);
+    const double b = quantile(sc.all.ms[static_cast<std::size_t>(i)], 0.5);
+    if (b >= 0.001)
+      std::printf("    %-14s %20.3f %26.3f %7.2fx\n", kStageNames[static_cast<std::size_t>(i)], a, b, a / b);
+    else
+      std::printf("    %-14s %20.3f %26.3f %8s\n", kStageNames[static_cast<std::size_t>(i)], a, b, "-");
+  }
+  const auto& t1 = sc.one.ms[kStages - 1];
+  const auto& tn = sc.all.ms[kStages - 1];
+  std::printf("    %-14s %20s %26s\n", "total", "median / p95 / max", "median / p95 / max");
+  const auto triple = [](const std::vector<double>& v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.2f / %.2f / %.2f", quantile(v, 0.5), quantile(v, 0.95),
+                  quantile(v, 1.0));
+    return std::string(buf);
+  };
+  std::printf("    %-14s %20s %26s\n", "", triple(t1).c_str(), triple(tn).c_str());
+}
+
+}  // namespace
+
+// The table: an episode of the complex scene (seed 1) is run once to record its observations
+// (the camera follows the base); then a single-threaded and an all-threads policy replay it
+// `reps` times each, alternately, reset() before every replay (the same decisions each time,
+// checked), and the chosen steps' stage times are collected. One replay per policy before the
+// timed ones warms them: one-time costs of a new policy (first touch of its buffers, the TSDF's
+// per-pixel ray factors) are left out, as for a policy reused across episodes; the first step of
+// a fresh policy is what BM_PolicyStep_Complex measures.
+void printStepTable() {
+  const EpisodeWorld world;
+  const auto reach = std::make_shared<AnalyticReach>();
+  const int all_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int reps = 30;
+  const core::Aabb& target = world.scene.target_rough_box;
+
+  // The episode (single-threaded).
+  std::vector<core::Observation> observations;
+  std::vector<core::StepSnapshot> snaps;
+  {
+    core::ActPerMoMaPolicy policy(target, reach, nullptr, tableConfig(1));
+    core::Pose2 base = world.start();
+    for (int s = 0; s < 30; ++s) {
+      observations.push_back(world.observe(base));
+      core::StepSnapshot snap;
+      const core::Decision d = policy.step(observations.back(), snap);
+      snaps.push_back(snap);
+      if (d.kind != core::DecisionKind::Move) break;
+      base = d.next_base_W;
+    }
+  }
+  std::vector<Scenario> scenarios;
+  scenarios.push_back({"step 0 (first view, explore mode)", 0, {}, {}});
+  int first_grasp_mode = -1;
+  for (std::size_t s = 0; s < snaps.size(); ++s)
+    if (snaps[s].mode == core::GoalMode::Grasp) {
+      first_grasp_mode = static_cast<int>(s);
+      break;
+    }
+  const int last = static_cast<int>(snaps.size()) - 1;
+  if (first_grasp_mode >= 0) {
+    scenarios.push_back({"step " + std::to_string(first_grasp_mode) +
+                             " (first step in grasp mode: J_exec computed)",
+                         first_grasp_mode, {}, {}});
+    if (last != first_grasp_mode)
+      scenarios.push_back({"step " + std::to_string(last) + " (last step: " +
+                               core::toString(snaps.back().decision.kind) + " decided, grasp mode)",
+                           last, {}, {}});
+  }
+
+  std::array<core::ActPerMoMaPolicy, 2> policies = {
+      core::ActPerMoMaPolicy(target, reach, nullptr, tableConfig(1)),
+      core::ActPerMoMaPolicy(target, reach, nullptr, tableConfig(all_threads))};
+  bool same_decisions = true;
+  for (int r = -1; r < reps; ++r)
+    for (int v = 0; v < 2; ++v) {
+      core::ActPerMoMaPolicy& policy = policies[static_cast<std::size_t>(v)];
+      policy.reset();
+      for (std::size_t s = 0; s < observations.size(); ++s) {
+        core::StepSnapshot snap;
+        const core::Decision d = policy.step(observations[s], snap);
+        const core::StepSnapshot& ref = snaps[s];
+        same_decisions = same_decisions && d.kind == ref.decision.kind &&
+                         d.next_base_W == ref.decision.next_base_W &&
+                         d.grasp_index == ref.decision.grasp_index &&
+                         snap.chosen_path == ref.chosen_path;
+        if (r < 0) continue;  // warm-up replay
+        for (Scenario& sc : scenarios)
+          if (sc.step == static_cast<int>(s)) (v == 0 ? sc.one : sc.all).add(snap.timings);
+      }
+    }
+
+  std::printf("\nPlanning step, per stage (complex scene seed 1, an episode of %zu steps%s; each "
+              "step timed in %d replays of the episode per thread count; ms)\n",
+              snaps.size(),
+              first_grasp_mode >= 0 ? "" : ", grasp mode never reached: no reachability step",
+              reps);
+  for (const Scenario& sc : scenarios) printScenario(sc, all_threads);
+  std::printf("\n  decisions in every replay equal the episode's (1 and %d threads): %s\n",
+              all_threads, same_decisions ? "yes" : "NO");
+  std::fflush(stdout);
+}
+
+}  // namespace apm::bench

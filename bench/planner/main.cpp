@@ -1,13 +1,15 @@
 // bench_planner: every BENCHMARK() registered in bench/planner/*.cpp (IG, A*, grasp detection, ...)
 // runs through Google Benchmark's usual flags; then the side-by-side summaries are printed
-// (skipped when --benchmark_filter excludes them, e.g. --benchmark_filter=Astar).
+// (skipped when --benchmark_filter excludes them, e.g. --benchmark_filter=Astar): the IG summary
+// with "IG" in the filter, the planning-step table with "PolicyStep".
 #include <cstdio>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
 namespace apm::bench {
-void printIgSummary();  // bench_ig.cpp: ours vs the per-ray reference, identical counts
+void printIgSummary();   // bench_ig.cpp: ours vs the per-ray reference, identical counts
+void printStepTable();   // bench_policy.cpp: per-stage step times, 1 thread vs all threads
 }  // namespace apm::bench
 
 int main(int argc, char** argv) {
@@ -22,6 +24,8 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   if (filter.empty() || filter == "all" || filter.find("IG") != std::string::npos)
     apm::bench::printIgSummary();
+  if (filter.empty() || filter == "all" || filter.find("PolicyStep") != std::string::npos)
+    apm::bench::printStepTable();
   std::fflush(stdout);
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -14,12 +15,63 @@ namespace apm::core {
 
 namespace {
 
-// Read-only view of the TSDF storage with the lookups the detector needs, inlined.
+// Read-only view of the TSDF storage with the lookups the detector needs, inlined. Besides the
+// volume's arrays it keeps a copy of the observed TSDF values padded by kPad voxels on every
+// side, NaN where unobserved or outside the grid: interpolation and gradients read it without
+// bounds or weight checks (each read gives the value or the verdict the checks would).
 class Grid {
  public:
-  explicit Grid(const TsdfVolume& v)
+  static constexpr int kPad = 2;
+
+  // padded: a buffer for the padded copy (reused across detections).
+  Grid(const TsdfVolume& v, std::vector<float>& padded)
       : tsdf_(v.tsdfData().data()), weight_(v.weightData().data()), r_(v.resolution()),
-        voxel_(v.voxelSize_m()), inv_voxel_(1.0 / v.voxelSize_m()), origin_(v.origin_W()) {}
+        voxel_(v.voxelSize_m()), inv_voxel_(1.0 / v.voxelSize_m()), origin_(v.origin_W()) {
+    pr_ = r_ + 2 * kPad;
+    ps_i_ = static_cast<std::ptrdiff_t>(pr_) * pr_;
+    ps_j_ = pr_;
+    padded.assign(static_cast<std::size_t>(ps_i_) * static_cast<std::size_t>(pr_),
+                  std::numeric_limits<float>::quiet_NaN());
+    for (int i = 0; i < r_; ++i)
+      for (int j = 0; j < r_; ++j) {
+        const std::size_t n0 = index(i, j, 0);
+        float* out = padded.data() + pindex(i, j, 0);
+        for (int k = 0; k < r_; ++k)
+          if (weight_[n0 + static_cast<std::size_t>(k)] > 0.0f) out[k] = tsdf_[n0 + static_cast<std::size_t>(k)];
+      }
+    padded_ = padded.data();
+    // Per cell (min corner in the padded copy, up to r + kPad - 2): 1 if all 8 corners read
+    // negative with unobserved as -1 (NaN or < 0), by three passes of pairwise ANDs.
+    std::vector<std::uint8_t>& cell = cellBuffer();
+    cell.resize(padded.size());
+    for (std::size_t n = 0; n < padded.size(); ++n) cell[n] = !(padded[n] >= 0.0f) ? 1 : 0;
+    const std::array<std::ptrdiff_t, 3> strides = {1, ps_j_, ps_i_};
+    for (const std::ptrdiff_t st : strides)
+      for (std::size_t n = 0; n + static_cast<std::size_t>(st) < cell.size(); ++n)
+        cell[n] = static_cast<std::uint8_t>(cell[n] & cell[n + static_cast<std::size_t>(st)]);
+    cell_negative_ = cell.data();
+  }
+  // True if the trilinear sample<true> at p_W is certainly negative: all 8 corners of its cell
+  // read negative (observed < 0, or unobserved = -1), so the weighted sum (weights >= 0, the
+  // largest >= 1/8) is < 0.
+  [[nodiscard]] bool surelyNegative(const Eigen::Vector3d& p_W) const {
+    const Eigen::Vector3d g = toGrid(p_W);
+    const int i0 = static_cast<int>(std::floor(g.x())), j0 = static_cast<int>(std::floor(g.y())),
+              k0 = static_cast<int>(std::floor(g.z()));
+    if (!inPadded(i0, j0, k0) || !inPadded(i0 + 1, j0 + 1, k0 + 1)) return false;
+    return cell_negative_[pindex(i0, j0, k0)] != 0;
+  }
+  // Index into the padded copy of voxel (i, j, k), for -kPad <= i, j, k < r + kPad.
+  [[nodiscard]] std::ptrdiff_t pindex(int i, int j, int k) const {
+    return (i + kPad) * ps_i_ + (j + kPad) * ps_j_ + (k + kPad);
+  }
+  [[nodiscard]] bool inPadded(int i, int j, int k) const {
+    return i >= -kPad && j >= -kPad && k >= -kPad && i < r_ + kPad && j < r_ + kPad && k < r_ + kPad;
+  }
+  // The padded copy's value (NaN: unobserved or outside).
+  [[nodiscard]] float paddedValue(std::ptrdiff_t p) const { return padded_[p]; }
+  [[nodiscard]] std::ptrdiff_t paddedStrideI() const { return ps_i_; }
+  [[nodiscard]] std::ptrdiff_t paddedStrideJ() const { return ps_j_; }
 
   [[nodiscard]] int r() const { return r_; }
   [[nodiscard]] double voxel() const { return voxel_; }
@@ -51,6 +103,28 @@ class Grid {
     const int i0 = static_cast<int>(fi), j0 = static_cast<int>(fj), k0 = static_cast<int>(fk);
     const double fx = g.x() - fi, fy = g.y() - fj, fz = g.z() - fk;
     double acc = 0.0, w_obs = 0.0;
+    if (inPadded(i0, j0, k0) && inPadded(i0 + 1, j0 + 1, k0 + 1)) {
+      // The same sums in the same order from the padded copy (an unobserved corner adds
+      // w * -1.0, which is the same as subtracting w).
+      const float* base = padded_ + pindex(i0, j0, k0);
+      for (int c = 0; c < 8; ++c) {
+        const int di = c >> 2, dj = (c >> 1) & 1, dk = c & 1;
+        const double w = (di ? fx : 1.0 - fx) * (dj ? fy : 1.0 - fy) * (dk ? fz : 1.0 - fz);
+        const float v = base[di * ps_i_ + dj * ps_j_ + dk];
+        if constexpr (unobserved_as_inside) {
+          acc += w * (v == v ? static_cast<double>(v) : -1.0);
+        } else if (v == v) {
+          acc += w * v;
+          w_obs += w;
+        }
+      }
+      if constexpr (unobserved_as_inside) {
+        return acc;
+      } else {
+        if (observed) *observed = w_obs;
+        return w_obs > 1e-9 ? acc / w_obs : 0.0;
+      }
+    }
     for (int c = 0; c < 8; ++c) {
       const int di = c >> 2, dj = (c >> 1) & 1, dk = c & 1;
       const double w = (di ? fx : 1.0 - fx) * (dj ? fy : 1.0 - fy) * (dk ? fz : 1.0 - fz);
@@ -81,9 +155,9 @@ class Grid {
     const int j = static_cast<int>(std::floor(g.y() + 0.5));
     const int k = static_cast<int>(std::floor(g.z() + 0.5));
     if (!inBounds(i, j, k)) return Cell::kFree;
-    const std::size_t n = index(i, j, k);
-    if (!(weight_[n] > 0.0f)) return Cell::kUnknown;
-    return tsdf_[n] < 0.0f ? Cell::kOccupied : Cell::kFree;
+    const float v = padded_[pindex(i, j, k)];  // NaN: unobserved (inside the grid)
+    if (!(v == v)) return Cell::kUnknown;
+    return v < 0.0f ? Cell::kOccupied : Cell::kFree;
   }
 
  private:
@@ -92,7 +166,20 @@ class Grid {
   int r_;
   double voxel_, inv_voxel_;
   Eigen::Vector3d origin_;
+  static std::vector<std::uint8_t>& cellBuffer() {
+    thread_local std::vector<std::uint8_t> buffer;
+    return buffer;
+  }
+  const float* padded_ = nullptr;
+  const std::uint8_t* cell_negative_ = nullptr;
+  int pr_ = 0;
+  std::ptrdiff_t ps_i_ = 0, ps_j_ = 0;
 };
+
+std::vector<float>& paddedGridBuffer() {
+  thread_local std::vector<float> buffer;
+  return buffer;
+}
 
 // A block [lo, hi] (inclusive) of grid voxels with its own x-major storage: the detector's
 // volumes only cover the voxels around the target box.
@@ -125,8 +212,14 @@ struct Block {
 // Computed per voxel on first use, interpolated trilinearly in between.
 class NormalField {
  public:
-  NormalField(const Grid& grid, const Block& block)
-      : grid_(grid), block_(block), gradient_(block.size()), state_(block.size(), 0) {}
+  // gradient and state: buffers reused across detections (only state needs clearing: a
+  // gradient is read once computed).
+  NormalField(const Grid& grid, const Block& block, std::vector<Eigen::Vector3f>& gradient,
+              std::vector<std::uint8_t>& state)
+      : grid_(grid), block_(block), gradient_(gradient), state_(state) {
+    if (gradient_.size() < block.size()) gradient_.resize(block.size());
+    state_.assign(block.size(), 0);
+  }
 
   // False where the neighbourhood is too little observed to tell.
   bool normal(const Eigen::Vector3d& p_W, Eigen::Vector3d* n) {
@@ -160,27 +253,25 @@ class NormalField {
     }
     return state_[b] == 1 ? &gradient_[b] : nullptr;
   }
+  // (i, j, k) lies in the grid, so the stencil (at most 2 voxels away) lies in the padded copy;
+  // a NaN there is an unobserved or outside voxel, which the stencil skips.
   bool compute(int i, int j, int k, Eigen::Vector3f* out) const {
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     double observed = 0.0;
-    const Eigen::Vector3i v(i, j, k);
+    const std::ptrdiff_t centre = grid_.pindex(i, j, k);
+    const std::array<std::ptrdiff_t, 3> stride = {grid_.paddedStrideI(), grid_.paddedStrideJ(), 1};
     for (int a = 0; a < 3; ++a) {
       const int b = (a + 1) % 3, c = (a + 2) % 3;
+      const std::ptrdiff_t sa = stride[static_cast<std::size_t>(a)];
+      const std::ptrdiff_t sb = stride[static_cast<std::size_t>(b)];
+      const std::ptrdiff_t sc = stride[static_cast<std::size_t>(c)];
       for (int u = -1; u <= 1; ++u)
         for (int w = -1; w <= 1; ++w) {
-          Eigen::Vector3i q = v;
-          q[b] += u;
-          q[c] += w;
-          Eigen::Vector3i hi = q, lo = q;
-          hi[a] += 1;
-          lo[a] -= 1;
-          if (!grid_.inBounds(hi.x(), hi.y(), hi.z()) || !grid_.inBounds(lo.x(), lo.y(), lo.z()))
-            continue;
-          const std::size_t nh = grid_.index(hi.x(), hi.y(), hi.z());
-          const std::size_t nl = grid_.index(lo.x(), lo.y(), lo.z());
-          if (!grid_.observed(nh) || !grid_.observed(nl)) continue;
+          const std::ptrdiff_t q = centre + u * sb + w * sc;
+          const float th = grid_.paddedValue(q + sa), tl = grid_.paddedValue(q - sa);
+          if (!(th == th) || !(tl == tl)) continue;
           const double weight = (u ? 1.0 : 2.0) * (w ? 1.0 : 2.0);
-          g[a] += weight * (double(grid_.tsdf(nh)) - double(grid_.tsdf(nl)));
+          g[a] += weight * (double(th) - double(tl));
           observed += weight;
         }
     }
@@ -191,26 +282,52 @@ class NormalField {
 
   const Grid& grid_;
   Block block_;
-  std::vector<Eigen::Vector3f> gradient_;
-  std::vector<std::uint8_t> state_;  // 0 not computed, 1 valid, 2 invalid
+  std::vector<Eigen::Vector3f>& gradient_;
+  std::vector<std::uint8_t>& state_;  // 0 not computed, 1 valid, 2 invalid
 };
+
+// Buffers of one thread's detections, kept between calls: the volumes are large (a NormalField
+// over most of the grid, one quality volume per sector) and freshly allocated pages cost more
+// than the detection's arithmetic on them.
+struct DetectBuffers {
+  std::vector<Eigen::Vector3f> gradient;
+  std::vector<std::uint8_t> state, near_surface, valid;
+  std::vector<std::vector<float>> raw;
+  std::vector<std::vector<int>> label;
+  std::vector<bool> raw_used;
+};
+DetectBuffers& detectBuffers() {
+  thread_local DetectBuffers buffers;
+  return buffers;
+}
 
 // Distance from `start` along unit `dir` to where the TSDF (unobserved = inside) turns
 // non-negative: marched from `from` in steps of `step` up to `max`, the crossing step bisected
 // three times and interpolated linearly. -1 if the start is not inside (TSDF >= 0 at `from`) or
 // no exit lies within `max`.
+// (Samples in a cell whose 8 corners all read negative are negative, so the march passes them
+// without interpolating; the last one before the crossing is interpolated when it is needed.)
 double exitDistance(const Grid& grid, const Eigen::Vector3d& start, const Eigen::Vector3d& dir,
                     double from, double max, double step) {
   double s_prev = from;
   double f_prev = grid.sample<true>(start + s_prev * dir);
   if (!(f_prev < 0.0)) return -1.0;
+  bool f_prev_known = true;
   for (double s = s_prev + step; s <= max + step; s += step) {
-    double f = grid.sample<true>(start + s * dir);
+    const Eigen::Vector3d p = start + s * dir;
+    if (grid.surelyNegative(p)) {
+      s_prev = s;
+      f_prev_known = false;
+      continue;
+    }
+    double f = grid.sample<true>(p);
     if (f < 0.0) {
       s_prev = s;
       f_prev = f;
+      f_prev_known = true;
       continue;
     }
+    if (!f_prev_known) f_prev = grid.sample<true>(start + s_prev * dir);
     double s_hi = s;
     for (int bisect = 0; bisect < 3; ++bisect) {
       const double s_mid = 0.5 * (s_prev + s_hi);
@@ -292,6 +409,33 @@ bool penetratesOccupied(const Grid& grid, const Eigen::Isometry3d& T_W_G, const 
   return false;
 }
 
+// The same set as dilateCube (voxel_filters.hpp): every voxel within Chebyshev distance radius
+// of a set voxel becomes 1, the others 0; per axis in turn, a window count from prefix sums.
+void dilateCubeLinear(std::vector<std::uint8_t>& mask, const std::array<int, 3>& dims, int radius) {
+  if (radius <= 0) return;
+  const auto nx = static_cast<std::size_t>(dims[0]), ny = static_cast<std::size_t>(dims[1]),
+             nz = static_cast<std::size_t>(dims[2]);
+  const std::array<std::size_t, 3> n = {nx, ny, nz};
+  const std::array<std::size_t, 3> stride = {ny * nz, nz, 1};
+  std::vector<int> count(std::max({nx, ny, nz}) + 1);
+  const auto rad = static_cast<std::size_t>(radius);
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const std::size_t a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    const std::size_t len = n[axis], s = stride[axis];
+    for (std::size_t a = 0; a < n[a1]; ++a)
+      for (std::size_t b = 0; b < n[a2]; ++b) {
+        std::uint8_t* line = mask.data() + a * stride[a1] + b * stride[a2];
+        count[0] = 0;
+        for (std::size_t x = 0; x < len; ++x) count[x + 1] = count[x] + (line[x * s] != 0 ? 1 : 0);
+        if (count[len] == 0) continue;
+        for (std::size_t x = 0; x < len; ++x) {
+          const std::size_t lo = x > rad ? x - rad : 0, hi = std::min(len, x + rad + 1);
+          line[x * s] = count[hi] > count[lo] ? 1 : 0;
+        }
+      }
+  }
+}
+
 // Approaches steeper than this (|z_W.z|, 60 deg from horizontal) share one sector: their
 // azimuth says little.
 constexpr double kSteepApproachZ = 0.866;
@@ -358,7 +502,7 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf,
 std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const Aabb& target_box_W,
                                                   Detail* detail) const {
   const Config& cfg = config_;
-  const Grid grid(tsdf);
+  const Grid grid(tsdf, paddedGridBuffer());
   const int r = grid.r();
   const double voxel = grid.voxel();
   const GripperModel& gripper = cfg.gripper;
@@ -392,8 +536,11 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
   };
   std::vector<Contact> contacts;
   // Normals are needed at contacts and at their opposite points, within max_width of them.
-  NormalField normals(grid, scan_block.grown(static_cast<int>(std::ceil(max_width / voxel)) + 1, r));
-  std::vector<std::uint8_t> near_surface(mask_block.size(), 0);
+  DetectBuffers& buf = detectBuffers();
+  NormalField normals(grid, scan_block.grown(static_cast<int>(std::ceil(max_width / voxel)) + 1, r),
+                      buf.gradient, buf.state);
+  std::vector<std::uint8_t>& near_surface = buf.near_surface;
+  near_surface.assign(mask_block.size(), 0);
   const auto markSurface = [&](int i, int j, int k) {
     if (mask_block.contains(i, j, k)) near_surface[mask_block.index(i, j, k)] = 1;
   };
@@ -485,7 +632,29 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
       addBoxHull(b.T_W_B.translation(), b.half_extents_m, spacing, &body_G);
   }
   const double inv_voxel = 1.0 / voxel;
-  const auto clearance = [&](const Eigen::Matrix3d& R_W_G, const Eigen::Vector3d& centre) {
+  const auto clearanceOf = [&](std::size_t unknown) {
+    return 1.0 - cfg.unknown_body_penalty * double(unknown) / double(body_G.size());
+  };
+  // The clearance of the body at R_W_G, centre, or -1 if it collides. A caller keeps a body only
+  // if bound * clearance > best and clearance > 0; clearanceOf is non-increasing in the unknown
+  // count (rounding is monotone), so once the count passes the largest one that could still be
+  // kept, the body is rejected at once (-1): the caller's decision is the same.
+  const auto clearance = [&](const Eigen::Matrix3d& R_W_G, const Eigen::Vector3d& centre,
+                             double bound, double best) {
+    const auto keeps = [&](std::size_t u) {
+      const double cl = clearanceOf(u);
+      return !(cl <= 0.0) && bound * cl > best;
+    };
+    std::size_t max_unknown = body_G.size();  // the largest count still kept (or none kept)
+    if (!keeps(max_unknown)) {
+      if (!keeps(0)) return -1.0;
+      std::size_t lo = 0, hi = body_G.size();  // keeps(lo), !keeps(hi)
+      while (hi - lo > 1) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        (keeps(mid) ? lo : hi) = mid;
+      }
+      max_unknown = lo;
+    }
     const Eigen::Matrix3d A = R_W_G * inv_voxel;
     const Eigen::Vector3d b = grid.toGrid(centre);
     std::size_t unknown = 0;
@@ -498,9 +667,9 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
         if (grid.sample<false>(R_W_G * s + centre, &observed) < 0.0) return -1.0;
         continue;
       }
-      if (cell == Grid::Cell::kUnknown) ++unknown;
+      if (cell == Grid::Cell::kUnknown && ++unknown > max_unknown) return -1.0;
     }
-    return 1.0 - cfg.unknown_body_penalty * double(unknown) / double(body_G.size());
+    return clearanceOf(unknown);
   };
 
   // 3-5. Orientations, collision checks and the raw quality volumes, one per approach sector.
@@ -513,8 +682,18 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
     const double turns = (std::atan2(z.y(), z.x()) + std::numbers::pi) / (2.0 * std::numbers::pi);
     return static_cast<int>(std::floor(turns * sectors + 0.5)) % sectors;
   };
-  std::vector<std::vector<float>> raw(static_cast<std::size_t>(channels));
-  std::vector<std::vector<int>> label(static_cast<std::size_t>(channels));
+  // Per channel (buffers reused; a channel's volumes are filled when its first grasp arrives).
+  std::vector<std::vector<float>>& raw = buf.raw;
+  std::vector<std::vector<int>>& label = buf.label;
+  std::vector<bool>& used = buf.raw_used;
+  if (raw.size() < static_cast<std::size_t>(channels)) {
+    raw.resize(static_cast<std::size_t>(channels));
+    label.resize(static_cast<std::size_t>(channels));
+  }
+  used.assign(static_cast<std::size_t>(channels), false);
+  // Per channel, the index box of the label cubes written (raw is 0 and label -1 outside it).
+  std::vector<Block> written(static_cast<std::size_t>(channels),
+                             Block{Eigen::Vector3i::Constant(r), Eigen::Vector3i::Constant(-1)});
   std::vector<Candidate> candidates;
   const int lr = cfg.label_radius_vox;
   struct Approach {
@@ -533,8 +712,8 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
     const int k0 = std::max(0, cv.z() - lr), k1 = std::min(r - 1, cv.z() + lr);
     // Whether this pair could still raise some voxel of a channel's volume.
     const auto canRaise = [&](int c) {
+      if (!used[static_cast<std::size_t>(c)]) return true;
       const std::vector<float>& v = raw[static_cast<std::size_t>(c)];
-      if (v.empty()) return true;
       for (int i = i0; i <= i1; ++i)
         for (int j = j0; j <= j1; ++j)
           for (int k = k0; k <= k1; ++k)
@@ -572,7 +751,7 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
       R.col(0) = y.cross(ap.z);
       R.col(1) = y;
       R.col(2) = ap.z;
-      const double cl = clearance(R, pair.centre_W);
+      const double cl = clearance(R, pair.centre_W, pair.bound, best_q[c]);
       if (cl <= 0.0 || !(pair.bound * cl > best_q[c])) continue;
       best_q[c] = pair.bound * cl;
       best_R[c] = R;
@@ -584,11 +763,14 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
       T.linear() = best_R[c];
       T.translation() = pair.centre_W;
       candidates.push_back({T, best_q[c], pair.width_m});
-      if (raw[c].empty()) {
+      if (!used[c]) {
+        used[c] = true;
         raw[c].assign(voxels, 0.0f);
         label[c].assign(voxels, -1);
       }
       const auto q = static_cast<float>(best_q[c]);
+      written[c].lo = written[c].lo.cwiseMin(Eigen::Vector3i(i0, j0, k0));
+      written[c].hi = written[c].hi.cwiseMax(Eigen::Vector3i(i1, j1, k1));
       for (int i = i0; i <= i1; ++i)
         for (int j = j0; j <= j1; ++j)
           for (int k = k0; k <= k1; ++k) {
@@ -603,8 +785,9 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
   d.candidates = candidates.size();
 
   // VGN's post-processing per sector: smooth, mask, threshold, non-maximum suppression.
-  dilateCube(near_surface, mask_block.dims(), mask_radius);
-  std::vector<std::uint8_t> valid(voxels, 0);  // near an observed surface, on the filter block
+  dilateCubeLinear(near_surface, mask_block.dims(), mask_radius);
+  std::vector<std::uint8_t>& valid = buf.valid;  // near an observed surface, on the filter block
+  valid.assign(voxels, 0);
   for (int i = label_block.lo.x(); i <= label_block.hi.x(); ++i)
     for (int j = label_block.lo.y(); j <= label_block.hi.y(); ++j)
       for (int k = label_block.lo.z(); k <= label_block.hi.z(); ++k)
@@ -614,36 +797,52 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
     d.quality.assign(tsdf.voxelCount(), 0.0f);
   }
   const auto threshold = static_cast<float>(cfg.quality_threshold);
-  const auto fdims = filter_block.dims();
+  // Each channel is filtered on the sub-block of the filter block around its written cubes,
+  // grown by the filters' reach (clipped to the filter block): outside the written cubes raw is
+  // 0, so every line of the sub-block sees at its ends either the filter block's own border or
+  // zeros that continue beyond it, and the separable filters (edge mode "nearest") give every
+  // voxel of the sub-block the same value as on the whole filter block; outside it the smoothed
+  // quality is 0 (no label) and nothing is selected.
+  const int reach = std::max(static_cast<int>(4.0 * cfg.smoothing_sigma_vox + 0.5), cfg.nms_size_vox);
   std::vector<Grasp> grasps;
   std::vector<int> emitted(candidates.size(), -1);  // candidate -> index in grasps
   std::vector<float> quality;
-  for (std::size_t c = 0; c < raw.size(); ++c) {
-    if (raw[c].empty()) continue;
-    quality = raw[c];
-    gaussianSmooth(quality, fdims, cfg.smoothing_sigma_vox);
-    for (std::size_t n = 0; n < voxels; ++n)
-      if (label[c][n] < 0 || !valid[n]) quality[n] = 0.0f;
-    if (detail)
-      for (int i = filter_block.lo.x(); i <= filter_block.hi.x(); ++i)
-        for (int j = filter_block.lo.y(); j <= filter_block.hi.y(); ++j)
-          for (int k = filter_block.lo.z(); k <= filter_block.hi.z(); ++k) {
-            const std::size_t n = filter_block.index(i, j, k), m = grid.index(i, j, k);
+  for (std::size_t c = 0; c < used.size(); ++c) {
+    if (!used[c]) continue;
+    const Block sub{(written[c].lo.array() - reach).max(filter_block.lo.array()).matrix(),
+                    (written[c].hi.array() + reach).min(filter_block.hi.array()).matrix()};
+    const auto sdims = sub.dims();
+    quality.resize(sub.size());
+    for (int i = sub.lo.x(); i <= sub.hi.x(); ++i)
+      for (int j = sub.lo.y(); j <= sub.hi.y(); ++j)
+        for (int k = sub.lo.z(); k <= sub.hi.z(); ++k)
+          quality[sub.index(i, j, k)] = raw[c][filter_block.index(i, j, k)];
+    gaussianSmooth(quality, sdims, cfg.smoothing_sigma_vox);
+    for (int i = sub.lo.x(); i <= sub.hi.x(); ++i)
+      for (int j = sub.lo.y(); j <= sub.hi.y(); ++j)
+        for (int k = sub.lo.z(); k <= sub.hi.z(); ++k) {
+          const std::size_t n = filter_block.index(i, j, k);
+          float& q = quality[sub.index(i, j, k)];
+          if (label[c][n] < 0 || !valid[n]) q = 0.0f;
+          if (detail) {
+            const std::size_t m = grid.index(i, j, k);
             d.raw_quality[m] = std::max(d.raw_quality[m], raw[c][n]);
-            d.quality[m] = std::max(d.quality[m], quality[n]);
+            d.quality[m] = std::max(d.quality[m], q);
           }
+        }
     for (float& q : quality)
       if (q < threshold) q = 0.0f;
-    const std::vector<float> local_max = maximumFilter(quality, fdims, cfg.nms_size_vox);
-    for (int i = filter_block.lo.x(); i <= filter_block.hi.x(); ++i)
-      for (int j = filter_block.lo.y(); j <= filter_block.hi.y(); ++j)
-        for (int k = filter_block.lo.z(); k <= filter_block.hi.z(); ++k) {
+    const std::vector<float> local_max = maximumFilter(quality, sdims, cfg.nms_size_vox);
+    for (int i = sub.lo.x(); i <= sub.hi.x(); ++i)
+      for (int j = sub.lo.y(); j <= sub.hi.y(); ++j)
+        for (int k = sub.lo.z(); k <= sub.hi.z(); ++k) {
+          const std::size_t s_n = sub.index(i, j, k);
+          if (!(quality[s_n] > 0.0f) || quality[s_n] != local_max[s_n]) continue;
           const std::size_t n = filter_block.index(i, j, k);
-          if (!(quality[n] > 0.0f) || quality[n] != local_max[n]) continue;
           const auto id = static_cast<std::size_t>(label[c][n]);
           Grasp g;
           g.T_W_G = candidates[id].T_W_G;
-          g.quality = quality[n];
+          g.quality = quality[s_n];
           g.width_m = candidates[id].width_m;
           g.voxel = Eigen::Vector3i(i, j, k);
           if (emitted[id] < 0) {

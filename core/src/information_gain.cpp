@@ -14,6 +14,7 @@ namespace {
 
 constexpr std::uint8_t kNegative = 1;   // tsdf < 0, unobserved, or outside the grid
 constexpr std::uint8_t kCountable = 2;  // -1 < tsdf < 0 and centre inside the counting box
+constexpr int kBlock = 5;               // voxels per block edge (ray ranges, see gainWith)
 
 // Corner pairs (indices: bit 0 = x max, bit 1 = y max, bit 2 = z max) joined by a box edge.
 constexpr std::array<std::pair<std::size_t, std::size_t>, 12> kBoxEdges{{
@@ -45,6 +46,51 @@ inline std::int64_t floorIndex(double x) {
   x = std::clamp(x, -2.0, 4e9);
   const auto i = static_cast<std::int64_t>(x);
   return i - (x < static_cast<double>(i) ? 1 : 0);
+}
+
+// Rules 3-5 on samples n_lo .. n_hi of one ray (g = go + t_n gd, grid units offset by ioff);
+// every sample before n_lo must be negative and uncountable. Returns the newly counted voxels
+// (marked in visited).
+inline std::int64_t marchRay(const std::uint8_t* cls, unsigned r, const double* tn,
+                             const Eigen::Vector3d& go, const Eigen::Vector3d& gd, int ioff,
+                             std::int64_t n_lo, std::int64_t n_hi, std::uint64_t* visited) {
+  const double gox = go.x(), goy = go.y(), goz = go.z();
+  const double gdx = gd.x(), gdy = gd.y(), gdz = gd.z();
+  // The class of sample n (kNegative outside the grid) and its voxel index.
+  const auto sample = [&](std::int64_t n, unsigned& idx) -> unsigned {
+    const double t = tn[n];
+    const auto i = static_cast<unsigned>(static_cast<int>(gox + t * gdx) - ioff);
+    const auto j = static_cast<unsigned>(static_cast<int>(goy + t * gdy) - ioff);
+    const auto k = static_cast<unsigned>(static_cast<int>(goz + t * gdz) - ioff);
+    const bool inside = (i < r) & (j < r) & (k < r);
+    idx = inside ? (i * r + j) * r + k : 0u;
+    const unsigned c = cls[idx];
+    return inside ? c : unsigned{kNegative};
+  };
+  std::int64_t count = 0;
+  const auto take = [&](unsigned idx) {
+    std::uint64_t& word = visited[idx >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (idx & 63);
+    count += (word & bit) == 0 ? 1 : 0;
+    word |= bit;
+  };
+  // The sign of the run the ray is in: samples before n_lo are negative; sample 0 starts it.
+  unsigned run = kNegative;
+  std::int64_t n = n_lo;
+  if (n == 0 && n <= n_hi) {
+    unsigned idx = 0;
+    const unsigned c = sample(0, idx);
+    run = c & kNegative;
+    if (c & kCountable) take(idx);
+    ++n;
+  }
+  for (; n <= n_hi; ++n) {
+    unsigned idx = 0;
+    const unsigned c = sample(n, idx);
+    if ((c & kNegative) != run) break;  // first sign flip: this sample is past the cut
+    if (c & kCountable) take(idx);
+  }
+  return count;
 }
 
 std::string validateIntrinsics(const CameraIntrinsics& in) {
@@ -138,6 +184,20 @@ RearSideInformationGain::RearSideInformationGain(const TsdfVolume& volume, const
   cls_.assign(volume.voxelCount(), 0);
   count_lo_ = Eigen::Vector3i::Constant(res_);
   count_hi_ = Eigen::Vector3i::Constant(-1);
+  // Blocks of kBlock^3 voxels: per block, the index box of its interesting voxels (positive,
+  // where a ray can be cut, or countable) and of its countable ones (gainWith splats them into
+  // the image to bound each ray's samples).
+  const int nb = (res_ + kBlock - 1) / kBlock;
+  struct IndexBox {
+    Eigen::Vector3i lo, hi;
+  };
+  const IndexBox empty{Eigen::Vector3i::Constant(res_), Eigen::Vector3i::Constant(-1)};
+  std::vector<IndexBox> block_interesting(static_cast<std::size_t>(nb * nb * nb), empty);
+  std::vector<IndexBox> block_countable(block_interesting.size(), empty);
+  const auto extend = [](IndexBox& box, const Eigen::Vector3i& ijk) {
+    box.lo = box.lo.cwiseMin(ijk);
+    box.hi = box.hi.cwiseMax(ijk);
+  };
   for (int i = 0; i < res_; ++i)
     for (int j = 0; j < res_; ++j)
       for (int k = 0; k < res_; ++k) {
@@ -149,12 +209,31 @@ RearSideInformationGain::RearSideInformationGain(const TsdfVolume& volume, const
             inside[1][static_cast<std::size_t>(j)] && inside[2][static_cast<std::size_t>(k)]) {
           c |= kCountable;
           ++countable_;
-          const Eigen::Vector3i ijk(i, j, k);
+        }
+        cls_[n] = c;
+        if (c == kNegative) continue;  // neither positive nor countable
+        const Eigen::Vector3i ijk(i, j, k);
+        const auto b = static_cast<std::size_t>(((i / kBlock) * nb + j / kBlock) * nb + k / kBlock);
+        extend(block_interesting[b], ijk);
+        if (c & kCountable) {
+          extend(block_countable[b], ijk);
           count_lo_ = count_lo_.cwiseMin(ijk);
           count_hi_ = count_hi_.cwiseMax(ijk);
         }
-        cls_[n] = c;
       }
+  if (countable_ == 0) return;
+  // As world boxes grown by 1e-6 voxel.
+  const double grow = 1e-6 * voxel_m_;
+  const auto worldBoxes = [&](const std::vector<IndexBox>& boxes, std::vector<BlockBox>& out) {
+    for (const IndexBox& box : boxes) {
+      if (box.hi.x() < 0) continue;
+      out.push_back(BlockBox{
+          (origin_W_ + voxel_m_ * box.lo.cast<double>()).array() - grow,
+          (origin_W_ + voxel_m_ * (box.hi + Eigen::Vector3i::Ones()).cast<double>()).array() + grow});
+    }
+  };
+  worldBoxes(block_interesting, interesting_boxes_);
+  worldBoxes(block_countable, countable_boxes_);
 }
 
 std::int64_t RearSideInformationGain::gain(const Eigen::Isometry3d& T_W_C,
@@ -180,18 +259,20 @@ std::vector<std::int64_t> RearSideInformationGain::gains(const std::vector<Eigen
   const auto threads = static_cast<std::size_t>(
       std::clamp<std::size_t>(static_cast<std::size_t>(std::max(wanted, 1)), 1, T_W_C.size()));
   if (threads == 1) {
-    std::vector<std::uint64_t> visited(words);
-    for (std::size_t n = 0; n < T_W_C.size(); ++n) out[n] = gainWith(T_W_C[n], intrinsics, visited);
+    Scratch scratch;
+    scratch.visited.resize(words);
+    for (std::size_t n = 0; n < T_W_C.size(); ++n) out[n] = gainWith(T_W_C[n], intrinsics, scratch);
     return out;
   }
   // Views handed out one at a time (their costs differ several-fold with distance); each view's
   // count is independent, so results never depend on the thread count or the schedule.
   std::atomic<std::size_t> next{0};
   const auto work = [&] {
-    std::vector<std::uint64_t> visited(words);
+    Scratch scratch;
+    scratch.visited.resize(words);
     for (std::size_t n = next.fetch_add(1, std::memory_order_relaxed); n < T_W_C.size();
          n = next.fetch_add(1, std::memory_order_relaxed))
-      out[n] = gainWith(T_W_C[n], intrinsics, visited);
+      out[n] = gainWith(T_W_C[n], intrinsics, scratch);
   };
   std::vector<std::thread> pool;
   pool.reserve(threads - 1);
@@ -202,8 +283,7 @@ std::vector<std::int64_t> RearSideInformationGain::gains(const std::vector<Eigen
 }
 
 std::int64_t RearSideInformationGain::gainWith(const Eigen::Isometry3d& T_W_C,
-                                               const CameraIntrinsics& in,
-                                               std::vector<std::uint64_t>& visited) const {
+                                               const CameraIntrinsics& in, Scratch& scratch) const {
   // 1. Pixel rectangle of the projected target box (clipped to z >= Config::kNearZ_m so a box straddling
   //    the image plane projects correctly), and the depth range of its corners.
   const Eigen::Isometry3d T_C_W = T_W_C.inverse();
@@ -267,10 +347,171 @@ std::int64_t RearSideInformationGain::gainWith(const Eigen::Isometry3d& T_W_C,
   const Eigen::Vector3d count_hi = (count_hi_ + Eigen::Vector3i::Ones()).cast<double>().array() + off;
   const int ioff = static_cast<int>(off);
   const double inv_t_step = 1.0 / t_step;
-  const auto r = static_cast<std::size_t>(res_);
 
-  // Pixel culling: the image rectangle of the countable region's box, one pixel wider; a ray
-  // outside it cannot reach a countable voxel. Only when that box lies wholly in front.
+  Scratch& sc = scratch;
+  // The ray lattice (rule 1): columns u_a and rows v_b, and their pixel ray components as
+  // CameraIntrinsics::pixelRay computes them.
+  sc.col_u.clear();
+  sc.ray_x.clear();
+  for (std::int64_t a = 0;; ++a) {
+    const double u = u_lo + static_cast<double>(a) * step.x();
+    if (u > u_hi) break;
+    sc.col_u.push_back(u);
+    sc.ray_x.push_back((u - in.cx_px) / in.fx_px);
+  }
+  sc.row_v.clear();
+  sc.ray_y.clear();
+  for (std::int64_t b = 0;; ++b) {
+    const double v = v_lo + static_cast<double>(b) * step.y();
+    if (v > v_hi) break;
+    sc.row_v.push_back(v);
+    sc.ray_y.push_back((v - in.cy_px) / in.fy_px);
+  }
+  const std::size_t n_cols = sc.col_u.size(), n_rows = sc.row_v.size();
+  // Ray parameters of the samples, t_n = t_min + n t_step as rule 2 writes it.
+  sc.t.resize(static_cast<std::size_t>(n_samples));
+  for (std::int64_t n = 0; n < n_samples; ++n)
+    sc.t[static_cast<std::size_t>(n)] = t_min + static_cast<double>(n) * t_step;
+
+  const double* const tn = sc.t.data();
+  const std::uint8_t* const cls = cls_.data();
+  std::uint64_t* const visited = sc.visited.data();
+  std::fill(sc.visited.begin(), sc.visited.end(), 0);
+  std::int64_t count = 0;
+
+  // Grid-unit direction of the ray through lattice point (a, b), exactly as rules 2-3 write it
+  // (the reference's arithmetic, so the samples are bit for bit the same).
+  const auto direction = [&](std::size_t a, std::size_t b) -> Eigen::Vector3d {
+    const Eigen::Vector3d d_C(sc.ray_x[a], sc.ray_y[b], 1.0);
+    const Eigen::Vector3d d_W = R_W_C * d_C.normalized();
+    return d_W / voxel_m_;
+  };
+  // Rules 3-5 on samples n_lo .. n_hi of one ray; every sample before n_lo must be negative and
+  // uncountable (outside the grid, or known to lie in no positive or countable voxel).
+  const auto march = [&](const Eigen::Vector3d& gd, std::int64_t n_lo, std::int64_t n_hi) {
+    count += marchRay(cls, static_cast<unsigned>(res_), tn, go, gd, ioff, n_lo, n_hi, visited);
+  };
+
+  // Ray ranges from the blocks (see the constructor): a sample in a positive or countable voxel
+  // lies in some block's box of such voxels, a countable one in a block's box of countable
+  // voxels. A box wholly in front of the camera images into the rectangle of its projected
+  // corners, and its points lie between the box's nearest and farthest distance from the camera
+  // centre, which is the ray parameter t of a point on a ray (unit direction). So per ray:
+  // t_first = the least nearest distance over the boxes of interesting voxels whose rectangle
+  // holds the ray's pixel, t_last = the largest farthest distance over the countable boxes; a
+  // ray under no countable box cannot count, samples before t_first are negative and
+  // uncountable, samples after t_last cannot count. (The boxes are grown by 1e-6 voxel and the
+  // ranges by a sample, far above the rounding of the ray arithmetic.)
+  const std::size_t n_rays = n_cols * n_rows;
+  bool splat = n_rays <= kMaxSplatRays;
+  if (splat) {
+    const double inf = std::numeric_limits<double>::infinity();
+    sc.t_first.assign(n_rays, inf);
+    sc.t_last.assign(n_rays, -inf);
+    const Eigen::Vector3d o_W = T_W_C.translation();
+    const Eigen::Matrix3d R_C_W = T_C_W.linear();
+    const double inv_su = 1.0 / step.x(), inv_sv = 1.0 / step.y();
+    // The lattice rectangle [a0, a1] x [b0, b1] under the box's image; false if the box is not
+    // wholly in front (no splatting then), empty rectangles have a0 > a1 or b0 > b1.
+    const auto footprint = [&](const BlockBox& box, std::ptrdiff_t& a0, std::ptrdiff_t& a1,
+                               std::ptrdiff_t& b0, std::ptrdiff_t& b1) {
+      const Eigen::Vector3d p0 = T_C_W * box.lo_W;
+      const Eigen::Vector3d e = box.hi_W - box.lo_W;
+      const Eigen::Vector3d ex = R_C_W.col(0) * e.x(), ey = R_C_W.col(1) * e.y(),
+                            ez = R_C_W.col(2) * e.z();
+      // The 8 corners (bit 0: +ex, bit 1: +ey, bit 2: +ez) per coordinate, plain arrays.
+      std::array<double, 8> px{}, py{}, pz{};
+      const auto corners = [](std::array<double, 8>& q, double q0, double dx, double dy, double dz) {
+        q[0] = q0;
+        q[1] = q0 + dx;
+        q[2] = q0 + dy;
+        q[3] = q[1] + dy;
+        for (std::size_t c = 0; c < 4; ++c) q[c + 4] = q[c] + dz;
+      };
+      corners(px, p0.x(), ex.x(), ey.x(), ez.x());
+      corners(py, p0.y(), ex.y(), ey.y(), ez.y());
+      corners(pz, p0.z(), ex.z(), ey.z(), ez.z());
+      double zmin = pz[0];
+      for (std::size_t c = 1; c < 8; ++c) zmin = std::min(zmin, pz[c]);
+      if (!(zmin >= kSplatNearZ_m)) return false;
+      std::array<double, 8> wu{}, wv{};
+      for (std::size_t c = 0; c < 8; ++c) {
+        const double iz = 1.0 / pz[c];
+        wu[c] = px[c] * iz;
+        wv[c] = py[c] * iz;
+      }
+      double wu0 = wu[0], wu1 = wu[0], wv0 = wv[0], wv1 = wv[0];
+      for (std::size_t c = 1; c < 8; ++c) {
+        wu0 = std::min(wu0, wu[c]);
+        wu1 = std::max(wu1, wu[c]);
+        wv0 = std::min(wv0, wv[c]);
+        wv1 = std::max(wv1, wv[c]);
+      }
+      // fx, fy > 0 (validated), so the extremes of u = fx x / z + cx are at those of x / z.
+      const double umin = in.fx_px * wu0 + in.cx_px, umax = in.fx_px * wu1 + in.cx_px;
+      const double vmin = in.fy_px * wv0 + in.cy_px, vmax = in.fy_px * wv1 + in.cy_px;
+      // Lattice index ranges (1e-6 of a step wider), clamped before conversion.
+      const auto span = [](double x0, double x1, double origin, double inv_s, std::size_t n,
+                           std::ptrdiff_t& lo, std::ptrdiff_t& hi) {
+        const double top = static_cast<double>(n) - 1.0;
+        lo = static_cast<std::ptrdiff_t>(std::clamp(std::ceil((x0 - origin) * inv_s - 1e-6), 0.0, top + 1.0));
+        hi = static_cast<std::ptrdiff_t>(std::clamp(std::floor((x1 - origin) * inv_s + 1e-6), -1.0, top));
+      };
+      span(umin, umax, u_lo, inv_su, n_cols, a0, a1);
+      span(vmin, vmax, v_lo, inv_sv, n_rows, b0, b1);
+      return true;
+    };
+    for (const BlockBox& box : interesting_boxes_) {
+      std::ptrdiff_t a0 = 0, a1 = -1, b0 = 0, b1 = -1;
+      if (!footprint(box, a0, a1, b0, b1)) {
+        splat = false;
+        break;
+      }
+      if (a0 > a1 || b0 > b1) continue;
+      const double near = (o_W - o_W.cwiseMax(box.lo_W).cwiseMin(box.hi_W)).norm();
+      for (std::ptrdiff_t b = b0; b <= b1; ++b) {
+        double* row = sc.t_first.data() + static_cast<std::size_t>(b) * n_cols;
+        for (std::ptrdiff_t a = a0; a <= a1; ++a) row[a] = std::min(row[a], near);
+      }
+    }
+    if (splat)
+      for (const BlockBox& box : countable_boxes_) {
+        std::ptrdiff_t a0 = 0, a1 = -1, b0 = 0, b1 = -1;
+        if (!footprint(box, a0, a1, b0, b1)) {
+          splat = false;
+          break;
+        }
+        if (a0 > a1 || b0 > b1) continue;
+        const double far = (o_W - box.lo_W).cwiseAbs().cwiseMax((o_W - box.hi_W).cwiseAbs()).norm();
+        for (std::ptrdiff_t b = b0; b <= b1; ++b) {
+          double* row = sc.t_last.data() + static_cast<std::size_t>(b) * n_cols;
+          for (std::ptrdiff_t a = a0; a <= a1; ++a) row[a] = std::max(row[a], far);
+        }
+      }
+  }
+  if (splat) {
+    // Rays to march with their sample ranges, then their directions (a tight loop, so the
+    // divisions of consecutive rays overlap), then the marches.
+    sc.jobs.clear();
+    for (std::size_t b = 0; b < n_rows; ++b)
+      for (std::size_t a = 0; a < n_cols; ++a) {
+        const double t_last = sc.t_last[b * n_cols + a];
+        if (t_last == -std::numeric_limits<double>::infinity()) continue;
+        const double t_first = sc.t_first[b * n_cols + a];
+        const std::int64_t n_lo = std::max<std::int64_t>(0, floorIndex((t_first - t_min) * inv_t_step) - 1);
+        const std::int64_t n_hi =
+            std::min<std::int64_t>(n_samples - 1, floorIndex((t_last - t_min) * inv_t_step) + 1);
+        if (n_lo > n_hi) continue;
+        sc.jobs.push_back({Eigen::Vector3d::Zero(), n_lo, n_hi, a, b});
+      }
+    for (Scratch::RayJob& job : sc.jobs) job.gd = direction(job.a, job.b);
+    for (const Scratch::RayJob& job : sc.jobs) march(job.gd, job.n_lo, job.n_hi);
+    return count;
+  }
+
+  // Otherwise (a box reaches behind the near plane, or a huge lattice): slab tests per ray.
+  // Pixel culling first: the image rectangle of the countable region's box, one pixel wider; a
+  // ray outside it cannot reach a countable voxel. Only when that box lies wholly in front.
   double cu_lo = u_lo, cu_hi = u_hi, cv_lo = v_lo, cv_hi = v_hi;
   {
     double pu0 = std::numeric_limits<double>::infinity(), pu1 = -pu0, pv0 = pu0, pv1 = -pu0;
@@ -298,35 +539,15 @@ std::int64_t RearSideInformationGain::gainWith(const Eigen::Isometry3d& T_W_C,
       cv_hi = std::min(cv_hi, pv1 + 1.0);
     }
   }
-
-  // Pixel ray components per column and row, as CameraIntrinsics::pixelRay computes them.
-  std::vector<double> ray_x, ray_y;
-  for (std::int64_t a = 0;; ++a) {
-    const double u = u_lo + static_cast<double>(a) * step.x();
-    if (u > u_hi) break;
-    ray_x.push_back((u - in.cx_px) / in.fx_px);
-  }
-  for (std::int64_t b = 0;; ++b) {
-    const double v = v_lo + static_cast<double>(b) * step.y();
-    if (v > v_hi) break;
-    ray_y.push_back((v - in.cy_px) / in.fy_px);
-  }
-
-  std::fill(visited.begin(), visited.end(), 0);
-  std::int64_t count = 0;
-  for (std::int64_t a = 0;; ++a) {
-    const double u = u_lo + static_cast<double>(a) * step.x();
-    if (u > u_hi || u > cu_hi) break;
+  for (std::size_t a = 0; a < n_cols; ++a) {
+    const double u = sc.col_u[a];
+    if (u > cu_hi) break;
     if (u < cu_lo) continue;
-    for (std::int64_t b = 0;; ++b) {
-      const double v = v_lo + static_cast<double>(b) * step.y();
-      if (v > v_hi || v > cv_hi) break;
+    for (std::size_t b = 0; b < n_rows; ++b) {
+      const double v = sc.row_v[b];
+      if (v > cv_hi) break;
       if (v < cv_lo) continue;
-      // Direction and grid-unit vectors exactly as rule 2-3 writes them (the reference's
-      // arithmetic, so the samples are bit for bit the same).
-      const Eigen::Vector3d d_C(ray_x[static_cast<std::size_t>(a)], ray_y[static_cast<std::size_t>(b)], 1.0);
-      const Eigen::Vector3d d_W = R_W_C * d_C.normalized();
-      const Eigen::Vector3d gd = d_W / voxel_m_;
+      const Eigen::Vector3d gd = direction(a, b);
       const Eigen::Vector3d inv = gd.cwiseInverse();
       // Rays that never reach a countable voxel cannot score: skip them without marching.
       double c0 = 0, c1 = 0, g0 = 0, g1 = 0;
@@ -337,32 +558,7 @@ std::int64_t RearSideInformationGain::gainWith(const Eigen::Isometry3d& T_W_C,
       const std::int64_t n_lo = std::max<std::int64_t>(0, floorIndex((g0 - t_min) * inv_t_step) - 1);
       const std::int64_t n_hi =
           std::min<std::int64_t>(n_samples - 1, floorIndex((std::min(g1, c1) - t_min) * inv_t_step) + 1);
-      bool have_prev = n_lo > 0;
-      std::uint8_t prev_neg = kNegative;
-      for (std::int64_t n = n_lo; n <= n_hi; ++n) {
-        const double t = t_min + static_cast<double>(n) * t_step;
-        const int i = static_cast<int>(go.x() + t * gd.x()) - ioff;
-        const int j = static_cast<int>(go.y() + t * gd.y()) - ioff;
-        const int k = static_cast<int>(go.z() + t * gd.z()) - ioff;
-        std::uint8_t c = kNegative;
-        std::size_t idx = 0;
-        if (static_cast<unsigned>(i) < r && static_cast<unsigned>(j) < r &&
-            static_cast<unsigned>(k) < r) {
-          idx = (static_cast<std::size_t>(i) * r + static_cast<std::size_t>(j)) * r +
-                static_cast<std::size_t>(k);
-          c = cls_[idx];
-        }
-        const std::uint8_t neg = c & kNegative;
-        if (have_prev && neg != prev_neg) break;  // first sign flip: this sample is past the cut
-        if (c & kCountable) {
-          std::uint64_t& word = visited[idx >> 6];
-          const std::uint64_t bit = std::uint64_t{1} << (idx & 63);
-          count += (word & bit) == 0 ? 1 : 0;
-          word |= bit;
-        }
-        prev_neg = neg;
-        have_prev = true;
-      }
+      march(gd, n_lo, n_hi);
     }
   }
   return count;

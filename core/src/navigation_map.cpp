@@ -1,11 +1,13 @@
 #include "apm/core/navigation_map.hpp"
 
 #include <algorithm>
+#include <barrier>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace apm::core {
 
@@ -130,7 +132,7 @@ void runWalk(const WalkState& w, std::uint8_t pass_mark, std::uint8_t end_mark) 
 }  // namespace
 
 void NavigationMap::walk(const Eigen::Vector3d& g0, const Eigen::Vector3d& g1,
-                         std::uint8_t pass_mark, std::uint8_t end_mark) {
+                         std::uint8_t pass_mark, std::uint8_t end_mark, std::uint8_t* marks) const {
   // The arithmetic (clipping, start voxel, t_max, t_delta) is that of the textbook walk, so the
   // voxel set does not depend on how the loop is written; only the bookkeeping is cheaper (a
   // pointer into the padded mark grid, no bounds checks, no end-voxel coordinate compare).
@@ -172,7 +174,7 @@ void NavigationMap::walk(const Eigen::Vector3d& g0, const Eigen::Vector3d& g1,
     }
   }
   // The end voxel, if the segment ends inside the grid (else a pointer the walk never reaches).
-  w.m = mark_.data() + offset;
+  w.m = marks + offset;
   w.end = nullptr;
   if (t_exit >= 1.0) {
     std::ptrdiff_t e_offset = 0;
@@ -182,18 +184,28 @@ void NavigationMap::walk(const Eigen::Vector3d& g0, const Eigen::Vector3d& g1,
       if (e < 0 || e >= n[a]) inside = false;
       e_offset += (e + 1) * stride[a];
     }
-    if (inside) w.end = mark_.data() + e_offset;
+    if (inside) w.end = marks + e_offset;
   }
   runWalk(w, pass_mark, end_mark);
 }
 
-void NavigationMap::applyMarks() {
+void NavigationMap::applyMarks(int iy_begin, int iy_end, std::uint8_t* const* extra,
+                               int n_extra) {
   const float hit = config_.log_odds_hit, miss = config_.log_odds_miss;
   const float lo = config_.log_odds_min, hi = config_.log_odds_max;
   const std::size_t nz = static_cast<std::size_t>(nz_);
-  for (int iy = 0; iy < nxy_; ++iy) {
+  for (int iy = iy_begin; iy < iy_end; ++iy) {
     for (int ix = 0; ix < nxy_; ++ix) {
-      std::uint8_t* mk = mark_.data() + (iy + 1) * mark_stride_y_ + (ix + 1) * mark_stride_x_ + 1;
+      const std::ptrdiff_t column = (iy + 1) * mark_stride_y_ + (ix + 1) * mark_stride_x_ + 1;
+      std::uint8_t* mk = mark_.data() + column;
+      // Other threads' marks of this column first (OR: hit wins, as in one pass), cleared.
+      for (int e = 0; e < n_extra; ++e) {
+        std::uint8_t* xk = extra[e] + column;
+        for (std::size_t iz = 0; iz < nz; ++iz) {
+          mk[iz] = static_cast<std::uint8_t>(mk[iz] | xk[iz]);
+          xk[iz] = 0;
+        }
+      }
       // Skip untouched columns a word at a time.
       std::uint64_t any = 0;
       std::size_t k = 0;
@@ -217,6 +229,11 @@ void NavigationMap::applyMarks() {
 
 void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& intrinsics,
                               const Eigen::Isometry3d& T_W_C) {
+  integrate(depth, intrinsics, T_W_C, 1);
+}
+
+void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& intrinsics,
+                              const Eigen::Isometry3d& T_W_C, int num_threads) {
   if (const std::string err = intrinsics.validate(); !err.empty())
     throw std::invalid_argument("NavigationMap::integrate: intrinsics: " + err);
   if (depth.width_px != intrinsics.width_px || depth.height_px != intrinsics.height_px ||
@@ -252,11 +269,12 @@ void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& i
     num_pos[a] = c + 1 - g_o[a];
     num_neg[a] = c - g_o[a];
   }
-  const auto walkFromCamera = [&](const Eigen::Vector3d& p_W, std::uint8_t end_mark) {
+  const auto walkFromCamera = [&](const Eigen::Vector3d& p_W, std::uint8_t end_mark,
+                                  std::uint8_t* marks) {
     const Eigen::Vector3d g1 = toGrid(p_W);
     if (!cam_inside || !(g1.x() >= 0.0 && g1.x() < n[0] && g1.y() >= 0.0 && g1.y() < n[1] &&
                          g1.z() >= 0.0 && g1.z() < n[2])) {
-      walk(g_o, g1, kMiss, end_mark);
+      walk(g_o, g1, kMiss, end_mark, marks);
       return;
     }
     const Eigen::Vector3d dir = g1 - g_o;
@@ -279,8 +297,8 @@ void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& i
         w.t_max[a] = std::numeric_limits<double>::infinity();
       }
     }
-    w.m = mark_.data() + cam_offset;
-    w.end = mark_.data() + e_offset;
+    w.m = marks + cam_offset;
+    w.end = marks + e_offset;
     runWalk(w, kMiss, end_mark);
   };
   // Pixel ray components per sampled column and row (as CameraIntrinsics::pixelRay).
@@ -288,54 +306,99 @@ void NavigationMap::integrate(const DepthImage& depth, const CameraIntrinsics& i
   ray_y_.resize(static_cast<std::size_t>(rows));
   for (int c = 0; c < cols; ++c) ray_x_[static_cast<std::size_t>(c)] = intrinsics.pixelRay(c * stride, 0).x();
   for (int r = 0; r < rows; ++r) ray_y_[static_cast<std::size_t>(r)] = intrinsics.pixelRay(0, r * stride).y();
-  for (int v = 0; v < depth.height_px; v += stride) {
-    const float* row = depth.depth_m.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width_px);
-    const double ry = ray_y_[static_cast<std::size_t>(v / stride)];
-    for (int u = 0; u < depth.width_px; u += stride) {
-      const double d = row[u];
-      if (!(d > 0.0) || !std::isfinite(d)) continue;
-      const Eigen::Vector3d ray_W = R * Eigen::Vector3d(ray_x_[static_cast<std::size_t>(u / stride)], ry, 1.0);
-      const double ray_norm = ray_W.norm();
-      const double length = d * ray_norm;
-      if (length > config_.max_range_m) {
-        walkFromCamera(o + ray_W * (config_.max_range_m / ray_norm), 0);
-        continue;
-      }
-      const Eigen::Vector3d p = o + d * ray_W;
-      if (p.z() < config_.floor_max_z_m) {
-        const Eigen::Vector2d g = (p.head<2>() - origin_W_.head<2>()) / config_.cell_m;
-        const int ix = static_cast<int>(std::floor(g.x())), iy = static_cast<int>(std::floor(g.y()));
-        if (ix >= 0 && iy >= 0 && ix < nxy_ && iy < nxy_)
-          floor_seen_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nxy_) +
-                      static_cast<std::size_t>(ix)] = 1;
-        // The end voxel gets nothing, so a floor point never clears its own voxel.
-        walkFromCamera(p, 0);
-      } else {
-        walkFromCamera(p, kHit);
-        if (fill)
-          ends_[static_cast<std::size_t>(v / stride) * static_cast<std::size_t>(cols) +
-                static_cast<std::size_t>(u / stride)] = p.cast<float>();
+  // The rays of sampled rows r_first, r_first + r_step, ..., marking `marks` and `floor`.
+  const auto rayRows = [&](int r_first, int r_step, std::uint8_t* marks, std::uint8_t* floor) {
+    for (int v = r_first * stride; v < depth.height_px; v += r_step * stride) {
+      const float* row = depth.depth_m.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width_px);
+      const double ry = ray_y_[static_cast<std::size_t>(v / stride)];
+      for (int u = 0; u < depth.width_px; u += stride) {
+        const double d = row[u];
+        if (!(d > 0.0) || !std::isfinite(d)) continue;
+        const Eigen::Vector3d ray_W = R * Eigen::Vector3d(ray_x_[static_cast<std::size_t>(u / stride)], ry, 1.0);
+        const double ray_norm = ray_W.norm();
+        const double length = d * ray_norm;
+        if (length > config_.max_range_m) {
+          walkFromCamera(o + ray_W * (config_.max_range_m / ray_norm), 0, marks);
+          continue;
+        }
+        const Eigen::Vector3d p = o + d * ray_W;
+        if (p.z() < config_.floor_max_z_m) {
+          const Eigen::Vector2d g = (p.head<2>() - origin_W_.head<2>()) / config_.cell_m;
+          const int ix = static_cast<int>(std::floor(g.x())), iy = static_cast<int>(std::floor(g.y()));
+          if (ix >= 0 && iy >= 0 && ix < nxy_ && iy < nxy_)
+            floor[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nxy_) +
+                  static_cast<std::size_t>(ix)] = 1;
+          // The end voxel gets nothing, so a floor point never clears its own voxel.
+          walkFromCamera(p, 0, marks);
+        } else {
+          walkFromCamera(p, kHit, marks);
+          if (fill)
+            ends_[static_cast<std::size_t>(v / stride) * static_cast<std::size_t>(cols) +
+                  static_cast<std::size_t>(u / stride)] = p.cast<float>();
+        }
       }
     }
-  }
-  if (fill) {
-    // Surface fill: neighbouring samples on the same surface (end points closer than the gap)
-    // also mark the voxels between them as hits, so a surface seen at a grazing angle (a table
-    // top from across the room) has no holes between the sparse ray end points.
-    const double gap2 = config_.surface_fill_max_gap_m * config_.surface_fill_max_gap_m;
+  };
+  // Surface fill: neighbouring samples on the same surface (end points closer than the gap)
+  // also mark the voxels between them as hits, so a surface seen at a grazing angle (a table
+  // top from across the room) has no holes between the sparse ray end points. Rows
+  // r_first, r_first + r_step, ... with their right and lower neighbours (all rays' end points
+  // are known by then).
+  const double gap2 = config_.surface_fill_max_gap_m * config_.surface_fill_max_gap_m;
+  const auto fillRows = [&](int r_first, int r_step, std::uint8_t* marks) {
+    if (!fill) return;
     const auto hitLine = [&](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
       if (!b.allFinite() || (a - b).cast<double>().squaredNorm() > gap2) return;
-      walk(toGrid(a.cast<double>()), toGrid(b.cast<double>()), kHit, kHit);
+      walk(toGrid(a.cast<double>()), toGrid(b.cast<double>()), kHit, kHit, marks);
     };
-    for (int r = 0; r < rows; ++r)
+    for (int r = r_first; r < rows; r += r_step)
       for (int c = 0; c < cols; ++c) {
         const Eigen::Vector3f& a = ends_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)];
         if (!a.allFinite()) continue;
         if (c + 1 < cols) hitLine(a, ends_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c + 1)]);
         if (r + 1 < rows) hitLine(a, ends_[static_cast<std::size_t>(r + 1) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)]);
       }
+  };
+
+  // Every voxel's marks are an OR over the rays and lines through it, and the floor cells a
+  // union: split over threads (interleaved rows, as far rays cluster in the upper rows; each
+  // thread with its own mark grid and floor cells, merged afterwards), the result is the same
+  // as in one pass.
+  const int threads = std::clamp(num_threads, 1, std::max(1, std::min(rows, nxy_) / 8));
+  if (threads == 1) {
+    rayRows(0, 1, mark_.data(), floor_seen_.data());
+    fillRows(0, 1, mark_.data());
+    applyMarks(0, nxy_, nullptr, 0);
+    return;
   }
-  applyMarks();
+  while (extra_marks_.size() < static_cast<std::size_t>(threads - 1)) {
+    extra_marks_.push_back(mark_);  // between images mark_ holds only the padding marks
+    extra_floor_.emplace_back(floor_seen_.size(), std::uint8_t{0});
+  }
+  std::vector<std::uint8_t*> extra(static_cast<std::size_t>(threads - 1));
+  for (int t = 0; t + 1 < threads; ++t) extra[static_cast<std::size_t>(t)] = extra_marks_[static_cast<std::size_t>(t)].data();
+  std::barrier sync(threads);
+  const auto part = [&](int t) {
+    std::uint8_t* marks = t == 0 ? mark_.data() : extra[static_cast<std::size_t>(t - 1)];
+    std::uint8_t* floor =
+        t == 0 ? floor_seen_.data() : extra_floor_[static_cast<std::size_t>(t - 1)].data();
+    rayRows(t, threads, marks, floor);
+    sync.arrive_and_wait();  // the fill reads end points of the next row
+    fillRows(t, threads, marks);
+    sync.arrive_and_wait();  // all marks are in
+    // Disjoint bands of grid columns: merge the threads' marks and apply them.
+    applyMarks(nxy_ * t / threads, nxy_ * (t + 1) / threads, extra.data(), threads - 1);
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(threads - 1));
+  for (int t = 1; t < threads; ++t) pool.emplace_back(part, t);
+  part(0);
+  for (auto& th : pool) th.join();
+  for (auto& f : extra_floor_)
+    for (std::size_t i = 0; i < floor_seen_.size(); ++i) {
+      floor_seen_[i] = static_cast<std::uint8_t>(floor_seen_[i] | f[i]);
+      f[i] = 0;
+    }
 }
 
 void NavigationMap::markFree(const Eigen::Vector2d& centre_W, double radius_m) {

@@ -52,7 +52,7 @@ Perception::Perception(const Aabb& rough_target_W, std::shared_ptr<const GraspDe
 double Perception::integrate(const Observation& obs) {
   const auto t0 = Clock::now();
   tsdf_.integrate(obs.depth, obs.intrinsics, obs.T_W_C);
-  navmap_.integrate(obs.depth, obs.intrinsics, obs.T_W_C);
+  navmap_.integrate(obs.depth, obs.intrinsics, obs.T_W_C, config_.tsdf.num_threads);
   if (config_.base_free_radius_m > 0.0)
     navmap_.markFree(obs.base.position(), config_.base_free_radius_m);
   ++views_integrated_;

@@ -38,10 +38,15 @@
 //     target box widened by box_margin_m (inclusive; the reference compares integer voxel indices,
 //     i.e. min corners, strictly). IG = number of distinct such voxels.
 //
-// Speed (same samples, fewer looked at): a class byte per voxel; rays culled in the image and
-// clipped (slab test) to the grid and to the bounding box of countable voxels, so only samples
-// from grid entry to that box's exit are looked at; exit at the cut; one reused bitset per
-// thread. (Skipping empty space with a brick distance field was measured slower: rays are short.)
+// Speed (same samples, fewer looked at): a class byte per voxel; per view, the boxes around the
+// positive-or-countable voxels of each 5^3 block and around the countable ones are projected
+// into the image ("splatted" onto the ray lattice): a ray under no countable box is not cast at
+// all, and a cast ray looks only at its samples between the nearest interesting box and the
+// farthest countable box over its pixel (before that every sample is negative and uncountable,
+// after it none counts). Views for which a box reaches behind the camera fall back to slab tests
+// against the grid and the countable voxels' bounding box. Exit at the cut; one reused bitset per
+// thread. (Skipping empty space with a voxel distance field was measured slower: rays are short,
+// and each jump waits for the load that decides it.)
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -118,8 +123,28 @@ class RearSideInformationGain {
   [[nodiscard]] const Aabb& countBox_W() const { return count_box_W_; }
 
  private:
+  // Per-thread buffers reused across views.
+  struct Scratch {
+    std::vector<std::uint64_t> visited;  // counted voxels, one bit each
+    std::vector<double> col_u, ray_x;    // per column of rays: u and the pixel ray's x
+    std::vector<double> row_v, ray_y;    // per row of rays: v and the pixel ray's y
+    std::vector<double> t;               // per sample: t_n
+    std::vector<double> t_first, t_last;  // per ray: range that can matter (block splats)
+    struct RayJob {
+      Eigen::Vector3d gd;         // grid-unit direction
+      std::int64_t n_lo, n_hi;    // samples to march
+      std::size_t a, b;           // lattice column and row
+    };
+    std::vector<RayJob> jobs;
+  };
+  // Axis-aligned world box around a block's positive-or-countable (or countable) voxels.
+  struct BlockBox {
+    Eigen::Vector3d lo_W, hi_W;
+  };
+  static constexpr std::size_t kMaxSplatRays = std::size_t{1} << 20;  // larger lattices: slabs
+  static constexpr double kSplatNearZ_m = 1e-3;  // boxes nearer the image plane: slabs
   std::int64_t gainWith(const Eigen::Isometry3d& T_W_C, const CameraIntrinsics& intrinsics,
-                        std::vector<std::uint64_t>& visited) const;
+                        Scratch& scratch) const;
 
   Config config_;
   Aabb target_box_W_;
@@ -130,6 +155,8 @@ class RearSideInformationGain {
   std::vector<std::uint8_t> cls_;  // per voxel: kNegative | kCountable bits
   std::int64_t countable_ = 0;
   Eigen::Vector3i count_lo_{0, 0, 0}, count_hi_{-1, -1, -1};  // index bounds of countable voxels
+  std::vector<BlockBox> interesting_boxes_;  // per block of voxels: its positive or countable ones
+  std::vector<BlockBox> countable_boxes_;    // per block of voxels: its countable ones
 };
 
 // One-off conveniences (precompute + score).

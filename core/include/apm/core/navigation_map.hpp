@@ -75,6 +75,10 @@ class NavigationMap {
 
   void integrate(const DepthImage& depth, const CameraIntrinsics& intrinsics,
                  const Eigen::Isometry3d& T_W_C);
+  // The same with the rays split over num_threads threads (<= 1: none spawned); the map is the
+  // same for any thread count.
+  void integrate(const DepthImage& depth, const CameraIntrinsics& intrinsics,
+                 const Eigen::Isometry3d& T_W_C, int num_threads);
   // Declares a disk known free (e.g. the robot's own footprint at start): its obstacle-band
   // voxels are set to log_odds_min and the floor is marked seen. Later hits can still override.
   void markFree(const Eigen::Vector2d& centre_W, double radius_m);
@@ -108,12 +112,13 @@ class NavigationMap {
   // [ix, ix + 1) x [iy, iy + 1) x [iz, iz + 1)) clipped to the grid box: every voxel before the
   // end voxel gets pass_mark, the end voxel (if the segment ends inside the grid) end_mark.
   void walk(const Eigen::Vector3d& g0, const Eigen::Vector3d& g1, std::uint8_t pass_mark,
-            std::uint8_t end_mark);
+            std::uint8_t end_mark, std::uint8_t* marks) const;  // marks: a padded mark grid
   [[nodiscard]] Eigen::Vector3d toGrid(const Eigen::Vector3d& p_W) const {
     return (p_W - origin_W_).cwiseQuotient(scale_);
   }
-  // Applies the marks to the log-odds and clears them.
-  void applyMarks();
+  // Applies the marks of grid rows [iy_begin, iy_end) to the log-odds and clears them, after
+  // OR-ing in (and clearing) those of n_extra more mark grids (other integration threads').
+  void applyMarks(int iy_begin, int iy_end, std::uint8_t* const* extra, int n_extra);
 
   Config config_;
   int nxy_;
@@ -125,6 +130,8 @@ class NavigationMap {
   std::vector<std::uint8_t> mark_;      // padded grid, (nxy + 2)^2 columns of nz + 2
   std::ptrdiff_t mark_stride_x_ = 0;    // padded strides (z: 1)
   std::ptrdiff_t mark_stride_y_ = 0;
+  std::vector<std::vector<std::uint8_t>> extra_marks_;  // per extra integration thread: marks
+  std::vector<std::vector<std::uint8_t>> extra_floor_;  // and floor cells seen
   std::vector<Eigen::Vector3f> ends_;
   std::vector<double> ray_x_, ray_y_;  // pixel ray components per sampled column / row
 };

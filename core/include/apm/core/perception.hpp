@@ -16,7 +16,7 @@
 namespace apm::core {
 
 struct PerceptionConfig {
-  TsdfVolumeConfig tsdf;
+  TsdfVolumeConfig tsdf;  // tsdf.num_threads: threads of both integrations (TSDF, navigation map)
   NavigationMapConfig navigation;  // centre_W is replaced by the target's xy
   GraspStabilityConfig stability;
   // The base's own footprint is free (its floor is hidden from the head camera); 0 = off.
@@ -43,7 +43,8 @@ class Perception {
   Perception(const Aabb& rough_target_W, std::shared_ptr<const GraspDetector> detector,
              const Config& config = Config{});
 
-  // Integrates the depth image into the TSDF and the navigation map; returns the time in ms.
+  // Integrates the depth image into the TSDF and the navigation map (each with
+  // config.tsdf.num_threads threads; the result does not depend on it); returns the time in ms.
   double integrate(const Observation& observation);
   // Views integrated since the last reset() (resetTarget() keeps the count: the view budget
   // spans the episode).
