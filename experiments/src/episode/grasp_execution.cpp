@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
 #include <memory>
 #include <utility>
 
@@ -57,6 +60,8 @@ std::string GraspExecutionConfig::validate() const {
   if (const auto e = torso_ik.validate(); !e.empty()) err += "torso_ik: " + e;
   if (const auto e = judge.validate(); !e.empty()) err += "judge: " + e;
   if (const auto e = gripper.validate(); !e.empty()) err += "gripper: " + e;
+  if (base_yaw_count < 1 || base_yaw_count > 64) err += "base_yaw_count must be in [1, 64]; ";
+  if (max_candidates < 1 || max_candidates > 128) err += "max_candidates must be in [1, 128]; ";
   return err;
 }
 
@@ -75,58 +80,85 @@ GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>
   Eigen::Isometry3d T_W_T = grasp.T_W_G;  // TIAGo grasping frame: x = approach
   T_W_T.linear() = grasp.T_W_G.linear() * robot::tiagoFromVgnGraspRotation();
 
-  // The arm the map rates higher first (ties: right, the reference's default arm).
-  std::array<robot::Arm, 2> arms{robot::Arm::Right, robot::Arm::Left};
-  if (reachability && reachability->query(robot::Arm::Left, T_W_T, base) >
-                          reachability->query(robot::Arm::Right, T_W_T, base))
-    std::swap(arms[0], arms[1]);
+  // Candidates (arm, base yaw): the reference solves IK for arm and base yaw together; here the
+  // base turns in place to base_yaw_count yaws and the reachability map orders them, best first
+  // (the policy's own yaw first on ties, then the right arm, the reference's default).
+  struct Candidate {
+    robot::Arm arm;
+    core::Pose2 base;
+    double score;
+    int order;
+  };
+  std::vector<Candidate> candidates;
+  for (int k = 0; k < config.base_yaw_count; ++k) {
+    // Offsets 0, +d, -d, +2d, ... so the policy's yaw comes first.
+    const int step = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
+    core::Pose2 b = base;
+    b.yaw_rad = core::wrapAngle(base.yaw_rad + step * 2.0 * std::numbers::pi / config.base_yaw_count);
+    for (const robot::Arm arm : {robot::Arm::Right, robot::Arm::Left}) {
+      const double score = reachability ? reachability->query(arm, T_W_T, b) : 0.0;
+      if (reachability && !(score > 0.0)) continue;
+      candidates.push_back({arm, b, score, static_cast<int>(candidates.size())});
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  if (static_cast<int>(candidates.size()) > config.max_candidates)
+    candidates.resize(static_cast<std::size_t>(config.max_candidates));
+  if (candidates.empty()) {
+    result.outcome = EpisodeOutcome::NoIk;
+    result.detail = "no IK: the reachability map rates the grasp unreachable from every base yaw";
+    return result;
+  }
 
   const robot::CollisionScene collision_scene = armCollisionScene(scene);
-  const Eigen::Isometry3d T_B_T = base.toIsometry().inverse() * T_W_T;
-  std::string ik_failures;
-  for (const robot::Arm arm : arms) {
-    result.arm = robot::armName(arm);
-    // Torso height: IK over torso + arm from the home pose at mid torso.
-    const robot::IkSolver ik(model->armChain(arm), config.torso_ik);
+  // The most informative failure is kept: collision beats timeout beats no IK.
+  auto rank = [](EpisodeOutcome o) {
+    return o == EpisodeOutcome::Collided ? 3 : o == EpisodeOutcome::NoArmPlan ? 2 : 1;
+  };
+  result.outcome = EpisodeOutcome::NoIk;
+  result.detail = "no IK from any of " + std::to_string(candidates.size()) + " arm/yaw candidates";
+  for (const Candidate& c : candidates) {
+    const std::string who = std::string(robot::armName(c.arm)) + " arm, yaw " +
+                            std::to_string(c.base.yaw_rad) + " rad";
+    // Torso height: IK over torso + arm from the home pose at mid torso; then the highest torso,
+    // which lifts the elbow clear of the table for low grasps.
+    const robot::IkSolver ik(model->armChain(c.arm), config.torso_ik);
     robot::JointVector seed(robot::kArmDof);
     seed(0) = 0.5 * (model->torsoLower() + model->torsoUpper());
     seed.tail(7) = homeArmJoints();
-    const robot::IkResult solved = ik.solve(T_B_T, seed, rng);
-    if (!solved.ok()) {
-      ik_failures += std::string(robot::armName(arm)) + " arm: " + solved.reason + "; ";
-      continue;
-    }
-    result.torso_m = solved.q(0);
-    auto built =
-        robot::ArmCollisionChecker::create(model, arm, base, result.torso_m, collision_scene,
-                                           config.arm_collision);
-    if (!built.ok()) {
-      result.outcome = EpisodeOutcome::NoArmPlan;
-      result.detail = "collision model: " + built.error;
-      return result;
-    }
-    const robot::ArmPlan plan = robot::planArmToGrasp(*model, arm, base, *built.checker,
-                                                      homeArmJoints(), T_W_T, rng,
-                                                      config.arm_planner);
-    result.planning_s = plan.planning_s;
-    if (!plan.ok()) {
-      result.outcome = outcomeOf(plan.status);
-      result.detail = std::string(robot::armName(arm)) + " arm: " + plan.reason;
-      if (plan.status == robot::ArmPlanStatus::NoIk) {  // the other arm may still reach
-        ik_failures += result.detail + "; ";
+    const robot::IkResult solved = ik.solve(c.base.toIsometry().inverse() * T_W_T, seed, rng);
+    if (!solved.ok()) continue;
+    for (const double torso_m : {solved.q(0), model->torsoUpper()}) {
+      auto built = robot::ArmCollisionChecker::create(model, c.arm, c.base, torso_m,
+                                                      collision_scene, config.arm_collision);
+      if (!built.ok()) {
+        result.outcome = EpisodeOutcome::NoArmPlan;
+        result.detail = "collision model: " + built.error;
+        return result;
+      }
+      const robot::ArmPlan plan = robot::planArmToGrasp(*model, c.arm, c.base, *built.checker,
+                                                        homeArmJoints(), T_W_T, rng,
+                                                        config.arm_planner);
+      result.planning_s += plan.planning_s;
+      if (!plan.ok()) {
+        const EpisodeOutcome o = outcomeOf(plan.status);
+        if (rank(o) >= rank(result.outcome)) {
+          result.outcome = o;
+          result.detail = who + ", torso " + std::to_string(torso_m) + " m: " + plan.reason;
+        }
         continue;
       }
+      result.arm = robot::armName(c.arm);
+      result.torso_m = torso_m;
+      result.base = c.base;
+      const sim::GraspJudgeResult judged =
+          sim::judgeGrasp(scene, grasp.T_W_G, grasp.width_m, config.gripper, config.judge);
+      result.outcome = outcomeOf(judged.judgement);
+      result.detail = who + ", torso " + std::to_string(torso_m) + " m: " + judged.detail;
       return result;
     }
-    const sim::GraspJudgeResult judged =
-        sim::judgeGrasp(scene, grasp.T_W_G, grasp.width_m, config.gripper, config.judge);
-    result.outcome = outcomeOf(judged.judgement);
-    result.detail = std::string(robot::armName(arm)) + " arm, torso " +
-                    std::to_string(result.torso_m) + " m: " + judged.detail;
-    return result;
   }
-  result.outcome = EpisodeOutcome::NoIk;
-  result.detail = "no IK: " + ik_failures;
   return result;
 }
 

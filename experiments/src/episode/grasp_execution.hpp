@@ -1,6 +1,7 @@
 #pragma once
-// Executes a policy's Grasp in the simulator: pick the arm the reachability map rates higher (the
-// other is tried when the first has no IK), IK with the torso free to find the torso height,
+// Executes a policy's Grasp in the simulator: (arm, base yaw) candidates ordered by the
+// reachability map (the base turns in place, as the reference solves IK over arm and base yaw),
+// IK with the torso free to find the torso height (then the highest torso),
 // OMPL + FCL arm motion from the home configuration to the pre-grasp (5 cm back) and on to the
 // grasp against the simulator's true geometry (the target excluded: the gripper closes on it),
 // then the Bullet judge (gripper sweep along the approach, closing, 5 cm lift) decides the outcome.
@@ -41,13 +42,16 @@ struct GraspExecutionConfig {
   }();
   sim::GraspJudgeConfig judge;
   core::GripperModel gripper;
+  int base_yaw_count = 16;  // the base may turn in place to this many yaws (22.5 deg apart)
+  int max_candidates = 6;   // (arm, yaw) pairs tried, best reachability first
   [[nodiscard]] std::string validate() const;
 };
 
 struct GraspExecutionResult {
   EpisodeOutcome outcome = EpisodeOutcome::NoIk;
   std::string detail;
-  std::string arm;         // "left" / "right" (the arm tried last)
+  std::string arm;         // "left" / "right" of the executed plan; empty without one
+  core::Pose2 base;        // where the base stood for the executed plan
   double torso_m = 0.0;    // chosen torso height
   double planning_s = 0.0; // arm planning time
 };
