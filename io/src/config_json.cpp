@@ -85,41 +85,17 @@ void fromJson(const json& j, core::CameraConfig& out) {
   out = c;
 }
 
+// The readers live with the planner configs (planner_config_json.cpp), which embed these two;
+// here they start from the defaults.
 void fromJson(const json& j, core::TsdfVolume::Config& out) {
   core::TsdfVolume::Config c;
-  FieldReader r(j, "TsdfVolume::Config");
-  r.number("size_m", c.size_m);
-  r.integer("resolution", c.resolution);
-  r.number("truncation_m", c.truncation_m);
-  r.integer("num_threads", c.num_threads);
-  r.finish();
-  r.validate(c.validate());
+  fromJson(j, c, "TsdfVolume::Config");
   out = c;
 }
 
 void fromJson(const json& j, core::NavigationMap::Config& out) {
   core::NavigationMap::Config c;
-  FieldReader r(j, "NavigationMap::Config");
-  r.number("size_m", c.size_m);
-  r.number("cell_m", c.cell_m);
-  r.vec2("centre_W", c.centre_W);
-  r.number("min_z_m", c.min_z_m);
-  r.number("max_z_m", c.max_z_m);
-  r.number("voxel_z_m", c.voxel_z_m);
-  r.number("floor_max_z_m", c.floor_max_z_m);
-  r.number("min_obstacle_z_m", c.min_obstacle_z_m);
-  r.number("max_obstacle_z_m", c.max_obstacle_z_m);
-  r.number("max_range_m", c.max_range_m);
-  r.integer("pixel_stride", c.pixel_stride);
-  r.number("surface_fill_max_gap_m", c.surface_fill_max_gap_m);
-  r.number("log_odds_hit", c.log_odds_hit);
-  r.number("log_odds_miss", c.log_odds_miss);
-  r.number("log_odds_min", c.log_odds_min);
-  r.number("log_odds_max", c.log_odds_max);
-  r.number("occupied_log_odds", c.occupied_log_odds);
-  r.number("free_log_odds", c.free_log_odds);
-  r.finish();
-  r.validate(c.validate());
+  fromJson(j, c, "NavigationMap::Config");
   out = c;
 }
 

@@ -14,41 +14,15 @@
 #include <fcl/narrowphase/collision.h>
 
 #include "bullet_scene.hpp"
+#include "../scene/collision_internal.hpp"
 
 namespace apm::sim::physics {
 namespace {
 
 using GeomPtr = std::shared_ptr<fcl::CollisionGeometryd>;
 
-GeomPtr bvhFromMesh(const core::TriangleMesh& mesh) {
-  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  std::vector<fcl::Vector3d> points;
-  points.reserve(mesh.vertices.size());
-  for (const auto& v : mesh.vertices) points.push_back(v.cast<double>());
-  std::vector<fcl::Triangle> tris;
-  tris.reserve(mesh.triangles.size());
-  for (const auto& t : mesh.triangles)
-    tris.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
-                      static_cast<std::size_t>(t[2]));
-  if (model->beginModel(static_cast<int>(tris.size()), static_cast<int>(points.size())) !=
-          fcl::BVH_OK ||
-      model->addSubModel(points, tris) != fcl::BVH_OK || model->endModel() != fcl::BVH_OK)
-    throw std::runtime_error("FCL: could not build a BVH model");
-  model->computeLocalAABB();
-  return model;
-}
-
-GeomPtr partGeom(const ShapePart& p) {
-  switch (p.kind) {
-    case PartKind::Box: return std::make_shared<fcl::Boxd>(p.box_size_m);
-    case PartKind::Sphere: return std::make_shared<fcl::Sphered>(p.radius_m);
-    case PartKind::Cylinder: return std::make_shared<fcl::Cylinderd>(p.radius_m, p.height_m);
-    case PartKind::Capsule: return std::make_shared<fcl::Capsuled>(p.radius_m, p.height_m);
-    case PartKind::Tube: return bvhFromMesh(partMesh(p));  // hollow: fingers may go inside
-    case PartKind::Mesh: return bvhFromMesh(*p.mesh);
-  }
-  throw std::logic_error("unknown part kind");
-}
+// Tubes stay hollow: fingers may go inside a mug.
+GeomPtr partGeom(const ShapePart& p) { return detail::makeGeom(p, /*solid_tubes=*/false); }
 
 core::Aabb boxAabb(const Eigen::Isometry3d& T_W_B, const Eigen::Vector3d& half) {
   const Eigen::Vector3d h = T_W_B.linear().cwiseAbs() * half;

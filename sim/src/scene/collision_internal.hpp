@@ -13,6 +13,12 @@
 
 namespace apm::sim::detail {
 
+// A BVH over a triangle mesh (vertices in the part frame).
+std::shared_ptr<fcl::CollisionGeometryd> bvhFromMesh(const core::TriangleMesh& mesh);
+// The FCL shape of a primitive part; with solid_tubes a tube is its full cylinder, otherwise its
+// hollow tessellated mesh.
+std::shared_ptr<fcl::CollisionGeometryd> makeGeom(const ShapePart& part, bool solid_tubes);
+
 struct GeomPart {
   std::shared_ptr<fcl::CollisionGeometryd> geom;
   const ShapePart* part = nullptr;  // nullptr for plain boxes (table, obstacles)

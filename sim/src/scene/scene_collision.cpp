@@ -16,7 +16,6 @@
 
 namespace apm::sim {
 namespace detail {
-namespace {
 
 std::shared_ptr<fcl::CollisionGeometryd> bvhFromMesh(const core::TriangleMesh& mesh) {
   auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -49,8 +48,6 @@ std::shared_ptr<fcl::CollisionGeometryd> makeGeom(const ShapePart& p, bool solid
   }
   throw std::logic_error("unknown part kind");
 }
-
-}  // namespace
 
 const std::vector<GeomPart>& CollisionCache::get(const ObjectModel& model) {
   auto it = cache_.find(model.id);
