@@ -8,7 +8,8 @@ function(apm_test_suite name folder)
   set(target apm_tests_${name})
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main apm_warnings)
-  target_compile_definitions(${target} PRIVATE APM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(${target} PRIVATE APM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    APM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 

@@ -636,7 +636,7 @@ TEST(PlannerConfigJson, FullConfigThroughAFile) {
 // a default changed in core, or a field added, fails here until the example is regenerated.
 TEST(PlannerConfigJson, CheckedInExampleIsTheDefaults) {
   const std::string path =
-      std::string(APM_TEST_DATA_DIR) + "/../../docs/examples/actpermoma_config.json";
+      std::string(APM_SOURCE_DIR) + "/docs/examples/actpermoma_config.json";
   const json j = readJsonFile(path);
   EXPECT_EQ(fromJson<core::ActPerMoMaConfig>(j), core::ActPerMoMaConfig{});
   EXPECT_EQ(j, toJson(core::ActPerMoMaConfig{}));  // every field present, none extra
