@@ -151,7 +151,6 @@ GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>
       }
       result.arm = robot::armName(c.arm);
       result.torso_m = torso_m;
-      result.base = c.base;
       const sim::GraspJudgeResult judged =
           sim::judgeGrasp(scene, grasp.T_W_G, grasp.width_m, config.gripper, config.judge);
       result.outcome = outcomeOf(judged.judgement);

@@ -51,9 +51,8 @@ struct GraspExecutionResult {
   EpisodeOutcome outcome = EpisodeOutcome::NoIk;
   std::string detail;
   std::string arm;         // "left" / "right" of the executed plan; empty without one
-  core::Pose2 base;        // where the base stood for the executed plan
-  double torso_m = 0.0;    // chosen torso height
-  double planning_s = 0.0; // arm planning time
+  double torso_m = 0.0;    // torso height of the executed plan
+  double planning_s = 0.0; // arm planning time, summed over the candidates tried
 };
 
 // The arm's home (tucked) joints, the same values for both arms (their URDF origins mirror).
