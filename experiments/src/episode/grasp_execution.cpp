@@ -140,7 +140,6 @@ GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>
       const robot::ArmPlan plan = robot::planArmToGrasp(*model, c.arm, c.base, *built.checker,
                                                         homeArmJoints(), T_W_T, rng,
                                                         config.arm_planner);
-      result.planning_s += plan.planning_s;
       if (!plan.ok()) {
         const EpisodeOutcome o = outcomeOf(plan.status);
         if (rank(o) >= rank(result.outcome)) {
@@ -149,8 +148,6 @@ GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>
         }
         continue;
       }
-      result.arm = robot::armName(c.arm);
-      result.torso_m = torso_m;
       const sim::GraspJudgeResult judged =
           sim::judgeGrasp(scene, grasp.T_W_G, grasp.width_m, config.gripper, config.judge);
       result.outcome = outcomeOf(judged.judgement);

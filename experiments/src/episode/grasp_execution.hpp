@@ -49,10 +49,7 @@ struct GraspExecutionConfig {
 
 struct GraspExecutionResult {
   EpisodeOutcome outcome = EpisodeOutcome::NoIk;
-  std::string detail;
-  std::string arm;         // "left" / "right" of the executed plan; empty without one
-  double torso_m = 0.0;    // torso height of the executed plan
-  double planning_s = 0.0; // arm planning time, summed over the candidates tried
+  std::string detail;      // names the arm, base yaw and torso height of the executed plan
 };
 
 // The arm's home (tucked) joints, the same values for both arms (their URDF origins mirror).
