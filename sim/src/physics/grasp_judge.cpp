@@ -78,6 +78,7 @@ std::string GraspJudgeConfig::validate() const {
   // Above ~0.02 s the 1 cm fingers tunnel and contacts jitter; the reference runs at 1/240 s.
   if (!(time_step_s > 0.0 && time_step_s <= 0.02)) err << "time_step_s must be in (0, 0.02]; ";
   if (solver_iterations < 1) err << "solver_iterations must be >= 1; ";
+  nonNegative(reference_min_opening_m, "reference_min_opening_m");
   positive(gravity_mps2, "gravity_mps2");
   nonNegative(settle_duration_s, "settle_duration_s");
   if (tube_wall_segments < 8) err << "tube_wall_segments must be >= 8; ";
@@ -94,9 +95,10 @@ const char* toString(GraspJudgement judgement) {
   return "unknown";
 }
 
-GraspJudgeResult judgeGrasp(const Scene& scene, const Eigen::Isometry3d& T_W_G, double width_m,
-                            const core::GripperModel& gripper, const GraspJudgeConfig& config,
-                            const ObjectCatalog& catalog) {
+namespace {
+
+void checkInputs(const Scene& scene, const Eigen::Isometry3d& T_W_G, double width_m,
+                 const core::GripperModel& gripper, const GraspJudgeConfig& config) {
   if (const std::string e = config.validate(); !e.empty())
     throw std::invalid_argument("GraspJudgeConfig: " + e);
   if (const std::string e = gripper.validate(); !e.empty())
@@ -107,68 +109,58 @@ GraspJudgeResult judgeGrasp(const Scene& scene, const Eigen::Isometry3d& T_W_G, 
   if (scene.target_index < 0 || static_cast<std::size_t>(scene.target_index) >= scene.objects.size())
     throw std::out_of_range("judgeGrasp: target_index " + std::to_string(scene.target_index) +
                             " out of range");
-  const auto target = static_cast<std::size_t>(scene.target_index);
+}
+
+// What the simulation measured, before any criterion reads it.
+struct GraspTrial {
+  double closed_opening_m = 0.0;
+  bool stopped = false;          // the fingers stopped before the close timeout
+  std::string closed_contacts;   // what the fingers touched when they stopped
+  bool lifted = false;
+  double final_opening_m = 0.0;  // after the lift and hold (= closed when not lifted)
+  double target_lift_m = 0.0;
+  std::string lifted_contacts;
+  int sim_steps = 0;
+};
+
+// Steps 2-4: settle, close, and lift unless the fingers closed fully and lift_if_missed is off.
+GraspTrial simulateGrasp(const Scene& scene, const Eigen::Isometry3d& T_W_G,
+                         const core::GripperModel& gripper, const GraspJudgeConfig& config,
+                         const ObjectCatalog& catalog, bool lift_if_missed) {
   const double dt = config.time_step_s;
-  const double min_opening_m = config.min_opening_fraction * gripper.max_opening_m;
-
-  GraspJudgeResult r;
-  std::ostringstream detail;
-
-  // 1. Approach from the pre-grasp pose with the gripper open.
-  const std::vector<std::string> hits =
-      physics::approachCollisions(scene, T_W_G, gripper, config.pre_grasp_offset_m, catalog);
-  if (!hits.empty()) {
-    r.judgement = GraspJudgement::Collided;
-    r.final_opening_m = gripper.max_opening_m;
-    r.closed_opening_m = gripper.max_opening_m;
-    detail << "collided on the approach: ";
-    for (std::size_t i = 0; i < hits.size(); ++i) detail << (i ? "; " : "") << hits[i];
-    r.detail = detail.str();
-    return r;
-  }
-
-  // 2. The scene in Bullet, settled. Pairs multiply the bodies' coefficients: sqrt gives every
-  // pair exactly static_friction.
+  // Pairs multiply the bodies' coefficients: sqrt gives every pair exactly static_friction.
   const double body_friction = std::sqrt(config.static_friction);
   physics::BulletWorld world(config.gravity_mps2, config.solver_iterations);
   const physics::SceneBodies bodies = physics::addScene(
       world, scene, catalog, {config.collision_margin_m, config.tube_wall_segments}, body_friction);
   for (int k = 0, n = stepsFor(config.settle_duration_s, dt); k < n; ++k) world.step(dt);
 
-  // 3. Gripper at the grasp pose, open; close until the opening stops changing: it moved less
-  // than close_stall_speed_mps * close_stall_time_s over the last close_stall_time_s. (The gap,
-  // not each finger: two independent force-bounded fingers holding an object can drift sideways
-  // together, and a box squeezed slightly askew chatters by ~0.05 mm, neither of which changes
-  // the grasp.)
+  // Close until the opening stops changing: it moved less than close_stall_speed_mps *
+  // close_stall_time_s over the last close_stall_time_s. (The gap, not each finger: two
+  // independent force-bounded fingers holding an object can drift sideways together, and a box
+  // squeezed slightly askew chatters by ~0.05 mm, neither of which changes the grasp.)
   physics::BulletGripper hand(world, T_W_G, gripper,
                               {config.finger_mass_kg, body_friction, config.collision_margin_m});
   hand.close(config.finger_close_speed_mps, config.finger_force_n);
   const auto window = static_cast<std::size_t>(std::max(1, stepsFor(config.close_stall_time_s, dt)));
   const double stall_m = config.close_stall_speed_mps * static_cast<double>(window) * dt;
   std::vector<double> openings{hand.opening_m()};  // one per step so far
-  bool stopped = false;
-  for (int k = 0, n = std::max(1, stepsFor(config.close_timeout_s, dt)); k < n && !stopped; ++k) {
+  GraspTrial t;
+  for (int k = 0, n = std::max(1, stepsFor(config.close_timeout_s, dt)); k < n && !t.stopped; ++k) {
     world.step(dt);
     openings.push_back(hand.opening_m());
-    stopped = openings.size() > window &&
-              std::abs(openings.back() - openings[openings.size() - 1 - window]) < stall_m;
+    t.stopped = openings.size() > window &&
+                std::abs(openings.back() - openings[openings.size() - 1 - window]) < stall_m;
   }
-  r.closed_opening_m = hand.opening_m();
-  if (!(r.closed_opening_m > min_opening_m)) {
-    r.judgement = GraspJudgement::Missed;
-    r.final_opening_m = r.closed_opening_m;
-    r.sim_steps = world.steps();
-    detail << "missed: fingers closed fully, opening " << metres(r.closed_opening_m) << " (not above "
-           << metres(min_opening_m) << "; predicted width " << metres(width_m) << "); "
-           << fingerContacts(world, hand);
-    r.detail = detail.str();
-    return r;
-  }
-  detail << "fingers " << (stopped ? "stopped" : "still moving after the close timeout") << " at "
-         << metres(r.closed_opening_m) << " (predicted width " << metres(width_m) << ")";
+  t.closed_opening_m = hand.opening_m();
+  t.closed_contacts = fingerContacts(world, hand);
+  t.final_opening_m = t.closed_opening_m;
+  t.sim_steps = world.steps();
+  const bool missed = !(t.closed_opening_m > config.min_opening_fraction * gripper.max_opening_m);
+  if (missed && !lift_if_missed) return t;
 
-  // 4. Lift the palm (smoothstep: no jerk at either end), keep squeezing, hold.
-  const btRigidBody* target_body = bodies.objects[target];
+  // Lift the palm (smoothstep: no jerk at either end), keep squeezing, hold.
+  const btRigidBody* target_body = bodies.objects[static_cast<std::size_t>(scene.target_index)];
   const double z0 = target_body->getWorldTransform().getOrigin().z();
   const int lift_steps = std::max(1, stepsFor(config.lift_m / config.lift_speed_mps, dt));
   for (int k = 1; k <= lift_steps; ++k) {
@@ -178,20 +170,105 @@ GraspJudgeResult judgeGrasp(const Scene& scene, const Eigen::Isometry3d& T_W_G, 
     world.step(dt);
   }
   for (int k = 0, n = stepsFor(config.hold_duration_s, dt); k < n; ++k) world.step(dt);
+  t.lifted = true;
+  t.final_opening_m = hand.opening_m();
+  t.target_lift_m = target_body->getWorldTransform().getOrigin().z() - z0;
+  t.lifted_contacts = fingerContacts(world, hand);
+  t.sim_steps = world.steps();
+  return t;
+}
 
-  r.final_opening_m = hand.opening_m();
-  r.target_lift_m = target_body->getWorldTransform().getOrigin().z() - z0;
-  r.sim_steps = world.steps();
+GraspJudgeResult collidedOnApproach(const std::vector<std::string>& hits,
+                                    const core::GripperModel& gripper) {
+  GraspJudgeResult r;
+  r.judgement = GraspJudgement::Collided;
+  r.final_opening_m = gripper.max_opening_m;
+  r.closed_opening_m = gripper.max_opening_m;
+  std::ostringstream detail;
+  detail << "collided on the approach: ";
+  for (std::size_t i = 0; i < hits.size(); ++i) detail << (i ? "; " : "") << hits[i];
+  r.detail = detail.str();
+  return r;
+}
+
+// The physical criterion on a trial whose approach was clear.
+GraspJudgeResult physicalVerdict(const GraspTrial& t, double width_m,
+                                 const core::GripperModel& gripper, const GraspJudgeConfig& config) {
+  const double min_opening_m = config.min_opening_fraction * gripper.max_opening_m;
+  GraspJudgeResult r;
+  r.closed_opening_m = t.closed_opening_m;
+  r.sim_steps = t.sim_steps;
+  std::ostringstream detail;
+  if (!(t.closed_opening_m > min_opening_m)) {
+    r.judgement = GraspJudgement::Missed;
+    r.final_opening_m = t.closed_opening_m;
+    detail << "missed: fingers closed fully, opening " << metres(t.closed_opening_m)
+           << " (not above " << metres(min_opening_m) << "; predicted width " << metres(width_m)
+           << "); " << t.closed_contacts;
+    r.detail = detail.str();
+    return r;
+  }
+  r.final_opening_m = t.final_opening_m;
+  r.target_lift_m = t.target_lift_m;
   const double needed_m = config.success_lift_fraction * config.lift_m;
-  const bool carried = r.target_lift_m >= needed_m;
-  const bool open = r.final_opening_m > min_opening_m;
+  const bool carried = t.target_lift_m >= needed_m;
+  const bool open = t.final_opening_m > min_opening_m;
   r.judgement = carried && open ? GraspJudgement::Success : GraspJudgement::Slipped;
-  detail << "; after lifting " << metres(config.lift_m) << ": opening " << metres(r.final_opening_m)
-         << ", target rose " << metres(r.target_lift_m) << " (needs " << metres(needed_m) << ")";
+  detail << "fingers " << (t.stopped ? "stopped" : "still moving after the close timeout") << " at "
+         << metres(t.closed_opening_m) << " (predicted width " << metres(width_m) << ")"
+         << "; after lifting " << metres(config.lift_m) << ": opening "
+         << metres(t.final_opening_m) << ", target rose " << metres(t.target_lift_m) << " (needs "
+         << metres(needed_m) << ")";
   if (!open) detail << ", fingers closed fully";
-  detail << "; " << fingerContacts(world, hand);
+  detail << "; " << t.lifted_contacts;
   r.detail = std::string(toString(r.judgement)) + ": " + detail.str();
   return r;
+}
+
+// The reference criterion on a lifted trial: the fingers did not close fully.
+GraspJudgeResult referenceVerdict(const GraspTrial& t, const GraspJudgeConfig& config) {
+  GraspJudgeResult r;
+  r.closed_opening_m = t.closed_opening_m;
+  r.final_opening_m = t.final_opening_m;
+  r.target_lift_m = t.target_lift_m;
+  r.sim_steps = t.sim_steps;
+  const bool open = t.final_opening_m > config.reference_min_opening_m;
+  r.judgement = open ? GraspJudgement::Success : GraspJudgement::Missed;
+  std::ostringstream detail;
+  detail << toString(r.judgement) << " (reference): after lifting " << metres(config.lift_m)
+         << " the fingers are " << metres(t.final_opening_m) << " apart ("
+         << (open ? "above " : "not above ") << metres(config.reference_min_opening_m)
+         << "), target rose " << metres(t.target_lift_m) << "; " << t.lifted_contacts;
+  r.detail = detail.str();
+  return r;
+}
+
+}  // namespace
+
+GraspJudgeResult judgeGrasp(const Scene& scene, const Eigen::Isometry3d& T_W_G, double width_m,
+                            const core::GripperModel& gripper, const GraspJudgeConfig& config,
+                            const ObjectCatalog& catalog) {
+  checkInputs(scene, T_W_G, width_m, gripper, config);
+  const std::vector<std::string> hits =
+      physics::approachCollisions(scene, T_W_G, gripper, config.pre_grasp_offset_m, catalog);
+  if (!hits.empty()) return collidedOnApproach(hits, gripper);
+  const GraspTrial trial = simulateGrasp(scene, T_W_G, gripper, config, catalog, false);
+  return physicalVerdict(trial, width_m, gripper, config);
+}
+
+GraspJudgements judgeGraspBothCriteria(const Scene& scene, const Eigen::Isometry3d& T_W_G,
+                                       double width_m, const core::GripperModel& gripper,
+                                       const GraspJudgeConfig& config,
+                                       const ObjectCatalog& catalog) {
+  checkInputs(scene, T_W_G, width_m, gripper, config);
+  const std::vector<std::string> hits =
+      physics::approachCollisions(scene, T_W_G, gripper, config.pre_grasp_offset_m, catalog);
+  const GraspTrial trial = simulateGrasp(scene, T_W_G, gripper, config, catalog, true);
+  GraspJudgements out;
+  out.physical = hits.empty() ? physicalVerdict(trial, width_m, gripper, config)
+                              : collidedOnApproach(hits, gripper);
+  out.reference = referenceVerdict(trial, config);
+  return out;
 }
 
 }  // namespace apm::sim

@@ -358,6 +358,52 @@ TEST(GraspJudge, MugRimPinchIsTooNarrowToCount) {
   EXPECT_NE(r.detail.find("touching object 0 (025_mug, the target)"), std::string::npos) << r.detail;
 }
 
+// The reference criterion does not ask which object is between the fingers: a grasp on the
+// target's neighbour lifts the neighbour, which the physical criterion calls slipped (the target
+// stayed) and the reference one a success (the fingers did not close fully).
+TEST(GraspJudgeBothCriteria, GraspOnANeighbourIsAReferenceSuccessButPhysicallySlipped) {
+  Scene s = sugarBoxScene();  // object 0, the target
+  constexpr double kNeighbourDx_m = 0.2;
+  place(s, "004_sugar_box", kTableXY.x() + kNeighbourDx_m, kTableXY.y(), Eigen::Matrix3d::Identity());
+  const GraspJudgements j = judgeGraspBothCriteria(s, sugarBoxSideGrasp(kNeighbourDx_m), 0.038);
+  EXPECT_EQ(j.physical.judgement, GraspJudgement::Slipped) << j.physical.detail;
+  EXPECT_NEAR(j.physical.target_lift_m, 0.0, 0.002) << j.physical.detail;
+  EXPECT_EQ(j.reference.judgement, GraspJudgement::Success) << j.reference.detail;
+  EXPECT_NEAR(j.reference.final_opening_m, 0.038, 0.002) << j.reference.detail;
+  EXPECT_NE(j.reference.detail.find("object 1 (004_sugar_box)"), std::string::npos)
+      << j.reference.detail;
+}
+
+TEST(GraspJudgeBothCriteria, AgreeOnAGoodGraspAndOnAMiss) {
+  const GraspJudgements good = judgeGraspBothCriteria(sugarBoxScene(), sugarBoxSideGrasp(), 0.038);
+  EXPECT_EQ(good.physical.judgement, GraspJudgement::Success) << good.physical.detail;
+  EXPECT_EQ(good.reference.judgement, GraspJudgement::Success) << good.reference.detail;
+  // The physical verdict is the one judgeGrasp gives on its own.
+  const GraspJudgeResult alone = judgeGrasp(sugarBoxScene(), sugarBoxSideGrasp(), 0.038);
+  EXPECT_EQ(alone.detail, good.physical.detail);
+  EXPECT_TRUE(sameBits(alone.target_lift_m, good.physical.target_lift_m));
+
+  const GraspJudgements beside =
+      judgeGraspBothCriteria(sugarBoxScene(), sugarBoxSideGrasp(0.15), 0.038);
+  EXPECT_EQ(beside.physical.judgement, GraspJudgement::Missed) << beside.physical.detail;
+  EXPECT_EQ(beside.reference.judgement, GraspJudgement::Missed) << beside.reference.detail;
+  EXPECT_LE(beside.reference.final_opening_m, 0.005) << beside.reference.detail;
+}
+
+// The reference teleports the arm: a gripper swept through a neighbour on the way in is a
+// physical collision, but the reference still closes the fingers on the target and lifts it.
+TEST(GraspJudgeBothCriteria, ApproachCollisionCountsOnlyPhysically) {
+  Scene s = sugarBoxScene();
+  place(s, "003_cracker_box", kTableXY.x() + 0.019 + 0.006 + 0.030, kTableXY.y(),
+        Eigen::Matrix3d::Identity());
+  const GraspJudgements j = judgeGraspBothCriteria(s, sugarBoxSideGrasp(), 0.038);
+  EXPECT_EQ(j.physical.judgement, GraspJudgement::Collided) << j.physical.detail;
+  EXPECT_NE(j.physical.detail.find("finger +y vs object 1 (003_cracker_box)"), std::string::npos);
+  EXPECT_GT(j.reference.sim_steps, 0);
+  EXPECT_GT(j.reference.final_opening_m, 0.005) << j.reference.detail;
+  EXPECT_EQ(j.reference.judgement, GraspJudgement::Success) << j.reference.detail;
+}
+
 TEST(GraspJudge, ConfigValidateRejectsNonsense) {
   EXPECT_EQ(GraspJudgeConfig{}.validate(), "");
   const auto rejects = [](auto mutate, const char* field) {

@@ -60,6 +60,9 @@ struct GraspJudgeConfig {
   double hold_duration_s = 0.5;         // after the lift, so a slow slip shows
   double success_lift_fraction = 0.6;   // target's rise >= this * lift_m: carried, not left behind
   double min_opening_fraction = 0.1;    // VGN: success needs opening > 10% of max
+  // The reference criterion: the arm is teleported (no approach), and the grasp succeeds when the
+  // two finger joints sum to more than this after the lift, whatever lies between them.
+  double reference_min_opening_m = 0.005;
 
   // Simulation.
   double time_step_s = 1.0 / 240.0;     // PyBullet's default
@@ -87,10 +90,26 @@ struct GraspJudgeResult {
   int sim_steps = 0;             // Bullet steps taken (0 when the approach collided)
 };
 
+// One grasp judged by both success criteria from a single simulation (steps 2-4 run whatever the
+// approach check found, so the reference criterion, which teleports the arm, is judged too):
+//  - physical: the sequence above (approach clear, target carried, fingers open);
+//  - reference: the authors' rule, fingers not fully closed after the lift
+//    (final opening > reference_min_opening_m); no approach, no lift height, any object.
+struct GraspJudgements {
+  GraspJudgeResult physical;
+  GraspJudgeResult reference;
+};
+
 // T_W_G: the grasp in world, VGN convention (grasp.hpp). The target is scene.target_index.
 // width_m: the detector's predicted opening; the gripper still opens fully (VGN 2020, the
 // reference), so it is only checked and reported. Throws std::invalid_argument for an invalid
 // config, gripper or width, std::out_of_range for a bad target index or unknown model id.
+GraspJudgements judgeGraspBothCriteria(const Scene& scene, const Eigen::Isometry3d& T_W_G,
+                                       double width_m, const core::GripperModel& gripper = {},
+                                       const GraspJudgeConfig& config = {},
+                                       const ObjectCatalog& catalog = ycbCatalog());
+
+// The physical criterion alone; stops early when the approach collides or the fingers miss.
 GraspJudgeResult judgeGrasp(const Scene& scene, const Eigen::Isometry3d& T_W_G, double width_m,
                             const core::GripperModel& gripper = {},
                             const GraspJudgeConfig& config = {},
