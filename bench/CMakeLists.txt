@@ -19,5 +19,6 @@ file(GLOB APM_BENCH_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 if(APM_BENCH_PLANNER_SOURCES)
   add_executable(bench_planner ${APM_BENCH_PLANNER_SOURCES})
   target_include_directories(bench_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planner)
-  target_link_libraries(bench_planner PRIVATE apm_sim apm_core benchmark::benchmark apm_warnings)
+  target_link_libraries(bench_planner PRIVATE apm_sim apm_core apm_reference_ig apm_ig_fixture benchmark::benchmark
+    apm_warnings)
 endif()

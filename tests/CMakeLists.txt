@@ -17,7 +17,7 @@ apm_test_suite(core core apm_core)
 apm_test_suite(io io apm_io apm_core)
 apm_test_suite(sim_render sim/render apm_sim_render apm_core)
 apm_test_suite(sim_scene sim/scene apm_sim apm_core)
-apm_test_suite(mapping mapping apm_sim apm_core)   # core mapping against rendered frames
+apm_test_suite(mapping mapping apm_sim apm_core apm_reference_ig apm_ig_fixture)   # core mapping vs rendered frames
 if(TARGET apm_robot)
   apm_test_suite(robot robot apm_robot apm_core)
 endif()

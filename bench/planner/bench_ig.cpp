@@ -2,7 +2,8 @@
 // camera views (2 m from the rough target, 1.2 m high) integrated into the target TSDF, then the
 // reference's 36 candidate views (sphere of radius 0.5 * box height + 1.9 m, 18 azimuths x camera
 // heights 1.08 m and 1.42 m). printIgSummary (called by main.cpp after the benchmarks) times ours
-// against the per-ray reference (reference_ig.hpp) and checks the counts view by view.
+// against the per-ray reference (tests/reference/reference_ig.hpp) and prints the count agreement;
+// ctest asserts it (tests/mapping/test_ig_matches_reference.cpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,65 +23,18 @@
 #include "apm/sim/depth_renderer.hpp"
 #include "apm/sim/scene.hpp"
 #include "apm/sim/scene_generator.hpp"
-#include "reference_ig.hpp"
+#include "ig_fixture.hpp"    // tests/reference
+#include "reference_ig.hpp"  // tests/reference
 
 namespace apm::bench {
 namespace {
 
-struct IgFrame {
-  core::TsdfVolume volume;
-  core::Aabb rough;
-  core::CameraIntrinsics intrinsics;  // reference head camera, 320x240
-  std::vector<Eigen::Isometry3d> views;  // the 36 candidates
-  std::string error;                      // non-empty if the frame could not be made
-};
+using reference::referenceRearSideIg;
 
-std::vector<Eigen::Isometry3d> candidateViews(const core::Aabb& box) {
-  const Eigen::Vector3d c = box.center();
-  const double r = 0.5 * box.size().z() + 1.9;
-  std::vector<Eigen::Isometry3d> views;
-  for (const double h : {1.08, 1.42})
-    for (int a = 0; a < 18; ++a) {
-      const double phi = a * std::numbers::pi / 9.0;
-      const double dz = h - c.z();
-      const double rho = std::sqrt(std::max(0.0, r * r - dz * dz));
-      views.push_back(core::lookAtCameraPose(
-          c + Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), dz), c));
-    }
-  return views;
-}
-
-IgFrame makeFrame() {
-  IgFrame f;
-  try {
-    sim::SceneGenConfig sc;
-    sc.kind = sim::SceneKind::Complex;
-    sc.seed = 1;
-    const sim::Scene scene = sim::generateScene(sc);
-    f.rough = scene.target_rough_box;
-    const Eigen::Vector3d target = f.rough.center();
-    f.volume.reset(core::TsdfVolume::originForTarget(target, f.rough.min_m.z()));
-    core::CameraConfig camera;
-    f.intrinsics = camera.intrinsics;
-    sim::DepthRenderer renderer(camera);
-    renderer.setScene(sim::sceneWorldMesh(scene));
-    // Views from the robot's side: the bearing towards the start pose and +-25 deg.
-    const double bearing = std::atan2(-target.y(), -target.x());
-    for (const double off_deg : {-25.0, 0.0, 25.0}) {
-      const double a = bearing + off_deg * std::numbers::pi / 180.0;
-      const Eigen::Vector3d eye(target.x() + 2.0 * std::cos(a), target.y() + 2.0 * std::sin(a), 1.2);
-      const Eigen::Isometry3d T_W_C = core::lookAtCameraPose(eye, target);
-      f.volume.integrate(renderer.render(T_W_C), f.intrinsics, T_W_C);
-    }
-    f.views = candidateViews(f.rough);
-  } catch (const std::exception& e) {
-    f.error = e.what();
-  }
-  return f;
-}
+using IgFrame = reference::IgFixture;
 
 const IgFrame& frame() {
-  static const IgFrame f = makeFrame();
+  static const IgFrame f = reference::makeIgFixture();
   return f;
 }
 
@@ -168,16 +122,7 @@ void printIgSummary() {
   std::printf("\n  identical counts: %zu / %zu views -> %s\n", same, ours.size(),
               same == ours.size() ? "yes" : "NO");
   core::Rng rng(7);
-  std::vector<Eigen::Isometry3d> random_views;
-  const Eigen::Vector3d c = f.rough.center();
-  while (random_views.size() < 200) {
-    const Eigen::Vector3d eye = c + Eigen::Vector3d(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5),
-                                                    rng.uniform(-0.6, 1.0));
-    if ((eye - c).head<2>().norm() < 0.3) continue;
-    const Eigen::Vector3d look = c + Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
-                                                     rng.uniform(-0.1, 0.1));
-    random_views.push_back(core::lookAtCameraPose(eye, look));
-  }
+  const auto random_views = reference::randomViewsAround(f.rough, 200, rng);
   const auto ours_random = ig.gains(random_views, f.intrinsics, 1);
   std::size_t same_random = 0, nonzero_random = 0;
   for (std::size_t n = 0; n < random_views.size(); ++n) {
@@ -190,16 +135,7 @@ void printIgSummary() {
   // Cameras in and next to the grid (0.3 m cube around the box): for many of them (about 40%)
   // blocks of the grid lie behind the camera, which the ray-range splatting cannot handle, so
   // they take the slab-test path.
-  std::vector<Eigen::Isometry3d> near_views;
-  while (near_views.size() < 150) {
-    const Eigen::Vector3d eye = c + Eigen::Vector3d(rng.uniform(-0.18, 0.18), rng.uniform(-0.18, 0.18),
-                                                    rng.uniform(-0.1, 0.25));
-    if ((eye - c).norm() < 0.02) continue;
-    const Eigen::Vector3d look = c + Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
-                                                     rng.uniform(-0.1, 0.1));
-    if ((look - eye).norm() < 0.02) continue;
-    near_views.push_back(core::lookAtCameraPose(eye, look));
-  }
+  const auto near_views = reference::viewsNearTheGrid(f.rough, 150, rng);
   const auto ours_near = ig.gains(near_views, f.intrinsics, 1);
   std::size_t same_near = 0, nonzero_near = 0;
   for (std::size_t n = 0; n < near_views.size(); ++n) {

@@ -13,7 +13,7 @@
 #include "apm/core/information_gain.hpp"
 #include "apm/core/tsdf_volume.hpp"
 
-namespace apm::bench {
+namespace apm::reference {
 
 [[nodiscard]] std::int64_t referenceRearSideIg(const core::TsdfVolume& volume,
                                                const core::Aabb& target_box_W,
@@ -21,4 +21,4 @@ namespace apm::bench {
                                                const core::CameraIntrinsics& intrinsics,
                                                const core::InformationGainConfig& config = {});
 
-}  // namespace apm::bench
+}  // namespace apm::reference

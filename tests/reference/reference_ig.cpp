@@ -6,7 +6,7 @@
 #include <set>
 #include <vector>
 
-namespace apm::bench {
+namespace apm::reference {
 
 std::int64_t referenceRearSideIg(const core::TsdfVolume& volume, const core::Aabb& target_box_W,
                                  const Eigen::Isometry3d& T_W_C,
@@ -111,4 +111,4 @@ std::int64_t referenceRearSideIg(const core::TsdfVolume& volume, const core::Aab
   return static_cast<std::int64_t>(counted.size());
 }
 
-}  // namespace apm::bench
+}  // namespace apm::reference
