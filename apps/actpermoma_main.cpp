@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <exception>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ commands:
           --scene simple|complex|complex_hard   scene kind (default simple)
           --seed N                              scene and episode seed (default 0)
           --views N                             view budget (default 30)
+          --criterion reference|physical        which success criterion decides (and so
+                                                whether a failed grasp is retried); both are
+                                                reported (default reference)
+          --noise                               enable the depth-noise model
           --reachability FILE                   reachability map cache (default
                                                 cache/reachability_tiago_dual.bin; built if missing)
           --out DIR                             write DIR/episode.json (result + every step)
@@ -60,9 +65,12 @@ int runDemo(const apm::app::CommandLine& cl) {
 int main(int argc, char** argv) {
   try {
     const std::vector<std::string> args(argv + 1, argv + argc);
-    const auto cl = apm::app::parseCommandLine(
-        args, {"scene", "seed", "views", "arc-deg", "config", "out", "policy", "reachability"},
-        {"noise", "help"});
+    const std::map<std::string, apm::app::CommandOptions> commands = {
+        {"demo", {{"scene", "seed", "views", "arc-deg", "config", "out"}, {"noise"}}},
+        {"episode",
+         {{"policy", "scene", "seed", "views", "criterion", "reachability", "out"}, {"noise"}}},
+        {"help", {}}};
+    const auto cl = apm::app::parseCommandLine(args, commands);
     if (cl.command.empty() || cl.command == "help" || apm::app::hasSwitch(cl, "help")) {
       std::cout << kUsage;
       return cl.command.empty() && !apm::app::hasSwitch(cl, "help") ? 2 : 0;

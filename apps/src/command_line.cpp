@@ -45,6 +45,29 @@ CommandLine parseCommandLine(const std::vector<std::string>& args,
   return cl;
 }
 
+CommandLine parseCommandLine(const std::vector<std::string>& args,
+                             const std::map<std::string, CommandOptions>& commands) {
+  const auto first = std::find_if(args.begin(), args.end(),
+                                  [](const std::string& a) { return a.rfind("--", 0) != 0; });
+  const auto it = first == args.end() ? commands.end() : commands.find(*first);
+  CommandOptions options = it == commands.end() ? CommandOptions{} : it->second;
+  options.switches.push_back("help");
+  try {
+    return parseCommandLine(args, options.flags, options.switches);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const std::string prefix = "unknown option --";
+    if (it == commands.end() || what.rfind(prefix, 0) != 0) throw;
+    const std::string name = what.substr(prefix.size());
+    std::string others;
+    for (const auto& [command, o] : commands)
+      if (contains(o.flags, name) || contains(o.switches, name))
+        others += (others.empty() ? "" : ", ") + command;
+    throw std::invalid_argument("--" + name + " is not an option of '" + it->first + "'" +
+                                (others.empty() ? std::string() : " (it is one of " + others + ")"));
+  }
+}
+
 std::optional<std::int64_t> intFlag(const CommandLine& cl, const std::string& name,
                                     std::int64_t lo, std::int64_t hi) {
   const auto it = cl.flags.find(name);

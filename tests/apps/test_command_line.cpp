@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <map>
 #include <stdexcept>
 
 #include "apm/app/command_line.hpp"
@@ -38,6 +39,30 @@ TEST(CommandLine, ErrorMessagesNameTheFlag) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("--views"), std::string::npos);
   }
+}
+
+// Each command of a multi-command tool takes only its own options: an option of another command
+// is an error naming both, never silently ignored.
+TEST(CommandLine, CommandsRejectOptionsTheyDoNotUse) {
+  const std::map<std::string, CommandOptions> commands = {
+      {"demo", {{"seed", "arc-deg"}, {"noise"}}},
+      {"episode", {{"seed", "criterion"}, {"noise"}}},
+  };
+  const auto cl = parseCommandLine({"episode", "--seed", "3", "--noise"}, commands);
+  EXPECT_EQ(cl.command, "episode");
+  EXPECT_TRUE(hasSwitch(cl, "noise"));
+  try {
+    (void)parseCommandLine({"episode", "--noise", "--arc-deg", "30"}, commands);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--arc-deg is not an option of 'episode' (it is one of demo)");
+  }
+  EXPECT_THROW((void)parseCommandLine({"demo", "--criterion", "physical"}, commands),
+               std::invalid_argument);
+  EXPECT_THROW((void)parseCommandLine({"episode", "--colour", "red"}, commands),
+               std::invalid_argument);
+  EXPECT_TRUE(hasSwitch(parseCommandLine({"demo", "--help"}, commands), "help"));
+  EXPECT_THROW((void)parseCommandLine({"fly", "--seed", "1"}, commands), std::invalid_argument);
 }
 
 }  // namespace
