@@ -3,9 +3,18 @@
 #   apm_episode: one whole episode in the internal simulator (src/episode)
 find_package(SQLite3 REQUIRED)  # Debian: libsqlite3-dev
 
+# The commit, refreshed at every build (the file is rewritten only when it changes).
+set(APM_BUILD_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.cpp)
+add_custom_target(apm_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${APM_BUILD_COMMIT_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_build_commit.cmake
+  BYPRODUCTS ${APM_BUILD_COMMIT_CPP}
+  COMMENT "Recording the source commit")
+
 file(GLOB APM_RESULTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/results/*.cpp)
 if(APM_RESULTS_SOURCES)
-  add_library(apm_results ${APM_RESULTS_SOURCES})
+  add_library(apm_results ${APM_RESULTS_SOURCES} ${APM_BUILD_COMMIT_CPP})
+  add_dependencies(apm_results apm_build_commit)
   target_include_directories(apm_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(apm_results PUBLIC apm_sim nlohmann_json::nlohmann_json Threads::Threads
     PRIVATE SQLite::SQLite3 apm_warnings)

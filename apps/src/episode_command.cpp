@@ -33,8 +33,11 @@ int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& lo
     throw std::invalid_argument("--policy: unknown policy '" + spec.policy + "'");
   if (const auto kind = stringFlag(cl, "scene")) spec.scene_kind = sim::sceneKindFromName(*kind);
   if (const auto seed = intFlag(cl, "seed", 0, INT64_MAX)) spec.seed = static_cast<std::uint64_t>(*seed);
+  if (const auto c = stringFlag(cl, "criterion"))
+    spec.criterion = experiments::successCriterionFromString(*c);
   experiments::EpisodeRunnerConfig config;
   if (const auto views = intFlag(cl, "views", 1, 1000)) config.max_views = static_cast<int>(*views);
+  config.depth_noise.enabled = hasSwitch(cl, "noise");
   const auto runner = makeEpisodeRunner(
       stringFlag(cl, "reachability").value_or(kDefaultReachabilityPath), log, config);
 
@@ -50,7 +53,12 @@ int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& lo
                   s.grasps.size(), core::toString(s.decision.kind), s.timings.total_ms);
     out << line;
   }
-  out << "outcome " << experiments::toString(result.outcome) << ": " << result.detail << "\n"
+  for (const auto& a : result.attempts)
+    out << "grasp at step " << a.step << " (quality " << a.quality << "): reference "
+        << experiments::toString(a.reference) << ", physical " << experiments::toString(a.physical)
+        << "\n  reference: " << a.reference_detail << "\n  physical: " << a.physical_detail << "\n";
+  out << "outcome (" << experiments::toString(spec.criterion) << " criterion) "
+      << experiments::toString(result.outcome) << ": " << result.detail << "\n"
       << std::fixed << std::setprecision(2) << "views " << result.views << ", base distance "
       << result.base_distance_m << " m, planning " << result.plan_ms_mean << " ms/step (max "
       << result.plan_ms_max << "), episode " << result.wall_s << " s\n";

@@ -31,10 +31,13 @@ constexpr const char* kUsage =
     "usage: actpermoma-sweep <command> [options]\n"
     "  run    --db PATH --episodes N [--policies LIST] [--scenes LIST] [--seed-start S]\n"
     "         [--threads T] [--quality LIST] [--stable-window LIST] [--ig-weight LIST]\n"
-    "         [--momentum LIST] [--dry-run]\n"
+    "         [--momentum LIST] [--criteria LIST] [--dry-run]\n"
     "         policies: naive,random,breyer,actpermoma,actpermoma_ig_only,actpermoma_no_weights\n"
     "                   (default naive,random,breyer,actpermoma: Table II)\n"
     "         scenes:   simple,complex,complex_hard (default all)\n"
+    "         criteria: reference,physical: which success criterion decides each episode and\n"
+    "                   its retries, one cell per policy each (default reference; both are\n"
+    "                   scored and stored either way)\n"
     "         each override value adds one cell per policy (Table I's rows); an override flag\n"
     "         takes a list and may be repeated; episodes already\n"
     "         in the database are skipped, so rerunning a command resumes it\n"
@@ -154,6 +157,16 @@ ex::SweepGrid gridFrom(const CommandLine& cl) {
         grid.scene_kinds.push_back(sim::sceneKindFromName(s));
       } catch (const std::invalid_argument&) {
         throw UsageError("--scenes: unknown scene kind '" + s + "' (known: simple, complex, complex_hard)");
+      }
+    }
+  }
+  if (cl.flags.count("criteria")) {
+    grid.criteria.clear();
+    for (const std::string& c : splitList(cl, "criteria")) {
+      try {
+        grid.criteria.push_back(ex::successCriterionFromString(c));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--criteria: ") + e.what());
       }
     }
   }
@@ -319,7 +332,7 @@ int statusCommand(const CommandLine& cl, std::ostream& out) {
 const std::map<std::string, std::vector<std::string>>& commandFlags() {
   static const std::map<std::string, std::vector<std::string>> flags = {
       {"run", {"db", "episodes", "policies", "scenes", "seed-start", "threads", "quality",
-               "stable-window", "ig-weight", "momentum"}},
+               "stable-window", "ig-weight", "momentum", "criteria"}},
       {"report", {"db", "out"}},
       {"status", {"db"}},
   };

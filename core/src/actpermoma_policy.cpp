@@ -63,6 +63,11 @@ void ActPerMoMaPolicy::reset() {
   coverage_.reset();
 }
 
+void ActPerMoMaPolicy::forgetTarget() {
+  perception_.resetTarget();
+  coverage_.reset();
+}
+
 Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const auto t_step = StepClock::now();
   const StepStart start = beginStep(perception_, obs, snap);

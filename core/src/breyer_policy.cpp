@@ -17,6 +17,10 @@ void BreyerPolicy::reset() {
   perception_.reset();
 }
 
+void BreyerPolicy::forgetTarget() {
+  perception_.resetTarget();
+}
+
 Decision BreyerPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const auto t_step = StepClock::now();
   const StepStart start = beginStep(perception_, obs, snap);

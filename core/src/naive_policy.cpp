@@ -16,6 +16,10 @@ void NaivePolicy::reset() {
   perception_.reset();
 }
 
+void NaivePolicy::forgetTarget() {
+  perception_.resetTarget();
+}
+
 Decision NaivePolicy::step(const Observation& obs, StepSnapshot& snap) {
   const auto t_step = StepClock::now();
   const StepStart start = beginStep(perception_, obs, snap);

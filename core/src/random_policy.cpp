@@ -17,6 +17,10 @@ void RandomPolicy::reset() {
   rng_ = Rng(config_.seed);
 }
 
+void RandomPolicy::forgetTarget() {
+  perception_.resetTarget();
+}
+
 Decision RandomPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const auto t_step = StepClock::now();
   const StepStart start = beginStep(perception_, obs, snap);

@@ -28,8 +28,7 @@ void expectSameEpisode(const EpisodeResult& a, const EpisodeResult& b) {
   EXPECT_EQ(a.views, b.views);
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.base_distance_m, b.base_distance_m);
-  EXPECT_EQ(a.grasp_attempts, b.grasp_attempts);
-  EXPECT_EQ(a.grasp_quality, b.grasp_quality);
+  EXPECT_EQ(a.attempts, b.attempts);
   EXPECT_EQ(a.config_json, b.config_json);
 }
 
@@ -37,11 +36,13 @@ TEST(Episode, ActPerMoMaGraspsTheTargetInASimpleScene) {
   EpisodeLog log;
   const EpisodeResult r = runner().run(spec("actpermoma", sim::SceneKind::Simple, 3), &log);
   EXPECT_EQ(r.outcome, EpisodeOutcome::Success) << toString(r.outcome) << ": " << r.detail;
-  EXPECT_EQ(r.grasp_attempts, 1);
+  ASSERT_EQ(r.graspAttempts(), 1);
+  EXPECT_EQ(r.attempts[0].reference, EpisodeOutcome::Success) << r.attempts[0].reference_detail;
+  EXPECT_EQ(r.attempts[0].step, r.steps - 1);
   EXPECT_GE(r.views, 2);
   EXPECT_LE(r.views, runner().config().max_views);
   EXPECT_GT(r.base_distance_m, 0.0);
-  EXPECT_GT(r.grasp_quality, 0.0);
+  EXPECT_GT(r.lastGraspQuality(), 0.0);
   ASSERT_EQ(log.steps.size(), static_cast<std::size_t>(r.steps));
   EXPECT_EQ(log.steps.back().decision.kind, core::DecisionKind::Grasp);
   for (std::size_t i = 0; i < log.steps.size(); ++i)
@@ -74,7 +75,7 @@ TEST(Episode, WalledOffTargetAbortsWithinBudget) {
   }
   const EpisodeResult r = runner().runScene(scene, spec("actpermoma", cfg.kind, cfg.seed));
   EXPECT_EQ(r.outcome, EpisodeOutcome::Abort) << r.detail;
-  EXPECT_EQ(r.grasp_attempts, 0);
+  EXPECT_EQ(r.graspAttempts(), 0);
   EXPECT_LE(r.views, runner().config().max_views + 1);
 }
 

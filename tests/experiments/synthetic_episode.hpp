@@ -24,8 +24,9 @@ inline experiments::EpisodeResult syntheticEpisode(const experiments::EpisodeSpe
                       spec.overrides.quality_threshold.value_or(0.0) +
                       0.1 * static_cast<double>(spec.scene_kind);
   r.steps = r.views + 2;
-  r.grasp_attempts = r.outcome == EpisodeOutcome::Abort ? 0 : 1;
-  r.grasp_quality = r.grasp_attempts ? 0.5 + 0.01 * static_cast<double>(spec.seed % 50) : 0.0;
+  if (r.outcome != EpisodeOutcome::Abort)
+    r.attempts.push_back({r.steps - 1, 0.5 + 0.01 * static_cast<double>(spec.seed % 50),
+                          r.outcome, "synthetic", r.outcome, "synthetic"});
   r.plan_ms_mean = 10.0 + static_cast<double>(spec.seed % 5);
   r.plan_ms_max = 2.0 * r.plan_ms_mean;
   r.wall_s = 1.0 / 3.0 + static_cast<double>(spec.seed % 3);

@@ -23,8 +23,10 @@ EpisodeResult sample() {
   r.views = 17;
   r.base_distance_m = 4.5678901234567;
   r.steps = 21;
-  r.grasp_attempts = 1;
-  r.grasp_quality = 0.93;
+  r.spec.criterion = SuccessCriterion::Physical;
+  r.attempts = {{3, 0.81, EpisodeOutcome::Success, "fingers 0.03 m apart", EpisodeOutcome::Collided,
+                 "palm vs \"object 1\""},
+                {20, 0.93, EpisodeOutcome::NoIk, "no IK", EpisodeOutcome::NoArmPlan, "timeout"}};
   r.plan_ms_mean = 81.25;
   r.plan_ms_max = 190.0;
   r.wall_s = 33.3;
@@ -100,7 +102,10 @@ TEST(EpisodeJson, MalformedInputNamesTheField) {
       {with("/spec/seed", 1.5), "EpisodeResult.spec.seed: expected a non-negative integer"},
       {with("/spec/overrides/stable_window", 2.5), "EpisodeResult.spec.overrides.stable_window: expected an integer"},
       {with("/spec/overrides/quality_threshold", 2.0), "EpisodeResult.spec.overrides.quality_threshold: must lie in [0, 1]"},
-      {with("/grasp_attempts", 3), "EpisodeResult.grasp_attempts: must be 0 or 1"},
+      {with("/attempts", 3), "EpisodeResult.attempts: expected an array"},
+      {with("/attempts/0/physical", "exploded"), "EpisodeResult.attempts[0].physical: unknown episode outcome 'exploded'"},
+      {with("/attempts/1/step", 99), "EpisodeResult.attempts[1].step: must be in [0, steps)"},
+      {with("/spec/criterion", "lenient"), "EpisodeResult.spec.criterion: unknown success criterion 'lenient'"},
       {with("/spec", json::array()), "EpisodeResult.spec: expected a JSON object"},
       {json::array(), "EpisodeResult: expected a JSON object"},
   };

@@ -97,9 +97,17 @@ TEST(EpisodeValidation, SpecsAndResults) {
 
   EpisodeResult r;
   EXPECT_EQ(validateEpisodeResult(r), "");
-  r.grasp_attempts = 2;
-  EXPECT_NE(validateEpisodeResult(r).find("grasp_attempts"), std::string::npos);
-  r.grasp_attempts = 1;
+  r.steps = 5;
+  r.attempts.push_back({7, 0.9, EpisodeOutcome::Success, "", EpisodeOutcome::Slipped, ""});
+  EXPECT_NE(validateEpisodeResult(r).find("attempts[0].step"), std::string::npos);
+  r.attempts[0].step = 4;
+  r.attempts[0].quality = 1.5;
+  EXPECT_NE(validateEpisodeResult(r).find("attempts[0].quality"), std::string::npos);
+  r.attempts[0].quality = 0.9;
+  r.attempts[0].physical = EpisodeOutcome::Abort;
+  EXPECT_NE(validateEpisodeResult(r).find("attempts[0].physical"), std::string::npos);
+  r.attempts[0].physical = EpisodeOutcome::Slipped;
+  EXPECT_EQ(validateEpisodeResult(r), "");
   r.wall_s = std::nan("");
   EXPECT_NE(validateEpisodeResult(r).find("wall_s"), std::string::npos);
   r.wall_s = 1.0;

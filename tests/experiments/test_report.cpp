@@ -29,7 +29,7 @@ EpisodeResult episode(const std::string& policy, sim::SceneKind kind, std::uint6
   r.base_distance_m = 2.0 + 0.2 * static_cast<double>(seed);
   r.views = static_cast<int>(seed % 4) + 3;
   r.steps = 2;
-  r.grasp_attempts = outcome == O::Abort ? 0 : 1;
+  if (outcome != O::Abort) r.attempts.push_back({1, 0.9, outcome, "judged", outcome, "judged"});
   r.plan_ms_mean = 10.0 + static_cast<double>(seed);
   r.plan_ms_max = 50.0;
   r.wall_s = 30.0 + static_cast<double>(seed);
@@ -154,14 +154,22 @@ TEST(ReportCsv, QuotingAndEpisodeRows) {
   const auto ls = lines(csv);
   ASSERT_EQ(ls.size(), 1U + 16U);
   EXPECT_EQ(ls[0],
-            "scene_kind,cell,policy,seed,quality_threshold,stable_window,ig_weight,momentum,outcome,"
-            "detail,views,base_distance_m,steps,grasp_attempts,grasp_quality,plan_ms_mean,"
-            "plan_ms_max,wall_s,config_json");
-  EXPECT_EQ(ls[1], "simple,naive,naive,0,,,,,success,ok,3,2,2,1,0,10,50,30,{}");
-  EXPECT_TRUE(hasLine(csv, "complex,actpermoma q=0.7,actpermoma,0,0.7,,,,success,ok,3,2,2,1,0,10,50,30,{}"));
+            "scene_kind,cell,policy,seed,quality_threshold,stable_window,ig_weight,momentum,"
+            "criterion,outcome,detail,views,base_distance_m,steps,grasp_attempts,grasp_quality,"
+            "plan_ms_mean,plan_ms_max,wall_s,attempts_json,config_json");
+  const std::string success_attempt =
+      "\"[{\"\"physical\"\":\"\"success\"\",\"\"physical_detail\"\":\"\"judged\"\",\"\"quality\"\":0.9,"
+      "\"\"reference\"\":\"\"success\"\",\"\"reference_detail\"\":\"\"judged\"\",\"\"step\"\":1}]\"";
+  EXPECT_EQ(ls[1], "simple,naive,naive,0,,,,,reference,success,ok,3,2,2,1,0.9,10,50,30," +
+                       success_attempt + ",{}");
+  EXPECT_TRUE(hasLine(csv, "complex,actpermoma q=0.7,actpermoma,0,0.7,,,,reference,success,ok,3,2,2,1,"
+                           "0.9,10,50,30," + success_attempt + ",{}"));
   EXPECT_EQ(ls.back(),
-            "complex_hard,breyer,breyer,1,,,,,no_arm_plan,\"no plan, \"\"RRTConnect\"\" timed out\","
-            "4,2.2,2,1,0,11,50,31,\"{\"\"a\"\":1,\"\"b\"\":\"\"x\"\"}\"");
+            "complex_hard,breyer,breyer,1,,,,,reference,no_arm_plan,\"no plan, \"\"RRTConnect\"\" "
+            "timed out\",4,2.2,2,1,0.9,11,50,31,"
+            "\"[{\"\"physical\"\":\"\"no_arm_plan\"\",\"\"physical_detail\"\":\"\"judged\"\",\"\"quality\"\":0.9,"
+            "\"\"reference\"\":\"\"no_arm_plan\"\",\"\"reference_detail\"\":\"\"judged\"\",\"\"step\"\":1}]\","
+            "\"{\"\"a\"\":1,\"\"b\"\":\"\"x\"\"}\"");
 }
 
 TEST(ReportCsv, SummaryRows) {

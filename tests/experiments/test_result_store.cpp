@@ -42,11 +42,11 @@ std::string openError(const std::filesystem::path& path,
   return "";
 }
 
-void sql(const std::filesystem::path& path, const char* statement) {
+void sql(const std::filesystem::path& path, const std::string& statement) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
   char* msg = nullptr;
-  const int rc = sqlite3_exec(db, statement, nullptr, nullptr, &msg);
+  const int rc = sqlite3_exec(db, statement.c_str(), nullptr, nullptr, &msg);
   const std::string what = msg ? msg : "";
   sqlite3_free(msg);
   sqlite3_close(db);
@@ -190,10 +190,19 @@ TEST(ResultStore, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
 
   // Our version number but not our table.
   const auto path2 = dir / "fake.db";
-  sql(path2, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = 1;");
+  sql(path2, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = " +
+                 std::to_string(ResultStore::kSchemaVersion) + ";");
   const std::string err2 = openError(path2);
   EXPECT_NE(err2.find(path2.string()), std::string::npos) << err2;
   EXPECT_NE(err2.find("other columns"), std::string::npos) << err2;
+
+  // A results file of the previous schema: named, not upgraded, left as it was.
+  const auto path3 = dir / "old.db";
+  sql(path3, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = 1;");
+  const std::string old_before = readBytes(path3);
+  const std::string err3 = openError(path3);
+  EXPECT_NE(err3.find("schema version 1, this program reads version 2"), std::string::npos) << err3;
+  EXPECT_EQ(readBytes(path3), old_before);
 }
 
 TEST(ResultStore, MissingFileWithExistingOnlyAndUnopenablePaths) {

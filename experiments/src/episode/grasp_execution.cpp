@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "apm/robot/arm_collision.hpp"
@@ -52,6 +53,104 @@ EpisodeOutcome outcomeOf(sim::GraspJudgement j) {
   return EpisodeOutcome::Missed;
 }
 
+
+struct Candidate {
+  robot::Arm arm;
+  core::Pose2 base;
+  double score;
+};
+
+std::string describe(const Candidate& c, double torso_m) {
+  return std::string(robot::armName(c.arm)) + " arm, yaw " + std::to_string(c.base.yaw_rad) +
+         " rad, torso " + std::to_string(torso_m) + " m";
+}
+
+// (arm, base yaw) pairs: the base turns in place to base_yaw_count yaws and the reachability map
+// orders them, best first (the policy's own yaw first on ties, then the right arm, the
+// reference's default); at most max_candidates, none the map rates unreachable.
+std::vector<Candidate> rankedCandidates(const robot::ReachabilityMap* reachability,
+                                        const core::Pose2& base, const Eigen::Isometry3d& T_W_T,
+                                        const GraspExecutionConfig& config) {
+  std::vector<Candidate> candidates;
+  for (int k = 0; k < config.base_yaw_count; ++k) {
+    // Offsets 0, +d, -d, +2d, ... so the policy's yaw comes first.
+    const int step = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
+    core::Pose2 b = base;
+    b.yaw_rad = core::wrapAngle(base.yaw_rad + step * 2.0 * std::numbers::pi / config.base_yaw_count);
+    for (const robot::Arm arm : {robot::Arm::Right, robot::Arm::Left}) {
+      const double score = reachability ? reachability->query(arm, T_W_T, b) : 0.0;
+      if (reachability && !(score > 0.0)) continue;
+      candidates.push_back({arm, b, score});
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  if (static_cast<int>(candidates.size()) > config.max_candidates)
+    candidates.resize(static_cast<std::size_t>(config.max_candidates));
+  return candidates;
+}
+
+// The reference's arm placement: IK at the fixed torso, no collision model. Empty when no
+// candidate has a solution, else the candidate that has one.
+std::optional<std::string> referenceArmPlacement(const robot::TiagoModel& model,
+                                                 const std::vector<Candidate>& candidates,
+                                                 const Eigen::Isometry3d& T_W_T, core::Rng& rng,
+                                                 const GraspExecutionConfig& config) {
+  const double torso_m =
+      std::clamp(config.reference_torso_m, model.torsoLower(), model.torsoUpper());
+  for (const Candidate& c : candidates) {
+    const robot::IkSolver ik(model.armChain(c.arm), config.reference_ik);
+    robot::JointVector seed(robot::kArmDof);
+    seed(0) = torso_m;
+    seed.tail(7) = homeArmJoints();
+    constexpr std::uint32_t kLockTorso = 1u;
+    if (ik.solve(c.base.toIsometry().inverse() * T_W_T, seed, rng, kLockTorso).ok())
+      return describe(c, torso_m);
+  }
+  return std::nullopt;
+}
+
+// Our arm motion: IK over torso + arm, then OMPL + FCL against the scene's truth at the IK torso
+// and at the highest one. Success means the arm reached the grasp (the judge decides the rest);
+// otherwise the most informative failure: collision beats timeout beats no IK.
+CriterionVerdict physicalArmMotion(const std::shared_ptr<const robot::TiagoModel>& model,
+                                   const sim::Scene& scene, const std::vector<Candidate>& candidates,
+                                   const Eigen::Isometry3d& T_W_T, core::Rng& rng,
+                                   const GraspExecutionConfig& config) {
+  auto rank = [](EpisodeOutcome o) {
+    return o == EpisodeOutcome::Collided ? 3 : o == EpisodeOutcome::NoArmPlan ? 2 : 1;
+  };
+  CriterionVerdict best{EpisodeOutcome::NoIk, "no IK from any of " +
+                                                  std::to_string(candidates.size()) +
+                                                  " arm/yaw candidates"};
+  const robot::CollisionScene collision_scene = armCollisionScene(scene);
+  for (const Candidate& c : candidates) {
+    // Torso height: IK over torso + arm from the home pose at mid torso; then the highest torso,
+    // which lifts the elbow clear of the table for low grasps.
+    const robot::IkSolver ik(model->armChain(c.arm), config.torso_ik);
+    robot::JointVector seed(robot::kArmDof);
+    seed(0) = 0.5 * (model->torsoLower() + model->torsoUpper());
+    seed.tail(7) = homeArmJoints();
+    const robot::IkResult solved = ik.solve(c.base.toIsometry().inverse() * T_W_T, seed, rng);
+    if (!solved.ok()) continue;
+    for (const double torso_m : {solved.q(0), model->torsoUpper()}) {
+      auto built = robot::ArmCollisionChecker::create(model, c.arm, c.base, torso_m,
+                                                      collision_scene, config.arm_collision);
+      if (!built.ok()) return {EpisodeOutcome::NoArmPlan, "collision model: " + built.error};
+      const robot::ArmPlan plan = robot::planArmToGrasp(*model, c.arm, c.base, *built.checker,
+                                                        homeArmJoints(), T_W_T, rng,
+                                                        config.arm_planner);
+      if (plan.ok()) return {EpisodeOutcome::Success, describe(c, torso_m)};
+      const EpisodeOutcome o = outcomeOf(plan.status);
+      if (rank(o) >= rank(best.outcome)) best = {o, describe(c, torso_m) + ": " + plan.reason};
+    }
+  }
+  return best;
+}
+
+CriterionVerdict verdictOf(const std::string& who, const sim::GraspJudgeResult& judged) {
+  return {outcomeOf(judged.judgement), who + ": " + judged.detail};
+}
 }  // namespace
 
 std::string GraspExecutionConfig::validate() const {
@@ -62,6 +161,8 @@ std::string GraspExecutionConfig::validate() const {
   if (const auto e = gripper.validate(); !e.empty()) err += "gripper: " + e;
   if (base_yaw_count < 1 || base_yaw_count > 64) err += "base_yaw_count must be in [1, 64]; ";
   if (max_candidates < 1 || max_candidates > 128) err += "max_candidates must be in [1, 128]; ";
+  if (const auto e = reference_ik.validate(); !e.empty()) err += "reference_ik: " + e;
+  if (!std::isfinite(reference_torso_m)) err += "reference_torso_m must be finite; ";
   return err;
 }
 
@@ -76,85 +177,30 @@ GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>
                                   const sim::Scene& scene, const core::Pose2& base,
                                   const core::Grasp& grasp, core::Rng& rng,
                                   const GraspExecutionConfig& config) {
-  GraspExecutionResult result;
   Eigen::Isometry3d T_W_T = grasp.T_W_G;  // TIAGo grasping frame: x = approach
   T_W_T.linear() = grasp.T_W_G.linear() * robot::tiagoFromVgnGraspRotation();
 
-  // Candidates (arm, base yaw): the reference solves IK for arm and base yaw together; here the
-  // base turns in place to base_yaw_count yaws and the reachability map orders them, best first
-  // (the policy's own yaw first on ties, then the right arm, the reference's default).
-  struct Candidate {
-    robot::Arm arm;
-    core::Pose2 base;
-    double score;
-    int order;
-  };
-  std::vector<Candidate> candidates;
-  for (int k = 0; k < config.base_yaw_count; ++k) {
-    // Offsets 0, +d, -d, +2d, ... so the policy's yaw comes first.
-    const int step = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
-    core::Pose2 b = base;
-    b.yaw_rad = core::wrapAngle(base.yaw_rad + step * 2.0 * std::numbers::pi / config.base_yaw_count);
-    for (const robot::Arm arm : {robot::Arm::Right, robot::Arm::Left}) {
-      const double score = reachability ? reachability->query(arm, T_W_T, b) : 0.0;
-      if (reachability && !(score > 0.0)) continue;
-      candidates.push_back({arm, b, score, static_cast<int>(candidates.size())});
-    }
-  }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-  if (static_cast<int>(candidates.size()) > config.max_candidates)
-    candidates.resize(static_cast<std::size_t>(config.max_candidates));
+  const std::vector<Candidate> candidates = rankedCandidates(reachability, base, T_W_T, config);
+  GraspExecutionResult result;
   if (candidates.empty()) {
-    result.outcome = EpisodeOutcome::NoIk;
-    result.detail = "no IK: the reachability map rates the grasp unreachable from every base yaw";
+    result.physical = {EpisodeOutcome::NoIk,
+                       "no IK: the reachability map rates the grasp unreachable from every base yaw"};
+    result.reference = result.physical;
     return result;
   }
+  const std::optional<std::string> placed =
+      referenceArmPlacement(*model, candidates, T_W_T, rng, config);
+  result.reference = {EpisodeOutcome::NoIk,
+                      "no IK at the reference torso from any of " +
+                          std::to_string(candidates.size()) + " arm/yaw candidates"};
+  result.physical = physicalArmMotion(model, scene, candidates, T_W_T, rng, config);
+  const bool arm_reached = result.physical.outcome == EpisodeOutcome::Success;
+  if (!placed && !arm_reached) return result;
 
-  const robot::CollisionScene collision_scene = armCollisionScene(scene);
-  // The most informative failure is kept: collision beats timeout beats no IK.
-  auto rank = [](EpisodeOutcome o) {
-    return o == EpisodeOutcome::Collided ? 3 : o == EpisodeOutcome::NoArmPlan ? 2 : 1;
-  };
-  result.outcome = EpisodeOutcome::NoIk;
-  result.detail = "no IK from any of " + std::to_string(candidates.size()) + " arm/yaw candidates";
-  for (const Candidate& c : candidates) {
-    const std::string who = std::string(robot::armName(c.arm)) + " arm, yaw " +
-                            std::to_string(c.base.yaw_rad) + " rad";
-    // Torso height: IK over torso + arm from the home pose at mid torso; then the highest torso,
-    // which lifts the elbow clear of the table for low grasps.
-    const robot::IkSolver ik(model->armChain(c.arm), config.torso_ik);
-    robot::JointVector seed(robot::kArmDof);
-    seed(0) = 0.5 * (model->torsoLower() + model->torsoUpper());
-    seed.tail(7) = homeArmJoints();
-    const robot::IkResult solved = ik.solve(c.base.toIsometry().inverse() * T_W_T, seed, rng);
-    if (!solved.ok()) continue;
-    for (const double torso_m : {solved.q(0), model->torsoUpper()}) {
-      auto built = robot::ArmCollisionChecker::create(model, c.arm, c.base, torso_m,
-                                                      collision_scene, config.arm_collision);
-      if (!built.ok()) {
-        result.outcome = EpisodeOutcome::NoArmPlan;
-        result.detail = "collision model: " + built.error;
-        return result;
-      }
-      const robot::ArmPlan plan = robot::planArmToGrasp(*model, c.arm, c.base, *built.checker,
-                                                        homeArmJoints(), T_W_T, rng,
-                                                        config.arm_planner);
-      if (!plan.ok()) {
-        const EpisodeOutcome o = outcomeOf(plan.status);
-        if (rank(o) >= rank(result.outcome)) {
-          result.outcome = o;
-          result.detail = who + ", torso " + std::to_string(torso_m) + " m: " + plan.reason;
-        }
-        continue;
-      }
-      const sim::GraspJudgeResult judged =
-          sim::judgeGrasp(scene, grasp.T_W_G, grasp.width_m, config.gripper, config.judge);
-      result.outcome = outcomeOf(judged.judgement);
-      result.detail = who + ", torso " + std::to_string(torso_m) + " m: " + judged.detail;
-      return result;
-    }
-  }
+  const sim::GraspJudgements judged =
+      sim::judgeGraspBothCriteria(scene, grasp.T_W_G, grasp.width_m, config.gripper, config.judge);
+  if (placed) result.reference = verdictOf(*placed, judged.reference);
+  if (arm_reached) result.physical = verdictOf(result.physical.detail, judged.physical);
   return result;
 }
 

@@ -1,10 +1,14 @@
 #pragma once
-// Executes a policy's Grasp in the simulator: (arm, base yaw) candidates ordered by the
-// reachability map (the base turns in place, as the reference solves IK over arm and base yaw),
-// IK with the torso free to find the torso height (then the highest torso),
-// OMPL + FCL arm motion from the home configuration to the pre-grasp (5 cm back) and on to the
-// grasp against the simulator's true geometry (the target excluded: the gripper closes on it),
-// then the Bullet judge (gripper sweep along the approach, closing, 5 cm lift) decides the outcome.
+// Executes a policy's Grasp in the simulator and scores it by both success criteria.
+// (arm, base yaw) candidates are ordered by the reachability map (the base turns in place, as the
+// reference solves IK over arm and base yaw). Then:
+//  - physical (ours): IK with the torso free to find the torso height (then the highest torso),
+//    OMPL + FCL arm motion from the home configuration to the pre-grasp (5 cm back) and on to the
+//    grasp against the simulator's true geometry (the target excluded: the gripper closes on it),
+//    then the Bullet judge (gripper sweep along the approach, closing, 5 cm lift, target carried);
+//  - reference (the authors'): IK at the reference torso height without any collision check, the
+//    arm teleported there, fingers closed, 5 cm lift, success if the fingers did not close fully.
+// Both read one Bullet simulation of the grasp (the gripper is placed at the grasp pose either way).
 #include <memory>
 #include <string>
 
@@ -44,12 +48,30 @@ struct GraspExecutionConfig {
   core::GripperModel gripper;
   int base_yaw_count = 16;  // the base may turn in place to this many yaws (22.5 deg apart)
   int max_candidates = 6;   // (arm, yaw) pairs tried, best reachability first
+  // The reference criterion's IK: torso fixed at 0.15 m, 15 trials, 1 cm tolerance (pinocchio in
+  // the authors' task); no collision model.
+  double reference_torso_m = 0.15;
+  robot::IkConfig reference_ik = [] {
+    robot::IkConfig c;
+    c.position_tolerance_m = 0.01;
+    c.max_attempts = 15;
+    return c;
+  }();
   [[nodiscard]] std::string validate() const;
 };
 
-struct GraspExecutionResult {
+// One criterion's verdict on an attempt; detail names the arm, base yaw and torso height.
+struct CriterionVerdict {
   EpisodeOutcome outcome = EpisodeOutcome::NoIk;
-  std::string detail;      // names the arm, base yaw and torso height of the executed plan
+  std::string detail;
+};
+
+struct GraspExecutionResult {
+  CriterionVerdict physical;
+  CriterionVerdict reference;
+  [[nodiscard]] const CriterionVerdict& by(SuccessCriterion criterion) const {
+    return criterion == SuccessCriterion::Reference ? reference : physical;
+  }
 };
 
 // The arm's home (tucked) joints, the same values for both arms (their URDF origins mirror).

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace apm::experiments {
 namespace {
@@ -87,7 +88,23 @@ json toJson(const EpisodeSpec& s) {
   return json{{"policy", s.policy},
               {"scene_kind", sim::sceneKindName(s.scene_kind)},
               {"seed", s.seed},
-              {"overrides", toJson(s.overrides)}};
+              {"overrides", toJson(s.overrides)},
+              {"criterion", toString(s.criterion)}};
+}
+
+json toJson(const GraspAttempt& a) {
+  return json{{"step", a.step},
+              {"quality", a.quality},
+              {"reference", toString(a.reference)},
+              {"reference_detail", a.reference_detail},
+              {"physical", toString(a.physical)},
+              {"physical_detail", a.physical_detail}};
+}
+
+json toJson(const std::vector<GraspAttempt>& attempts) {
+  json j = json::array();
+  for (const GraspAttempt& a : attempts) j.push_back(toJson(a));
+  return j;
 }
 
 json toJson(const EpisodeResult& r) {
@@ -99,8 +116,7 @@ json toJson(const EpisodeResult& r) {
               {"views", r.views},
               {"base_distance_m", r.base_distance_m},
               {"steps", r.steps},
-              {"grasp_attempts", r.grasp_attempts},
-              {"grasp_quality", r.grasp_quality},
+              {"attempts", toJson(r.attempts)},
               {"plan_ms_mean", r.plan_ms_mean},
               {"plan_ms_max", r.plan_ms_max},
               {"wall_s", r.wall_s},
@@ -119,7 +135,7 @@ PolicyOverrides policyOverridesFromJson(const json& j, const std::string& contex
 }
 
 EpisodeSpec episodeSpecFromJson(const json& j, const std::string& context) {
-  const Fields f(j, context, {"policy", "scene_kind", "seed", "overrides"});
+  const Fields f(j, context, {"policy", "scene_kind", "seed", "overrides", "criterion"});
   EpisodeSpec s;
   s.policy = f.string("policy", f.required("policy"));
   if (!isKnownPolicy(s.policy)) f.fail("policy", "unknown policy '" + s.policy + "'");
@@ -132,16 +148,50 @@ EpisodeSpec episodeSpecFromJson(const json& j, const std::string& context) {
   s.seed = f.unsignedInteger("seed", f.required("seed"));
   if (const json* v = f.optional("overrides"))
     s.overrides = policyOverridesFromJson(*v, f.path("overrides"));
+  if (const json* v = f.optional("criterion")) {
+    try {
+      s.criterion = successCriterionFromString(f.string("criterion", *v));
+    } catch (const std::invalid_argument& e) {
+      f.fail("criterion", e.what());
+    }
+  }
   if (std::string err = validateEpisodeSpec(s); !err.empty())
     throw std::invalid_argument(context + "." + err);
   return s;
 }
 
+GraspAttempt graspAttemptFromJson(const json& j, const std::string& context) {
+  const Fields f(j, context, {"step", "quality", "reference", "reference_detail", "physical",
+                              "physical_detail"});
+  GraspAttempt a;
+  a.step = f.integer("step", f.required("step"));
+  a.quality = f.number("quality", f.required("quality"));
+  for (const auto& [key, out] : {std::pair{"reference", &a.reference},
+                                 std::pair{"physical", &a.physical}}) {
+    try {
+      *out = episodeOutcomeFromString(f.string(key, f.required(key)));
+    } catch (const std::invalid_argument& e) {
+      f.fail(key, e.what());
+    }
+  }
+  a.reference_detail = f.string("reference_detail", f.required("reference_detail"));
+  a.physical_detail = f.string("physical_detail", f.required("physical_detail"));
+  return a;
+}
+
+std::vector<GraspAttempt> graspAttemptsFromJson(const json& j, const std::string& context) {
+  if (!j.is_array())
+    throw std::invalid_argument(context + ": expected an array, got " + j.type_name());
+  std::vector<GraspAttempt> out;
+  for (std::size_t i = 0; i < j.size(); ++i)
+    out.push_back(graspAttemptFromJson(j[i], context + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
 EpisodeResult episodeResultFromJson(const json& j, const std::string& context) {
   const Fields f(j, context,
-                 {"spec", "outcome", "detail", "views", "base_distance_m", "steps",
-                  "grasp_attempts", "grasp_quality", "plan_ms_mean", "plan_ms_max", "wall_s",
-                  "config_json"});
+                 {"spec", "outcome", "detail", "views", "base_distance_m", "steps", "attempts",
+                  "plan_ms_mean", "plan_ms_max", "wall_s", "config_json"});
   EpisodeResult r;
   r.spec = episodeSpecFromJson(f.required("spec"), f.path("spec"));
   const std::string outcome = f.string("outcome", f.required("outcome"));
@@ -154,8 +204,7 @@ EpisodeResult episodeResultFromJson(const json& j, const std::string& context) {
   r.views = f.integer("views", f.required("views"));
   r.base_distance_m = f.number("base_distance_m", f.required("base_distance_m"));
   r.steps = f.integer("steps", f.required("steps"));
-  r.grasp_attempts = f.integer("grasp_attempts", f.required("grasp_attempts"));
-  r.grasp_quality = f.number("grasp_quality", f.required("grasp_quality"));
+  r.attempts = graspAttemptsFromJson(f.required("attempts"), f.path("attempts"));
   r.plan_ms_mean = f.number("plan_ms_mean", f.required("plan_ms_mean"));
   r.plan_ms_max = f.number("plan_ms_max", f.required("plan_ms_max"));
   r.wall_s = f.number("wall_s", f.required("wall_s"));

@@ -21,7 +21,25 @@ constexpr std::array<std::pair<EpisodeOutcome, const char*>, 7> kOutcomeNames{{
     {EpisodeOutcome::Abort, "abort"},
 }};
 
+constexpr std::array<std::pair<SuccessCriterion, const char*>, 2> kCriterionNames{{
+    {SuccessCriterion::Reference, "reference"},
+    {SuccessCriterion::Physical, "physical"},
+}};
+
 bool finiteAtLeastZero(double v) { return std::isfinite(v) && v >= 0.0; }
+
+bool knownOutcome(EpisodeOutcome o) { return static_cast<std::size_t>(o) < kOutcomeNames.size(); }
+
+std::string validateAttempt(const GraspAttempt& a, int steps) {
+  if (a.step < 0 || a.step >= steps) return "step: must be in [0, steps)";
+  if (!(std::isfinite(a.quality) && a.quality >= 0.0 && a.quality <= 1.0))
+    return "quality: must lie in [0, 1]";
+  if (!knownOutcome(a.reference) || a.reference == EpisodeOutcome::Abort)
+    return "reference: not an attempt outcome";
+  if (!knownOutcome(a.physical) || a.physical == EpisodeOutcome::Abort)
+    return "physical: not an attempt outcome";
+  return {};
+}
 
 }  // namespace
 
@@ -38,6 +56,20 @@ EpisodeOutcome episodeOutcomeFromString(const std::string& name) {
   throw std::invalid_argument("unknown episode outcome '" + name +
                               "' (known: success, slipped, collided, missed, no_ik, "
                               "no_arm_plan, abort)");
+}
+
+const char* toString(SuccessCriterion criterion) {
+  for (const auto& [c, name] : kCriterionNames)
+    if (c == criterion) return name;
+  throw std::invalid_argument("toString: SuccessCriterion value " +
+                              std::to_string(static_cast<int>(criterion)) + " out of range");
+}
+
+SuccessCriterion successCriterionFromString(const std::string& name) {
+  for (const auto& [c, n] : kCriterionNames)
+    if (name == n) return c;
+  throw std::invalid_argument("unknown success criterion '" + name +
+                              "' (known: reference, physical)");
 }
 
 bool isGraspFailure(EpisodeOutcome outcome) {
@@ -58,6 +90,8 @@ bool isKnownPolicy(const std::string& name) {
 
 std::string validateEpisodeSpec(const EpisodeSpec& spec) {
   if (!isKnownPolicy(spec.policy)) return "policy: unknown policy '" + spec.policy + "'";
+  if (static_cast<std::size_t>(spec.criterion) >= kCriterionNames.size())
+    return "criterion: value out of range";
   const PolicyOverrides& o = spec.overrides;
   if (o.quality_threshold &&
       !(std::isfinite(*o.quality_threshold) && *o.quality_threshold >= 0.0 &&
@@ -78,19 +112,20 @@ std::string cellLabel(const EpisodeSpec& spec) {
   if (o.stable_window) label += " n_stab=" + std::to_string(*o.stable_window);
   if (o.ig_weight) label += " w_ig=" + shortestDecimal(*o.ig_weight);
   if (o.momentum) label += " momentum=" + shortestDecimal(*o.momentum);
+  if (spec.criterion == SuccessCriterion::Physical) label += " physical";
   return label;
 }
 
 std::string validateEpisodeResult(const EpisodeResult& r) {
   if (std::string err = validateEpisodeSpec(r.spec); !err.empty()) return "spec." + err;
-  const auto outcome_index = static_cast<std::size_t>(r.outcome);
-  if (outcome_index >= kOutcomeNames.size()) return "outcome: value out of range";
+  if (!knownOutcome(r.outcome)) return "outcome: value out of range";
   if (r.views < 0) return "views: must be >= 0";
   if (r.steps < 0) return "steps: must be >= 0";
-  if (r.grasp_attempts != 0 && r.grasp_attempts != 1) return "grasp_attempts: must be 0 or 1";
-  const std::array<std::pair<const char*, double>, 5> reals{{
+  for (std::size_t i = 0; i < r.attempts.size(); ++i)
+    if (std::string err = validateAttempt(r.attempts[i], r.steps); !err.empty())
+      return "attempts[" + std::to_string(i) + "]." + err;
+  const std::array<std::pair<const char*, double>, 4> reals{{
       {"base_distance_m", r.base_distance_m},
-      {"grasp_quality", r.grasp_quality},
       {"plan_ms_mean", r.plan_ms_mean},
       {"plan_ms_max", r.plan_ms_max},
       {"wall_s", r.wall_s},

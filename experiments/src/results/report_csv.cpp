@@ -4,6 +4,7 @@
 #include <optional>
 #include <type_traits>
 
+#include "apm/experiments/episode_json.hpp"
 #include "apm/experiments/number_format.hpp"
 
 namespace apm::experiments {
@@ -46,19 +47,21 @@ std::string episodesCsv(const std::vector<EpisodeResult>& input) {
   std::vector<EpisodeResult> results = input;
   sortEpisodes(results);
   std::string csv = joinRow({"scene_kind", "cell", "policy", "seed", "quality_threshold",
-                             "stable_window", "ig_weight", "momentum", "outcome", "detail", "views",
-                             "base_distance_m", "steps", "grasp_attempts", "grasp_quality",
-                             "plan_ms_mean", "plan_ms_max", "wall_s", "config_json"});
+                             "stable_window", "ig_weight", "momentum", "criterion", "outcome",
+                             "detail", "views", "base_distance_m", "steps", "grasp_attempts",
+                             "grasp_quality", "plan_ms_mean", "plan_ms_max", "wall_s",
+                             "attempts_json", "config_json"});
   for (const EpisodeResult& r : results) {
     const PolicyOverrides& o = r.spec.overrides;
     csv += joinRow({sim::sceneKindName(r.spec.scene_kind), cellLabel(r.spec), r.spec.policy,
                     std::to_string(r.spec.seed), optionalText(o.quality_threshold),
                     optionalText(o.stable_window), optionalText(o.ig_weight),
-                    optionalText(o.momentum), toString(r.outcome), r.detail,
-                    std::to_string(r.views), shortestDecimal(r.base_distance_m),
-                    std::to_string(r.steps), std::to_string(r.grasp_attempts),
-                    shortestDecimal(r.grasp_quality), shortestDecimal(r.plan_ms_mean),
-                    shortestDecimal(r.plan_ms_max), shortestDecimal(r.wall_s), r.config_json});
+                    optionalText(o.momentum), toString(r.spec.criterion), toString(r.outcome),
+                    r.detail, std::to_string(r.views), shortestDecimal(r.base_distance_m),
+                    std::to_string(r.steps), std::to_string(r.graspAttempts()),
+                    shortestDecimal(r.lastGraspQuality()), shortestDecimal(r.plan_ms_mean),
+                    shortestDecimal(r.plan_ms_max), shortestDecimal(r.wall_s),
+                    toJson(r.attempts).dump(), r.config_json});
   }
   return csv;
 }

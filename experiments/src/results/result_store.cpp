@@ -8,18 +8,21 @@
 
 #include <sqlite3.h>
 
+#include "apm/experiments/episode_json.hpp"
+
 namespace apm::experiments {
 namespace {
 
 // Column order of the table; reads and the schema check use the same list.
-constexpr std::array<const char*, 21> kColumns{
+constexpr std::array<const char*, 23> kColumns{
     "id",           "sweep_key",      "cell_label",   "policy",       "scene_kind",
     "seed",         "quality_threshold", "stable_window", "ig_weight", "momentum",
     "outcome",      "detail",         "views",        "base_distance_m", "steps",
     "grasp_attempts", "grasp_quality", "plan_ms_mean", "plan_ms_max",  "wall_s",
-    "config_json"};
+    "criterion",    "attempts_json",  "config_json"};
 
-// Overrides are NULL when unset (the policy's default). Seeds are stored as the int64 with the
+// grasp_attempts and grasp_quality (the last attempt's) repeat what attempts_json holds, for
+// queries by hand. Overrides are NULL when unset (the policy's default). Seeds are stored as the int64 with the
 // same bits (SQLite has no unsigned type); the CHECKs keep strings the code can read back.
 constexpr const char* kCreateSql = R"sql(
 CREATE TABLE episodes (
@@ -44,6 +47,8 @@ CREATE TABLE episodes (
   plan_ms_mean      REAL    NOT NULL,
   plan_ms_max       REAL    NOT NULL,
   wall_s            REAL    NOT NULL,
+  criterion         TEXT    NOT NULL CHECK (criterion IN ('reference', 'physical')),
+  attempts_json     TEXT    NOT NULL,
   config_json       TEXT    NOT NULL,
   UNIQUE (cell_label, scene_kind, seed)
 );
@@ -123,11 +128,13 @@ void bindResult(Statement& st, const EpisodeResult& r, const std::string& sweep_
   st.bindInt(++i, r.views);
   st.bindReal(++i, r.base_distance_m);
   st.bindInt(++i, r.steps);
-  st.bindInt(++i, r.grasp_attempts);
-  st.bindReal(++i, r.grasp_quality);
+  st.bindInt(++i, r.graspAttempts());
+  st.bindReal(++i, r.lastGraspQuality());
   st.bindReal(++i, r.plan_ms_mean);
   st.bindReal(++i, r.plan_ms_max);
   st.bindReal(++i, r.wall_s);
+  st.bindText(++i, toString(r.spec.criterion));
+  st.bindText(++i, toJson(r.attempts).dump());
   st.bindText(++i, r.config_json);
 }
 
@@ -145,7 +152,9 @@ EpisodeResult readRow(const Statement& st, const std::string& ctx) {
   try {
     r.spec.scene_kind = sim::sceneKindFromName(st.text(4));
     r.outcome = episodeOutcomeFromString(st.text(10));
-  } catch (const std::invalid_argument& e) {
+    r.spec.criterion = successCriterionFromString(st.text(20));
+    r.attempts = graspAttemptsFromJson(nlohmann::json::parse(st.text(21)));
+  } catch (const std::exception& e) {
     throw std::runtime_error(ctx + ": row " + std::to_string(sqlite3_column_int64(s, 0)) + ": " +
                              e.what());
   }
@@ -159,12 +168,10 @@ EpisodeResult readRow(const Statement& st, const std::string& ctx) {
   r.views = toInt(sqlite3_column_int64(s, 12), ctx, "views");
   r.base_distance_m = sqlite3_column_double(s, 13);
   r.steps = toInt(sqlite3_column_int64(s, 14), ctx, "steps");
-  r.grasp_attempts = toInt(sqlite3_column_int64(s, 15), ctx, "grasp_attempts");
-  r.grasp_quality = sqlite3_column_double(s, 16);
   r.plan_ms_mean = sqlite3_column_double(s, 17);
   r.plan_ms_max = sqlite3_column_double(s, 18);
   r.wall_s = sqlite3_column_double(s, 19);
-  r.config_json = st.text(20);
+  r.config_json = st.text(22);
   return r;
 }
 

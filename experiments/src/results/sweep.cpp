@@ -30,6 +30,7 @@ std::string SweepGrid::validate() const {
     if (!isKnownPolicy(p)) return "unknown policy '" + p + "'";
   if (scene_kinds.empty()) return "no scene kinds";
   if (override_sets.empty()) return "no override sets (use {} for the policy defaults)";
+  if (criteria.empty()) return "no success criteria";
   if (seeds == 0) return "seeds must be >= 1";
   if (seed_start > std::numeric_limits<std::uint64_t>::max() - (seeds - 1))
     return "seed_start + seeds overflows 64 bits";
@@ -54,15 +55,19 @@ SweepPlan SweepPlan::fromGrid(const SweepGrid& grid) {
   std::vector<sim::SceneKind> kinds;
   for (const sim::SceneKind k : grid.scene_kinds)
     if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+  std::vector<SuccessCriterion> criteria;
+  for (const SuccessCriterion c : grid.criteria)
+    if (std::find(criteria.begin(), criteria.end(), c) == criteria.end()) criteria.push_back(c);
 
   SweepPlan plan;
   plan.specs.reserve(static_cast<std::size_t>(grid.seeds) * kinds.size() * policies.size() *
-                     sets.size());
+                     sets.size() * criteria.size());
   for (std::uint64_t i = 0; i < grid.seeds; ++i)
-    for (const sim::SceneKind kind : kinds)
-      for (const std::string& policy : policies)
-        for (const PolicyOverrides& o : sets)
-          plan.specs.push_back(EpisodeSpec{policy, kind, grid.seed_start + i, o});
+    for (const SuccessCriterion criterion : criteria)
+      for (const sim::SceneKind kind : kinds)
+        for (const std::string& policy : policies)
+          for (const PolicyOverrides& o : sets)
+            plan.specs.push_back(EpisodeSpec{policy, kind, grid.seed_start + i, o, criterion});
   return plan;
 }
 

@@ -75,6 +75,7 @@ class ActPerMoMaPolicy final : public Policy {
 
   Decision step(const Observation& observation, StepSnapshot& out) override;
   void reset() override;
+  void forgetTarget() override;
   [[nodiscard]] std::string name() const override;
 
   [[nodiscard]] const Config& config() const { return config_; }

@@ -41,6 +41,7 @@ class BreyerPolicy final : public Policy {
                const Config& config = Config{});
   Decision step(const Observation& observation, StepSnapshot& out) override;
   void reset() override;
+  void forgetTarget() override;
   [[nodiscard]] std::string name() const override { return "Breyer"; }
 
  private:

@@ -31,6 +31,7 @@ class NaivePolicy final : public Policy {
               const Config& config = Config{});
   Decision step(const Observation& observation, StepSnapshot& out) override;
   void reset() override;
+  void forgetTarget() override;
   [[nodiscard]] std::string name() const override { return "Naive"; }
 
  private:

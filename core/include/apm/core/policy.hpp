@@ -17,6 +17,9 @@ class Policy {
   // Forgets everything learnt in the episode (maps, grasp history, momentum, step count); the
   // rough target stays.
   virtual void reset() = 0;
+  // After a failed grasp, as the reference: forgets the target's TSDF, the grasp history and the
+  // azimuth coverage; the navigation map and the views counted against the budget stay.
+  virtual void forgetTarget() = 0;
   [[nodiscard]] virtual std::string name() const = 0;
 };
 

@@ -33,6 +33,7 @@ class RandomPolicy final : public Policy {
                const Config& config = Config{});
   Decision step(const Observation& observation, StepSnapshot& out) override;
   void reset() override;  // also restarts the random stream from the seed
+  void forgetTarget() override;
   [[nodiscard]] std::string name() const override { return "Random"; }
 
  private:

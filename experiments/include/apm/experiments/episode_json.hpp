@@ -5,12 +5,16 @@
 //
 //   spec:   {"policy": "actpermoma", "scene_kind": "complex", "seed": 7,
 //            "overrides": {"quality_threshold": 0.7, "stable_window": 5, "ig_weight": 3,
-//                          "momentum": 0}}          overrides and each of its fields optional
+//                          "momentum": 0},
+//            "criterion": "reference"}   overrides, each of its fields and criterion optional
+//   attempt: {"step": 9, "quality": 0.91, "reference": "success", "reference_detail": "...",
+//             "physical": "slipped", "physical_detail": "..."}   every field required
 //   result: {"spec": {...}, "outcome": "slipped", "detail": "...", "views": 12,
-//            "base_distance_m": 3.1, "steps": 14, "grasp_attempts": 1, "grasp_quality": 0.91,
+//            "base_distance_m": 3.1, "steps": 14, "attempts": [attempt, ...],
 //            "plan_ms_mean": 80.5, "plan_ms_max": 120.0, "wall_s": 30.2, "config_json": "{...}"}
 //            every field required
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +24,8 @@ namespace apm::experiments {
 
 [[nodiscard]] nlohmann::json toJson(const PolicyOverrides& overrides);
 [[nodiscard]] nlohmann::json toJson(const EpisodeSpec& spec);
+[[nodiscard]] nlohmann::json toJson(const GraspAttempt& attempt);
+[[nodiscard]] nlohmann::json toJson(const std::vector<GraspAttempt>& attempts);
 // Throws std::invalid_argument for a record validateEpisodeResult rejects (JSON has no NaN).
 [[nodiscard]] nlohmann::json toJson(const EpisodeResult& result);
 
@@ -28,6 +34,8 @@ namespace apm::experiments {
                                                       const std::string& context = "overrides");
 [[nodiscard]] EpisodeSpec episodeSpecFromJson(const nlohmann::json& j,
                                               const std::string& context = "EpisodeSpec");
+[[nodiscard]] std::vector<GraspAttempt> graspAttemptsFromJson(
+    const nlohmann::json& j, const std::string& context = "attempts");
 [[nodiscard]] EpisodeResult episodeResultFromJson(const nlohmann::json& j,
                                                   const std::string& context = "EpisodeResult");
 

@@ -30,6 +30,17 @@ enum class EpisodeOutcome : std::uint8_t {
 // Every outcome except Success and Abort: what GFR counts.
 [[nodiscard]] bool isGraspFailure(EpisodeOutcome outcome);
 
+// Which rule decides whether a grasp attempt succeeded (and so whether the episode ends or
+// retries); every attempt is scored by both and both are stored.
+enum class SuccessCriterion : std::uint8_t {
+  Reference,  // the authors': IK without collisions, arm teleported, fingers not fully closed
+  Physical,   // ours: planned arm motion, clear approach, target lifted with the gripper
+};
+// "reference", "physical".
+[[nodiscard]] const char* toString(SuccessCriterion criterion);
+// Throws std::invalid_argument naming the string if unknown.
+[[nodiscard]] SuccessCriterion successCriterionFromString(const std::string& name);
+
 // Hyperparameters a sweep may override (Table I); unset keeps the policy's default.
 struct PolicyOverrides {
   std::optional<double> quality_threshold;  // q_th (detector and stability)
@@ -50,6 +61,7 @@ struct EpisodeSpec {
   sim::SceneKind scene_kind = sim::SceneKind::Simple;
   std::uint64_t seed = 0;
   PolicyOverrides overrides;
+  SuccessCriterion criterion = SuccessCriterion::Reference;  // the paper's column
   bool operator==(const EpisodeSpec&) const = default;
 };
 // Empty when the spec can run: known policy, overrides finite and in range (q_th in [0, 1],
@@ -57,8 +69,24 @@ struct EpisodeSpec {
 [[nodiscard]] std::string validateEpisodeSpec(const EpisodeSpec& spec);
 
 // A cell of a results table: the policy plus its overrides, e.g. "actpermoma",
-// "actpermoma q=0.7", "actpermoma n_stab=5 w_ig=3 momentum=0" (fixed order, shortest decimals).
+// "actpermoma q=0.7", "actpermoma n_stab=5 w_ig=3 momentum=0" (fixed order, shortest decimals),
+// then " physical" when the physical criterion decides (the reference one is the default).
 [[nodiscard]] std::string cellLabel(const EpisodeSpec& spec);
+
+// One executed grasp (an IK failure under the deciding criterion included), scored by both
+// criteria.
+struct GraspAttempt {
+  int step = 0;              // the planning step that decided to grasp
+  double quality = 0.0;      // the grasp's detector quality
+  EpisodeOutcome reference = EpisodeOutcome::NoIk;
+  std::string reference_detail;
+  EpisodeOutcome physical = EpisodeOutcome::NoIk;
+  std::string physical_detail;
+  [[nodiscard]] EpisodeOutcome by(SuccessCriterion c) const {
+    return c == SuccessCriterion::Reference ? reference : physical;
+  }
+  bool operator==(const GraspAttempt&) const = default;
+};
 
 struct EpisodeResult {
   EpisodeSpec spec;
@@ -67,17 +95,25 @@ struct EpisodeResult {
   int views = 0;                // v_total: depth images integrated
   double base_distance_m = 0.0; // d_total: path length driven by the base
   int steps = 0;                // planning steps
-  int grasp_attempts = 0;       // 0 or 1 (the episode ends at its first attempt)
-  double grasp_quality = 0.0;   // of the attempted grasp; 0 without an attempt
+  // Every grasp the policy decided, in order. The outcome is the deciding criterion's: success at
+  // the first attempt it calls a success; abort when none was executed (no attempt, or IK
+  // failures only: the episode went on after those); otherwise the last executed attempt's failure.
+  std::vector<GraspAttempt> attempts;
   double plan_ms_mean = 0.0;    // planning step time
   double plan_ms_max = 0.0;
   double wall_s = 0.0;          // whole episode incl. rendering and physics
-  std::string config_json;      // the full configuration the episode ran with
+  std::string config_json;      // the full configuration the episode ran with, and the commit
+  [[nodiscard]] int graspAttempts() const { return static_cast<int>(attempts.size()); }
+  // Of the last attempted grasp; 0 without an attempt.
+  [[nodiscard]] double lastGraspQuality() const {
+    return attempts.empty() ? 0.0 : attempts.back().quality;
+  }
   bool operator==(const EpisodeResult&) const = default;
 };
 
 // Empty when the record can be stored: a valid spec, finite non-negative numbers, counts >= 0,
-// grasp_attempts 0 or 1; otherwise what is wrong, naming the field.
+// attempts with finite qualities in [0, 1] and steps in [0, steps); otherwise what is wrong,
+// naming the field.
 [[nodiscard]] std::string validateEpisodeResult(const EpisodeResult& result);
 
 }  // namespace apm::experiments

@@ -1,7 +1,9 @@
 #pragma once
-// One whole episode in the internal simulator (issue 5): scene from the seed, robot 2 m from the
-// rough target, policy steps executed by the bounded base/head controller with a fresh rendered
-// depth image each step, then IK + arm plan + FCL approach check + Bullet grasp judge.
+// One whole episode in the internal simulator: scene from the seed, robot 2 m from the rough
+// target, policy steps executed by the bounded base/head controller with a fresh rendered depth
+// image each step; a grasp is executed and scored by both success criteria (grasp_execution.hpp),
+// and, as the reference, a failed one makes the policy forget the target, the base back off and
+// the episode go on within its view budget.
 // The runner holds what every episode shares (robot model, reachability map); run() is const and
 // thread-safe, so a sweep calls it from several threads at once.
 #include <functional>
@@ -11,6 +13,8 @@
 
 #include "apm/core/step_snapshot.hpp"
 #include "apm/experiments/episode_result.hpp"
+#include "apm/sim/depth_noise.hpp"
+#include "apm/sim/scene_generator.hpp"
 
 namespace apm::robot {
 class TiagoModel;
@@ -22,8 +26,11 @@ namespace apm::experiments {
 struct EpisodeRunnerConfig {
   int max_views = 30;              // reference episode budget
   double start_distance_m = 2.0;   // robot start from the rough target (paper III-A)
-  bool depth_noise = false;        // the reference renders noise-free depth
+  double back_off_m = 0.5;         // after a failed grasp the base backs off this far (reference)
   double arm_plan_budget_s = 1.0;  // OMPL budget for the arm motion
+  // Scenes for run(): every field but kind and seed, which come from the spec.
+  sim::SceneGenConfig scene;
+  sim::DepthNoiseConfig depth_noise;  // off: the reference renders noise-free depth
   [[nodiscard]] std::string validate() const;
 };
 

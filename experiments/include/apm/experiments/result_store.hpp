@@ -40,7 +40,7 @@ struct ResultFilter {
 
 class ResultStore {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;  // 2: criterion and attempts
   enum class Open { CreateIfMissing, ExistingOnly };
 
   explicit ResultStore(const std::filesystem::path& path, Open mode = Open::CreateIfMissing);

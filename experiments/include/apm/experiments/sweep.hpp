@@ -28,6 +28,8 @@ struct SweepGrid {
   std::uint64_t seed_start = 0;
   std::uint64_t seeds = 0;  // seeds seed_start .. seed_start + seeds - 1 in every cell
   std::vector<PolicyOverrides> override_sets{PolicyOverrides{}};
+  // Which criterion decides each episode (and so its retries); each one a cell per policy.
+  std::vector<SuccessCriterion> criteria{SuccessCriterion::Reference};
   // Empty when valid: known policies, >= 1 of each list, seeds >= 1 without overflow.
   [[nodiscard]] std::string validate() const;
 };
