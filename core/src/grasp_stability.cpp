@@ -28,8 +28,12 @@ std::vector<Grasp> GraspStabilityTracker::update(const std::vector<Grasp>& grasp
   history_.push_back(std::move(now));
   while (history_.size() > static_cast<std::size_t>(config_.window_steps)) history_.pop_front();
 
-  std::vector<Grasp> stable;
-  if (history_.size() < static_cast<std::size_t>(config_.window_steps)) return stable;
+  struct Ranked {
+    Grasp grasp;
+    double rank_quality;
+  };
+  std::vector<Ranked> ranked;
+  if (history_.size() < static_cast<std::size_t>(config_.window_steps)) return {};
   const double th = config_.quality_threshold;
   const bool every_step = config_.rule == Config::Rule::kEveryStep;
   for (const Grasp& g : grasps) {
@@ -48,13 +52,17 @@ std::vector<Grasp> GraspStabilityTracker::update(const std::vector<Grasp>& grasp
       }
       sum += best;
     }
-    if (ok && (every_step || sum / double(history_.size()) > th)) stable.push_back(g);
+    const double mean = sum / double(history_.size());
+    if (ok && (every_step || mean > th)) ranked.push_back({g, every_step ? g.quality : mean});
   }
-  std::stable_sort(stable.begin(), stable.end(), [](const Grasp& a, const Grasp& b) {
-    if (a.quality != b.quality) return a.quality > b.quality;
-    return std::lexicographical_compare(a.voxel.data(), a.voxel.data() + 3, b.voxel.data(),
-                                        b.voxel.data() + 3);
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) {
+    if (a.rank_quality != b.rank_quality) return a.rank_quality > b.rank_quality;
+    return std::lexicographical_compare(a.grasp.voxel.data(), a.grasp.voxel.data() + 3,
+                                        b.grasp.voxel.data(), b.grasp.voxel.data() + 3);
   });
+  std::vector<Grasp> stable;
+  stable.reserve(ranked.size());
+  for (Ranked& r : ranked) stable.push_back(std::move(r.grasp));
   return stable;
 }
 

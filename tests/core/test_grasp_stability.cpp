@@ -100,6 +100,17 @@ TEST(GraspStability, WindowMeanRuleFollowsTheReference) {
   EXPECT_TRUE(low.update({at(3, 3, 3, 0.95)}).empty());  // mean 0.775
 }
 
+TEST(GraspStability, WindowMeanRanksByTheMean) {
+  // Reference: stable grasps sorted by their mean quality over the window.
+  auto t = tracker(2, GraspStabilityConfig::Rule::kWindowMean);
+  (void)t.update({at(1, 1, 1, 0.99), at(9, 9, 9, 0.81)});
+  const auto stable = t.update({at(1, 1, 1, 0.82), at(9, 9, 9, 0.9)});  // means 0.905, 0.855
+  ASSERT_EQ(stable.size(), 2u);
+  EXPECT_EQ(stable[0].voxel, Eigen::Vector3i(1, 1, 1));
+  EXPECT_DOUBLE_EQ(stable[0].quality, 0.82);  // this step's quality
+  EXPECT_EQ(GraspStabilityConfig{}.rule, GraspStabilityConfig::Rule::kWindowMean);
+}
+
 TEST(GraspStability, DeterministicOrder) {
   auto a = tracker(1), b = tracker(1);
   const std::vector<Grasp> in = {at(2, 0, 0, 0.9), at(1, 0, 0, 0.9), at(0, 5, 0, 0.95), at(1, 0, 0, 0.9)};
