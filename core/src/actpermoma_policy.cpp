@@ -6,6 +6,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "apm/core/top_grasp_filter.hpp"
+
 namespace apm::core {
 namespace {
 
@@ -34,6 +36,8 @@ std::string ActPerMoMaConfig::validate() const {
   if (!(arm_activation_radius_m >= 0.0)) err += "arm_activation_radius_m ";
   if (max_views < 1) err += "max_views ";
   if (!(ig_only_grasp_radius_m >= 0.0)) err += "ig_only_grasp_radius_m ";
+  if (!(top_grasp_max_angle_rad >= 0.0 && top_grasp_max_angle_rad <= std::numbers::pi / 2.0))
+    err += "top_grasp_max_angle_rad ";
   return err;
 }
 
@@ -69,7 +73,8 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const Eigen::Vector3d& target_W = start.target_W;
   const Eigen::Vector2d& target_xy = start.target_xy;
   const Eigen::Vector2d& robot_xy = start.robot_xy;
-  const GraspDetection& det = start.detection;
+  const GraspDetection det = withoutTopGrasps(start.detection, config_.top_grasp_max_angle_rad);
+  snap.grasps = snapshotGrasps(det.detected, det.stable);
 
   // 1-2. Perception.
   snap.covered_azimuth_rad =

@@ -25,6 +25,13 @@ const Aabb& checkedBox(const Aabb& box) {
   return box;
 }
 
+// Top grasps are the policy's choice (ActPerMoMa drops them, the baselines keep them).
+std::shared_ptr<const GraspDetector> defaultDetector() {
+  AntipodalGraspDetectorConfig config;
+  config.reject_top_grasps = false;
+  return std::make_shared<AntipodalGraspDetector>(config);
+}
+
 }  // namespace
 
 std::string PerceptionConfig::validate() const {
@@ -40,7 +47,7 @@ Perception::Perception(const Aabb& rough_target_W, std::shared_ptr<const GraspDe
                        const Config& config)
     : config_(config),
       target_W_(checkedBox(rough_target_W)),
-      detector_(detector ? std::move(detector) : std::make_shared<AntipodalGraspDetector>()),
+      detector_(detector ? std::move(detector) : defaultDetector()),
       tsdf_(config.tsdf, TsdfVolume::originForTarget(target_W_.center(), target_W_.min_m.z(),
                                                      config.tsdf.size_m)),
       navmap_(centredOn(config.navigation, target_W_)),

@@ -1,7 +1,7 @@
 #pragma once
 // The ActPerMoMa policy (paper section II): one receding-horizon step
 //  1. integrate the new depth image (TSDF + navigation map);
-//  2. detect grasps, keep the stable ones (n_stab);
+//  2. detect grasps, keep the stable ones (n_stab), drop top grasps (top_grasp_filter.hpp);
 //  3. mode: Grasp once a stable grasp exists and the covered azimuth is >= pi/4, else Explore;
 //     sample N_b base goals (1.0 m / 0.75 m) against the observed grid;
 //  4. A* to every feasible goal (unreachable goals are dropped);
@@ -57,6 +57,9 @@ struct ActPerMoMaConfig {
   bool ig_only = false;                  // ablation: no J_exec
   double ig_only_grasp_radius_m = 0.85;  // ig_only: grasp within this of the target
   bool no_weights = false;               // ablation: no path-length scaling
+  // Grasps approaching within this angle of straight down are dropped (reference: pi/4, in
+  // ActPerMoMa and its ablations only; the baselines keep them). 0 keeps every grasp.
+  double top_grasp_max_angle_rad = std::numbers::pi / 4.0;
 
   [[nodiscard]] std::string validate() const;  // empty if valid, else the offending fields
   bool operator==(const ActPerMoMaConfig&) const = default;

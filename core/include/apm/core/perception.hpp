@@ -38,7 +38,7 @@ class Perception {
  public:
   using Config = PerceptionConfig;
 
-  // detector: the port (null -> the default AntipodalGraspDetector).
+  // detector: the port (null -> the default AntipodalGraspDetector, keeping top grasps).
   // Throws std::invalid_argument for a bad config or an empty target box.
   Perception(const Aabb& rough_target_W, std::shared_ptr<const GraspDetector> detector,
              const Config& config = Config{});
