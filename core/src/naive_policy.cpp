@@ -25,9 +25,11 @@ Decision NaivePolicy::step(const Observation& obs, StepSnapshot& snap) {
   const Eigen::Vector2d& robot_xy = start.robot_xy;
   const GraspDetection& det = start.detection;
 
-
-  if (!det.stable_grasps.empty() && (target_xy - robot_xy).norm() <= config_.grasp_radius_m) {
-    Decision d = graspBestStableHere(det, robot_xy, target_W);
+  // Within reach of the target: grasp the best grasp, or give up at once (reference).
+  if ((target_xy - robot_xy).norm() <= config_.grasp_radius_m) {
+    const Decision d = det.stable_grasps.empty()
+                           ? abortDecision(AbortReason::NoGraspInReach, obs.base, target_W)
+                           : graspBestStableHere(det, robot_xy, target_W);
     snap.decision = d;
     snap.timings.total_ms = msSince(t_step);
     return d;

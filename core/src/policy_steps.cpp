@@ -21,6 +21,8 @@ const char* toString(AbortReason reason) {
     case AbortReason::None: return "None";
     case AbortReason::ViewBudget: return "ViewBudget";
     case AbortReason::NoPath: return "NoPath";
+    case AbortReason::NoGraspInReach: return "NoGraspInReach";
+    case AbortReason::LowInformationGain: return "LowInformationGain";
   }
   return "?";
 }

@@ -21,6 +21,8 @@ enum class AbortReason : std::uint8_t {
   None,
   ViewBudget,   // the view budget ran out without an executable grasp
   NoPath,       // no candidate goal could be reached
+  NoGraspInReach,     // Naive: within its grasp radius of the target and no grasp to execute
+  LowInformationGain, // Breyer et al.: the best view's IG fell below the policy's minimum
 };
 [[nodiscard]] const char* toString(AbortReason reason);
 

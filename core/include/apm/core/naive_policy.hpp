@@ -1,7 +1,8 @@
 #pragma once
-// Naive baseline (section III): drive straight toward the target along A* (to the point
-// approach_radius_m from the target on the line to the robot), grasp the best stable grasp once
-// within grasp_radius_m of the target.
+// Naive baseline (section III, reference naive.py): drive straight toward the target along A*
+// (to the point approach_radius_m from the target on the line to the robot); once within
+// grasp_radius_m of the target, grasp the best stable grasp if there is one, else abort at once
+// (AbortReason::NoGraspInReach).
 #include <memory>
 #include <string>
 
