@@ -1,20 +1,37 @@
 #include "apm/core/random_policy.hpp"
 
+#include <stdexcept>
 
 #include "apm/core/momentum.hpp"
 
 namespace apm::core {
+
+std::string RandomPolicyConfig::validate() const {
+  std::string err;
+  if (auto e = perception.validate(); !e.empty()) err += "perception: " + e;
+  if (auto e = goals.validate(); !e.empty()) err += "goals: " + e + " ";
+  if (auto e = astar.validate(); !e.empty()) err += "astar: " + e + " ";
+  if (!(motion.max_step_m > 0.0)) err += "motion.max_step_m ";
+  if (!(grasp_radius_m >= 0.0)) err += "grasp_radius_m ";
+  if (!(grasp_mode_min_coverage_rad >= 0.0)) err += "grasp_mode_min_coverage_rad ";
+  if (max_views < 1) err += "max_views ";
+  return err;
+}
 
 RandomPolicy::RandomPolicy(const Aabb& rough_target_W,
                            std::shared_ptr<const GraspDetector> detector, const Config& config)
     : config_(config),
       perception_(rough_target_W, std::move(detector), config.perception),
       astar_(config.astar),
-      rng_(config.seed) {}
+      rng_(config.seed) {
+  if (const std::string err = config.validate(); !err.empty())
+    throw std::invalid_argument("RandomPolicyConfig: " + err);
+}
 
 void RandomPolicy::reset() {
   perception_.reset();
   rng_ = Rng(config_.seed);
+  coverage_.reset();
 }
 
 Decision RandomPolicy::step(const Observation& obs, StepSnapshot& snap) {
@@ -25,9 +42,14 @@ Decision RandomPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const Eigen::Vector2d& robot_xy = start.robot_xy;
   const GraspDetection& det = start.detection;
 
-  snap.mode = det.stable_grasps.empty() ? GoalMode::Explore : GoalMode::Grasp;
+  snap.covered_azimuth_rad =
+      coverage_.add(azimuthAround(obs.T_W_C.translation().head<2>(), target_xy));
+  snap.mode = !det.stable_grasps.empty() &&
+                      snap.covered_azimuth_rad >= config_.grasp_mode_min_coverage_rad
+                  ? GoalMode::Grasp
+                  : GoalMode::Explore;
 
-  if (!det.stable_grasps.empty() && (target_xy - robot_xy).norm() <= config_.grasp_radius_m) {
+  if (snap.mode == GoalMode::Grasp && (target_xy - robot_xy).norm() <= config_.grasp_radius_m) {
     Decision d = graspBestStableHere(det, robot_xy, target_W);
     snap.decision = d;
     snap.timings.total_ms = msSince(t_step);
