@@ -199,7 +199,7 @@ TEST(PolicyStep, AblationsAndBaselinesReturnValidDecisions) {
   core::RandomPolicyConfig rc;
   rc.seed = 7;
   policies.push_back(std::make_unique<core::RandomPolicy>(w.target(), nullptr, rc));
-  policies.push_back(std::make_unique<core::BreyerPolicy>(w.target(), reach));
+  policies.push_back(std::make_unique<core::BreyerPolicy>(w.target()));
   for (auto& policy : policies) {
     SCOPED_TRACE(policy->name());
     core::StepSnapshot snap;
@@ -219,7 +219,7 @@ TEST(PolicyStep, AblationsAndBaselinesReturnValidDecisions) {
   };
   expectSameTrace(runSteps(make_random, 4), runSteps(make_random, 4));
   // Breyer: the chosen view is the best single view.
-  core::BreyerPolicy breyer(w.target(), reach);
+  core::BreyerPolicy breyer(w.target());
   core::StepSnapshot snap;
   (void)breyer.step(w.observe(w.start()), snap);
   ASSERT_GE(snap.chosen_path, 0);
