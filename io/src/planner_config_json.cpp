@@ -203,17 +203,20 @@ void read(FieldReader& r, core::ActPerMoMaConfig& c) {
   r.boolean("ig_only", c.ig_only);
   r.number("ig_only_grasp_radius_m", c.ig_only_grasp_radius_m);
   r.boolean("no_weights", c.no_weights);
+  r.number("top_grasp_max_angle_rad", c.top_grasp_max_angle_rad);
 }
 
 void read(FieldReader& r, core::BreyerPolicyConfig& c) {
   nested(r, "perception", c.perception);
   nested(r, "goals", c.goals);
   nested(r, "astar", c.astar);
-  nested(r, "views", c.views);
   nested(r, "ig", c.ig);
-  nested(r, "reach", c.reach);
   nested(r, "motion", c.motion);
-  r.number("fallback_grasp_radius_m", c.fallback_grasp_radius_m);
+  r.numbers("camera_heights_m", c.camera_heights_m);
+  r.number("view_radius_m", c.view_radius_m);
+  r.number("grasp_view_radius_m", c.grasp_view_radius_m);
+  r.number("grasp_radius_m", c.grasp_radius_m);
+  r.number("min_gain", c.min_gain);
   r.integer("max_views", c.max_views);
 }
 
@@ -233,6 +236,7 @@ void read(FieldReader& r, core::RandomPolicyConfig& c) {
   nested(r, "astar", c.astar);
   nested(r, "motion", c.motion);
   r.number("grasp_radius_m", c.grasp_radius_m);
+  r.number("grasp_mode_min_coverage_rad", c.grasp_mode_min_coverage_rad);
   r.integer("max_views", c.max_views);
   r.uint64("seed", c.seed);
 }
@@ -242,7 +246,7 @@ void readObject(const json& j, T& c, const std::string& context) {
   FieldReader r(j, context);
   read(r, c);
   r.finish();
-  // Some structs (BaseMotionConfig, the baseline policies' configs) have no validate() in core.
+  // Some structs (BaseMotionConfig, NaivePolicyConfig) have no validate() in core.
   if constexpr (requires { c.validate(); }) r.validateFields(c.validate());
 }
 
@@ -393,18 +397,21 @@ json toJson(const core::ActPerMoMaConfig& c) {
           {"max_views", c.max_views},
           {"ig_only", c.ig_only},
           {"ig_only_grasp_radius_m", c.ig_only_grasp_radius_m},
-          {"no_weights", c.no_weights}};
+          {"no_weights", c.no_weights},
+          {"top_grasp_max_angle_rad", c.top_grasp_max_angle_rad}};
 }
 
 json toJson(const core::BreyerPolicyConfig& c) {
   return {{"perception", toJson(c.perception)},
           {"goals", toJson(c.goals)},
           {"astar", toJson(c.astar)},
-          {"views", toJson(c.views)},
           {"ig", toJson(c.ig)},
-          {"reach", toJson(c.reach)},
           {"motion", toJson(c.motion)},
-          {"fallback_grasp_radius_m", c.fallback_grasp_radius_m},
+          {"camera_heights_m", c.camera_heights_m},
+          {"view_radius_m", c.view_radius_m},
+          {"grasp_view_radius_m", c.grasp_view_radius_m},
+          {"grasp_radius_m", c.grasp_radius_m},
+          {"min_gain", c.min_gain},
           {"max_views", c.max_views}};
 }
 
@@ -424,6 +431,7 @@ json toJson(const core::RandomPolicyConfig& c) {
           {"astar", toJson(c.astar)},
           {"motion", toJson(c.motion)},
           {"grasp_radius_m", c.grasp_radius_m},
+          {"grasp_mode_min_coverage_rad", c.grasp_mode_min_coverage_rad},
           {"max_views", c.max_views},
           {"seed", c.seed}};
 }

@@ -218,7 +218,7 @@ core::GraspStabilityConfig changedStability() {
   c.window_steps = 3;
   c.quality_threshold = 0.9;
   c.match_radius_vox = 2;
-  c.rule = core::GraspStabilityConfig::Rule::kWindowMean;
+  c.rule = core::GraspStabilityConfig::Rule::kEveryStep;
   return c;
 }
 
@@ -371,6 +371,7 @@ core::ActPerMoMaConfig changedActPerMoMa() {
   c.ig_only = true;
   c.ig_only_grasp_radius_m = 0.9;
   c.no_weights = true;
+  c.top_grasp_max_angle_rad = 0.5;
   return c;
 }
 
@@ -379,11 +380,13 @@ core::BreyerPolicyConfig changedBreyer() {
   c.perception = changedPerception();
   c.goals = changedGoals();
   c.astar = changedAStar();
-  c.views = changedViews();
   c.ig = changedIg(c.ig);
-  c.reach = changedUtility();
   c.motion = changedMotion();
-  c.fallback_grasp_radius_m = 0.9;
+  c.camera_heights_m = {1.1, 1.3};
+  c.view_radius_m = 1.1;
+  c.grasp_view_radius_m = 0.9;
+  c.grasp_radius_m = 0.8;
+  c.min_gain = 20.0;
   c.max_views = 25;
   return c;
 }
@@ -407,6 +410,7 @@ core::RandomPolicyConfig changedRandom() {
   c.astar = changedAStar();
   c.motion = changedMotion();
   c.grasp_radius_m = 0.9;
+  c.grasp_mode_min_coverage_rad = 0.5;
   c.max_views = 25;
   c.seed = std::numeric_limits<std::uint64_t>::max();  // the full unsigned range survives
   return c;
@@ -498,8 +502,14 @@ TEST(PlannerConfigJson, OutOfRangeNamesTheFieldPath) {
             "BaseGoalConfig.num_goals: num_goals must be in [1, 3600]");
   EXPECT_EQ(loadError<core::PathViewConfig>(json{{"camera_heights_m", json::array()}}),
             "PathViewConfig.camera_heights_m: camera_heights_m must not be empty");
-  EXPECT_EQ(loadError<core::BreyerPolicyConfig>(json{{"views", {{"every_k_cells", 0}}}}),
-            "BreyerPolicyConfig.views.every_k_cells: every_k_cells must be >= 1");
+  EXPECT_EQ(loadError<core::BreyerPolicyConfig>(json{{"ig", {{"march_step_voxels", 9.0}}}}),
+            "BreyerPolicyConfig.ig.march_step_voxels: march_step_voxels must be in [0.01, 8]");
+  EXPECT_EQ(loadError<core::BreyerPolicyConfig>(json{{"min_gain", -1.0}}),
+            "BreyerPolicyConfig.min_gain: out of range");
+  EXPECT_EQ(loadError<core::RandomPolicyConfig>(json{{"grasp_mode_min_coverage_rad", -0.1}}),
+            "RandomPolicyConfig.grasp_mode_min_coverage_rad: out of range");
+  EXPECT_EQ(loadError<core::ActPerMoMaConfig>(json{{"top_grasp_max_angle_rad", 2.0}}),
+            "ActPerMoMaConfig.top_grasp_max_angle_rad: out of range");
   EXPECT_EQ(loadError<core::NaivePolicyConfig>(json{{"astar", {{"inflation_radius_m", -1.0}}}}),
             "NaivePolicyConfig.astar.inflation_radius_m: inflation_radius_m must be >= 0");
   EXPECT_EQ(loadError<core::RandomPolicyConfig>(
@@ -539,7 +549,7 @@ TEST(PlannerConfigJson, EnumsAreLowercaseNames) {
   EXPECT_EQ(toJson(core::ActPerMoMaConfig{})["ig"]["pixel_step_rule"], "per_view");
   EXPECT_EQ(toJson(core::GridAStarConfig{})["heuristic"], "euclidean");
   EXPECT_EQ(toJson(core::PathViewConfig{})["sampling"], "every_distance");
-  EXPECT_EQ(toJson(core::GraspStabilityConfig{})["rule"], "every_step");
+  EXPECT_EQ(toJson(core::GraspStabilityConfig{})["rule"], "window_mean");
 
   // Every name reads back as its enumerator.
   for (const auto& [name, value] : std::vector<std::pair<std::string, core::PixelStepRule>>{

@@ -41,6 +41,7 @@ void rejectPlannerOverrides(const EpisodeSpec& spec) {
 BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W,
                        std::shared_ptr<const core::ReachabilitySource> reach, int max_views) {
   core::AntipodalGraspDetectorConfig detector_config;
+  detector_config.reject_top_grasps = false;  // only ActPerMoMa drops them, in its own step
   BuiltPolicy built;
   auto detector = [&] {
     if (const auto e = detector_config.validate(); !e.empty())
@@ -71,7 +72,7 @@ BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W
     makeDeterministic(c.astar);
     c.ig.num_threads = 1;
     applyPerceptionOverrides(spec.overrides, c.perception, detector_config);
-    built.policy = std::make_unique<core::BreyerPolicy>(rough_target_W, reach, detector(), c);
+    built.policy = std::make_unique<core::BreyerPolicy>(rough_target_W, detector(), c);
     built.config = io::toJson(c);
   } else if (spec.policy == "actpermoma" || spec.policy == "actpermoma_ig_only" ||
              spec.policy == "actpermoma_no_weights") {

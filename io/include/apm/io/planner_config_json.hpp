@@ -16,7 +16,7 @@
 // that path (e.g. fromJson(j["planner"], cfg, "experiment.planner")), and fields left out keep
 // the value already in `out` (so fromJson(j, out) is the same on a default-constructed struct).
 // `out` is only assigned when everything read and validated.
-// Structs without a validate() in core (BaseMotionConfig, Breyer/Naive/RandomPolicyConfig) get
+// Structs without a validate() in core (BaseMotionConfig, NaivePolicyConfig) get
 // their nested members validated, not their own scalars.
 #include <nlohmann/json.hpp>
 #include <string>
