@@ -1,7 +1,9 @@
 #include "apm/core/breyer_policy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "apm/core/look_at.hpp"
 
