@@ -93,6 +93,7 @@ void BreyerPolicy::reset() {
 
 void BreyerPolicy::forgetTarget() {
   perception_.resetTarget();
+  grasp_mode_ = false;  // entered on a stable grasp of the map just forgotten
 }
 
 Decision BreyerPolicy::step(const Observation& obs, StepSnapshot& snap) {

@@ -36,6 +36,7 @@ void RandomPolicy::reset() {
 
 void RandomPolicy::forgetTarget() {
   perception_.resetTarget();
+  coverage_.reset();
 }
 
 Decision RandomPolicy::step(const Observation& obs, StepSnapshot& snap) {
