@@ -99,9 +99,35 @@ bool segmentHitsObjectXY(const ObjectModel& m, const Eigen::Isometry3d& T_W_O,
 struct Placed {
   const ObjectModel* model = nullptr;
   ObjectPose pose;
-  core::Aabb aabb;
-  detail::Collider collider;
+  core::Aabb aabb;        // world
+  core::Aabb aabb_T;      // in the table frame
+  detail::Collider collider;  // only for ObjectSpacing::NoCollision
 };
+
+// The target rule's candidates: allowed by the catalogue and not among the last
+// target_excluded_last_n of the list.
+std::vector<bool> targetCandidates(const SceneGenConfig& cfg, const std::vector<const ObjectModel*>& models) {
+  const std::size_t n = models.size();
+  const std::size_t excluded = std::min(n, static_cast<std::size_t>(cfg.target_excluded_last_n));
+  std::vector<bool> out(n, false);
+  for (std::size_t i = 0; i + excluded < n; ++i) out[i] = models[i]->may_be_target;
+  return out;
+}
+
+// complex_hard targets: candidates with a strictly taller object (upright) in the set.
+std::vector<std::size_t> hardTargetCandidates(const std::vector<const ObjectModel*>& models,
+                                              const std::vector<bool>& candidate) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    if (!candidate[i]) continue;
+    for (std::size_t j = 0; j < models.size(); ++j)
+      if (j != i && models[j]->nominal_size_m.z() > models[i]->nominal_size_m.z()) {
+        out.push_back(i);
+        break;
+      }
+  }
+  return out;
+}
 
 class Generator {
  public:
@@ -114,11 +140,19 @@ class Generator {
   void sampleTable();
   void sampleObstacle();
   // One full placement attempt; on failure returns the id of the object that could not be placed.
-  std::optional<std::string> placeObjects(const std::vector<const ObjectModel*>& models);
-  // Samples a pose for model with its bounds centre at table-frame xy; nullopt if it collides or
-  // leaves the top.
+  std::optional<std::string> placeObjects();
+  // complex_hard: the target near the far edge, then its occluder; false if either failed.
+  bool placeHardTarget(std::size_t ti);
+  bool placeOccluder(std::size_t ti);
+  // Any remaining object anywhere in the square (hard scenes: nearer than the target if it matters).
+  bool placeFree(std::size_t i);
+  void chooseTarget();
+  void setRoughTargetBox();
+  // A pose for m with its bounds centre at table-frame xy; nullopt if it leaves the top or does
+  // not stand apart from the objects already placed.
   std::optional<Placed> tryPose(const ObjectModel& m, const Eigen::Quaterniond& rest, double yaw,
                                 const Eigen::Vector2d& c_T);
+  [[nodiscard]] bool standsApart(const Placed& p) const;
   Eigen::Quaterniond drawRest(const ObjectModel& m);
   [[nodiscard]] double distXY(const core::Aabb& b) const {
     return (b.center().head<2>() - scene_.robot_start.position()).norm();
@@ -133,9 +167,13 @@ class Generator {
   detail::CollisionCache cache_;
   Scene scene_;
   double square_m_ = 0.0;
+  std::vector<const ObjectModel*> models_;  // config id order
+  std::vector<bool> candidate_;             // per model: may it be the target
   std::vector<detail::Collider> table_colliders_;
   std::vector<Placed> placed_;  // in config id order once complete
   int target_ = -1;
+  double target_dist_ = INFINITY;    // hard scenes: the preset target's distance and height
+  double target_height_ = INFINITY;
 };
 
 void Generator::sampleTable() {
@@ -194,6 +232,24 @@ Eigen::Quaterniond Generator::drawRest(const ObjectModel& m) {
   return m.resting_orientations[static_cast<std::size_t>(k)];
 }
 
+bool Generator::standsApart(const Placed& p) const {
+  for (const auto& q : placed_) {
+    if (q.model == nullptr) continue;
+    switch (cfg_.object_spacing) {
+      case ObjectSpacing::WorldAabb:
+        if (detail::aabbOverlap(p.aabb, q.aabb)) return false;  // closed boxes: touching is too close
+        break;
+      case ObjectSpacing::TableAabb:
+        if (detail::aabbOverlap(p.aabb_T, q.aabb_T)) return false;
+        break;
+      case ObjectSpacing::NoCollision:
+        if (detail::intersects(p.collider, q.collider)) return false;
+        break;
+    }
+  }
+  return true;
+}
+
 std::optional<Placed> Generator::tryPose(const ObjectModel& m, const Eigen::Quaterniond& rest,
                                          double yaw, const Eigen::Vector2d& c_T) {
   const Table& t = scene_.table;
@@ -208,111 +264,143 @@ std::optional<Placed> Generator::tryPose(const ObjectModel& m, const Eigen::Quat
                                       t.height_m + cfg_.rest_gap_m - b0.min_m.z());
   const Eigen::Isometry3d T_W_O = p.pose.T_W_O();
   // Footprint on the top, in the table frame.
-  const core::Aabb b_T = modelAabb(m, t.T_W_T().inverse() * T_W_O);
+  p.aabb_T = modelAabb(m, t.T_W_T().inverse() * T_W_O);
   const Eigen::Vector2d lim = 0.5 * t.top_size_m - Eigen::Vector2d::Constant(cfg_.table_edge_margin_m);
-  if ((b_T.min_m.head<2>().array() < -lim.array()).any() || (b_T.max_m.head<2>().array() > lim.array()).any())
+  if ((p.aabb_T.min_m.head<2>().array() < -lim.array()).any() ||
+      (p.aabb_T.max_m.head<2>().array() > lim.array()).any())
     return std::nullopt;
   p.aabb = modelAabb(m, T_W_O);
-  p.collider = detail::makeObjectCollider(cache_, m, T_W_O);
-  for (const auto& tc : table_colliders_)
-    if (detail::intersects(p.collider, tc)) return std::nullopt;
-  for (const auto& q : placed_)
-    if (q.model != nullptr && detail::intersects(p.collider, q.collider)) return std::nullopt;
+  // The object's lowest point is above the top and its footprint inside it, so only the shape
+  // rule needs the (costly) FCL shapes; the table check is kept there as a guard.
+  if (cfg_.object_spacing == ObjectSpacing::NoCollision) {
+    p.collider = detail::makeObjectCollider(cache_, m, T_W_O);
+    for (const auto& tc : table_colliders_)
+      if (detail::intersects(p.collider, tc)) return std::nullopt;
+  }
+  if (!standsApart(p)) return std::nullopt;
   return p;
 }
 
-std::optional<std::string> Generator::placeObjects(const std::vector<const ObjectModel*>& models) {
-  const std::size_t n = models.size();
-  placed_.assign(n, Placed{});
+bool Generator::placeHardTarget(std::size_t ti) {
+  const ObjectModel& tm = *models_[ti];
+  const double hs = 0.5 * square_m_;
+  std::optional<Placed> tp;
+  for (int a = 0; a < cfg_.max_object_attempts && !tp; ++a) {
+    const Eigen::Quaterniond rest = drawRest(tm);
+    const double yaw = rng_.uniform(-kPi, kPi);
+    const Eigen::Vector2d c_T(rng_.uniform(hs - cfg_.hard_far_band_m, hs),
+                              rng_.uniform(-cfg_.hard_lateral_fraction * hs, cfg_.hard_lateral_fraction * hs));
+    tp = tryPose(tm, rest, yaw, c_T);
+  }
+  if (!tp) return false;
+  placed_[ti] = *tp;
+  target_ = static_cast<int>(ti);
+  target_dist_ = distXY(tp->aabb);
+  target_height_ = tp->aabb.size().z();
+  return true;
+}
+
+bool Generator::placeOccluder(std::size_t ti) {
+  // One of the two tallest other objects taller than the target, upright on the line.
+  const std::size_t n = models_.size();
+  std::vector<std::size_t> tall;
+  for (std::size_t j = 0; j < n; ++j)
+    if (j != ti && models_[j]->nominal_size_m.z() > target_height_) tall.push_back(j);
+  std::stable_sort(tall.begin(), tall.end(), [&](std::size_t a, std::size_t b) {
+    return models_[a]->nominal_size_m.z() > models_[b]->nominal_size_m.z();
+  });
+  if (tall.size() > 2) tall.resize(2);
+  const std::size_t oi = tall[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<std::int64_t>(tall.size()) - 1))];
+  const ObjectModel& om = *models_[oi];
+  const Placed& tp = placed_[ti];
+  const double hs = 0.5 * square_m_;
+  const Eigen::Isometry3d T_T_W = scene_.table.T_W_T().inverse();
+  const Eigen::Vector2d r_T = (T_T_W * Eigen::Vector3d(scene_.robot_start.x_m, scene_.robot_start.y_m, 0)).head<2>();
+  const Eigen::Vector2d t_T = (T_T_W * tp.aabb.center()).head<2>();
+  const Eigen::Vector2d u = (t_T - r_T).normalized();
+  const Eigen::Vector2d nrm(-u.y(), u.x());
+  std::optional<Placed> op;
+  for (int a = 0; a < cfg_.max_object_attempts && !op; ++a) {
+    const double yaw = rng_.uniform(-kPi, kPi);
+    const double gap = rng_.uniform(cfg_.hard_occluder_min_gap_m, cfg_.hard_occluder_max_gap_m);
+    const double jit = rng_.uniform(-cfg_.hard_occluder_jitter_m, cfg_.hard_occluder_jitter_m);
+    const Eigen::Vector2d c_T = t_T - gap * u + jit * nrm;
+    if (std::abs(c_T.x()) > hs || std::abs(c_T.y()) > hs) continue;
+    op = tryPose(om, om.resting_orientations[0], yaw, c_T);
+    if (op && !(distXY(op->aabb) < target_dist_ &&
+                segmentHitsObjectXY(om, op->pose.T_W_O(), scene_.robot_start.position(),
+                                    tp.aabb.center().head<2>())))
+      op.reset();
+  }
+  if (!op) return false;
+  placed_[oi] = *op;
+  return true;
+}
+
+bool Generator::placeFree(std::size_t i) {
+  const ObjectModel& m = *models_[i];
   const double hs = 0.5 * square_m_;
   const bool hard = cfg_.kind == SceneKind::ComplexHard;
+  std::optional<Placed> p;
+  for (int a = 0; a < cfg_.max_object_attempts && !p; ++a) {
+    const Eigen::Quaterniond rest = drawRest(m);
+    const double yaw = rng_.uniform(-kPi, kPi);
+    const Eigen::Vector2d c_T(rng_.uniform(-hs, hs), rng_.uniform(-hs, hs));
+    p = tryPose(m, rest, yaw, c_T);
+    // Hard scenes: other candidates and anything taller than the target stay nearer.
+    if (p && hard && (candidate_[i] || p->aabb.size().z() > target_height_) &&
+        !(distXY(p->aabb) < target_dist_ - 0.005))
+      p.reset();
+  }
+  if (!p) return false;
+  placed_[i] = *p;
+  return true;
+}
 
-  // Placement order: hard scenes place the target and its occluder first; then larger objects first.
+std::optional<std::string> Generator::placeObjects() {
+  const std::size_t n = models_.size();
+  placed_.assign(n, Placed{});
+  target_ = -1;
+  target_dist_ = target_height_ = INFINITY;
+  if (cfg_.kind == SceneKind::ComplexHard) {
+    const auto cands = hardTargetCandidates(models_, candidate_);
+    const std::size_t ti = cands[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<std::int64_t>(cands.size()) - 1))];
+    if (!placeHardTarget(ti)) return models_[ti]->id;
+    if (!placeOccluder(ti)) return "the occluder of " + models_[ti]->id;
+  }
+  // Larger objects first: they are the hardest to fit.
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return models[a]->nominal_size_m.prod() > models[b]->nominal_size_m.prod();
+    return models_[a]->nominal_size_m.prod() > models_[b]->nominal_size_m.prod();
   });
-
-  double target_dist = INFINITY;
-  double target_height = INFINITY;
-  if (hard) {
-    // Target: a possible target with a strictly taller object (upright) in the set.
-    std::vector<std::size_t> cands;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!models[i]->may_be_target) continue;
-      for (std::size_t j = 0; j < n; ++j)
-        if (j != i && models[j]->nominal_size_m.z() > models[i]->nominal_size_m.z()) {
-          cands.push_back(i);
-          break;
-        }
-    }
-    const std::size_t ti = cands[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<std::int64_t>(cands.size()) - 1))];
-    const ObjectModel& tm = *models[ti];
-    std::optional<Placed> tp;
-    for (int a = 0; a < cfg_.max_object_attempts && !tp; ++a) {
-      const Eigen::Quaterniond rest = drawRest(tm);
-      const double yaw = rng_.uniform(-kPi, kPi);
-      const Eigen::Vector2d c_T(rng_.uniform(hs - cfg_.hard_far_band_m, hs),
-                                rng_.uniform(-cfg_.hard_lateral_fraction * hs, cfg_.hard_lateral_fraction * hs));
-      tp = tryPose(tm, rest, yaw, c_T);
-    }
-    if (!tp) return tm.id;
-    placed_[ti] = *tp;
-    target_ = static_cast<int>(ti);
-    target_dist = distXY(tp->aabb);
-    target_height = tp->aabb.size().z();
-
-    // Occluder: one of the two tallest other objects taller than the target, upright on the line.
-    std::vector<std::size_t> tall;
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != ti && models[j]->nominal_size_m.z() > target_height) tall.push_back(j);
-    std::stable_sort(tall.begin(), tall.end(), [&](std::size_t a, std::size_t b) {
-      return models[a]->nominal_size_m.z() > models[b]->nominal_size_m.z();
-    });
-    if (tall.size() > 2) tall.resize(2);
-    const std::size_t oi = tall[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<std::int64_t>(tall.size()) - 1))];
-    const ObjectModel& om = *models[oi];
-    const Eigen::Isometry3d T_T_W = scene_.table.T_W_T().inverse();
-    const Eigen::Vector2d r_T = (T_T_W * Eigen::Vector3d(scene_.robot_start.x_m, scene_.robot_start.y_m, 0)).head<2>();
-    const Eigen::Vector2d t_T = (T_T_W * tp->aabb.center()).head<2>();
-    const Eigen::Vector2d u = (t_T - r_T).normalized();
-    const Eigen::Vector2d nrm(-u.y(), u.x());
-    std::optional<Placed> op;
-    for (int a = 0; a < cfg_.max_object_attempts && !op; ++a) {
-      const double yaw = rng_.uniform(-kPi, kPi);
-      const double gap = rng_.uniform(cfg_.hard_occluder_min_gap_m, cfg_.hard_occluder_max_gap_m);
-      const double jit = rng_.uniform(-cfg_.hard_occluder_jitter_m, cfg_.hard_occluder_jitter_m);
-      const Eigen::Vector2d c_T = t_T - gap * u + jit * nrm;
-      if (std::abs(c_T.x()) > hs || std::abs(c_T.y()) > hs) continue;
-      op = tryPose(om, om.resting_orientations[0], yaw, c_T);
-      if (op && !(distXY(op->aabb) < target_dist &&
-                  segmentHitsObjectXY(om, op->pose.T_W_O(), scene_.robot_start.position(),
-                                      tp->aabb.center().head<2>())))
-        op.reset();
-    }
-    if (!op) return om.id;
-    placed_[oi] = *op;
-  }
-
-  for (const std::size_t i : order) {
-    if (placed_[i].model != nullptr) continue;
-    const ObjectModel& m = *models[i];
-    std::optional<Placed> p;
-    for (int a = 0; a < cfg_.max_object_attempts && !p; ++a) {
-      const Eigen::Quaterniond rest = drawRest(m);
-      const double yaw = rng_.uniform(-kPi, kPi);
-      const Eigen::Vector2d c_T(rng_.uniform(-hs, hs), rng_.uniform(-hs, hs));
-      p = tryPose(m, rest, yaw, c_T);
-      // Hard scenes: possible targets and anything taller than the target stay nearer.
-      if (p && hard && (m.may_be_target || p->aabb.size().z() > target_height) &&
-          !(distXY(p->aabb) < target_dist - 0.005))
-        p.reset();
-    }
-    if (!p) return m.id;
-    placed_[i] = *p;
-  }
+  for (const std::size_t i : order)
+    if (placed_[i].model == nullptr && !placeFree(i)) return models_[i]->id;
   return std::nullopt;
+}
+
+void Generator::chooseTarget() {
+  if (target_ >= 0) return;  // complex_hard placed it
+  double best = -1.0;
+  for (std::size_t i = 0; i < placed_.size(); ++i) {
+    if (!candidate_[i]) continue;
+    const double d = distXY(placed_[i].aabb);
+    if (d > best) {
+      best = d;
+      target_ = static_cast<int>(i);
+    }
+  }
+}
+
+void Generator::setRoughTargetBox() {
+  const core::Aabb& tb = placed_[static_cast<std::size_t>(target_)].aabb;
+  const Eigen::Vector3d shift(rng_.uniform(-cfg_.rough_target_offset_m, cfg_.rough_target_offset_m),
+                              rng_.uniform(-cfg_.rough_target_offset_m, cfg_.rough_target_offset_m), 0.0);
+  // The bottom stays the target's (where the robot sees the tabletop), so the TSDF placed on the
+  // box starts just above the table, as in the reference.
+  const double mxy = cfg_.rough_target_margin_xy_m;
+  scene_.target_rough_box = {tb.min_m + shift - Eigen::Vector3d(mxy, mxy, 0.0),
+                             tb.max_m + shift + Eigen::Vector3d(mxy, mxy, cfg_.rough_target_margin_top_m)};
 }
 
 Scene Generator::run() {
@@ -324,16 +412,11 @@ Scene Generator::run() {
   square_m_ = cfg_.kind == SceneKind::Simple ? cfg_.simple_square_m : cfg_.complex_square_m;
 
   const auto& ids = cfg_.kind == SceneKind::Simple ? cfg_.simple_object_ids : cfg_.complex_object_ids;
-  std::vector<const ObjectModel*> models;
-  for (const auto& id : ids) {
-    const ObjectModel* m = catalog_.find(id);
-    if (m == nullptr) throw std::invalid_argument("generateScene: unknown object id '" + id + "'");
-    models.push_back(m);
-  }
+  for (const auto& id : ids) models_.push_back(&catalog_.at(id));
+  candidate_ = targetCandidates(cfg_, models_);
   std::optional<std::string> failed;
   for (int attempt = 0; attempt < cfg_.max_scene_attempts; ++attempt) {
-    target_ = -1;
-    failed = placeObjects(models);
+    failed = placeObjects();
     if (!failed) break;
   }
   if (failed) {
@@ -343,106 +426,32 @@ Scene Generator::run() {
         << " attempts in each of " << cfg_.max_scene_attempts << " restarts";
     throw std::runtime_error(err.str());
   }
-  if (target_ < 0) {  // farthest possible target from the start
-    double best = -1.0;
-    for (std::size_t i = 0; i < placed_.size(); ++i) {
-      if (!placed_[i].model->may_be_target) continue;
-      const double d = distXY(placed_[i].aabb);
-      if (d > best) {
-        best = d;
-        target_ = static_cast<int>(i);
-      }
-    }
-  }
+  chooseTarget();
   for (const auto& p : placed_) scene_.objects.push_back({p.model->id, p.pose});
   scene_.target_index = target_;
-  const core::Aabb& tb = placed_[static_cast<std::size_t>(target_)].aabb;
-  const Eigen::Vector3d shift(rng_.uniform(-cfg_.rough_target_offset_m, cfg_.rough_target_offset_m),
-                              rng_.uniform(-cfg_.rough_target_offset_m, cfg_.rough_target_offset_m), 0.0);
-  // The box rests on the tabletop (its bottom is the target's, which the robot can see as the
-  // table's surface), so the TSDF placed on it starts just above the table as in the reference.
-  const double m = cfg_.rough_target_margin_m;
-  scene_.target_rough_box = {tb.min_m + shift - Eigen::Vector3d(m, m, 0.0),
-                             tb.max_m + shift + Eigen::Vector3d(m, m, m)};
+  setRoughTargetBox();
   return scene_;
 }
 
 }  // namespace
 
-std::string SceneGenConfig::validate() const {
-  std::ostringstream err;
-  auto pos = [&](double v, const char* name) {
-    if (!std::isfinite(v) || !(v > 0.0)) err << name << " must be positive; ";
-  };
-  auto range = [&](double lo, double hi, const char* name) {
-    if (!(lo <= hi)) err << name << ": min must not exceed max; ";
-  };
-  pos(table_distance_m, "table_distance_m");
-  pos(table_height_min_m, "table_height_min_m");
-  pos(table_height_max_m, "table_height_max_m");
-  range(table_height_min_m, table_height_max_m, "table_height");
-  if (!table_top_size_m.allFinite() || !(table_top_size_m.array() > 0.0).all())
-    err << "table_top_size_m must be positive; ";
-  pos(table_thickness_m, "table_thickness_m");
-  if (!(table_thickness_m < table_height_min_m)) err << "table_thickness_m must be below the table height; ";
-  pos(table_leg_size_m, "table_leg_size_m");
-  pos(floor_size_m, "floor_size_m");
-  pos(simple_square_m, "simple_square_m");
-  pos(complex_square_m, "complex_square_m");
-  if (!(lying_probability >= 0.0 && lying_probability <= 1.0)) err << "lying_probability must be in [0, 1]; ";
-  pos(rest_gap_m, "rest_gap_m");
-  if (!(table_edge_margin_m >= 0.0)) err << "table_edge_margin_m must be >= 0; ";
-  if (max_object_attempts < 1) err << "max_object_attempts must be >= 1; ";
-  if (max_scene_attempts < 1) err << "max_scene_attempts must be >= 1; ";
-  if (max_obstacle_attempts < 1) err << "max_obstacle_attempts must be >= 1; ";
-  pos(obstacle_side_min_m, "obstacle_side_min_m");
-  range(obstacle_side_min_m, obstacle_side_max_m, "obstacle_side");
-  pos(obstacle_height_min_m, "obstacle_height_min_m");
-  range(obstacle_height_min_m, obstacle_height_max_m, "obstacle_height");
-  if (!(obstacle_max_bearing_offset_rad >= 0.0 && obstacle_max_bearing_offset_rad <= kPi))
-    err << "obstacle_max_bearing_offset_rad must be in [0, pi]; ";
-  pos(robot_footprint_radius_m, "robot_footprint_radius_m");
-  if (!(obstacle_robot_clearance_m >= 0.0)) err << "obstacle_robot_clearance_m must be >= 0; ";
-  if (!(obstacle_table_clearance_m >= 0.0)) err << "obstacle_table_clearance_m must be >= 0; ";
-  if (!(table_approach_offset_m >= 0.0)) err << "table_approach_offset_m must be >= 0; ";
-  if (min_free_table_sides < 0 || min_free_table_sides > 4) err << "min_free_table_sides must be in [0, 4]; ";
-  pos(hard_far_band_m, "hard_far_band_m");
-  if (!(hard_lateral_fraction >= 0.0 && hard_lateral_fraction <= 1.0)) err << "hard_lateral_fraction must be in [0, 1]; ";
-  if (!(hard_occluder_jitter_m >= 0.0)) err << "hard_occluder_jitter_m must be >= 0; ";
-  pos(hard_occluder_min_gap_m, "hard_occluder_min_gap_m");
-  range(hard_occluder_min_gap_m, hard_occluder_max_gap_m, "hard_occluder_gap");
-  if (!(rough_target_margin_m >= 0.0)) err << "rough_target_margin_m must be >= 0; ";
-  if (!(rough_target_offset_m >= 0.0 && rough_target_offset_m <= rough_target_margin_m))
-    err << "rough_target_offset_m must be in [0, rough_target_margin_m]; ";
-  const auto& ids = kind == SceneKind::Simple ? simple_object_ids : complex_object_ids;
-  if (ids.empty()) err << (kind == SceneKind::Simple ? "simple" : "complex") << "_object_ids must not be empty; ";
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    for (std::size_t j = i + 1; j < ids.size(); ++j)
-      if (ids[i] == ids[j]) err << "object id '" << ids[i] << "' listed twice; ";
-  return err.str();
-}
-
 Scene generateScene(const SceneGenConfig& config, const ObjectCatalog& catalog) {
   const std::string err = config.validate();
   if (!err.empty()) throw std::invalid_argument("SceneGenConfig: " + err);
   const auto& ids = config.kind == SceneKind::Simple ? config.simple_object_ids : config.complex_object_ids;
-  bool any_target = false;
+  std::vector<const ObjectModel*> models;
   for (const auto& id : ids) {
     const ObjectModel* m = catalog.find(id);
     if (m == nullptr) throw std::invalid_argument("SceneGenConfig: unknown object id '" + id + "'");
-    any_target = any_target || m->may_be_target;
+    models.push_back(m);
   }
-  if (!any_target) throw std::invalid_argument("SceneGenConfig: no object may be the target");
-  if (config.kind == SceneKind::ComplexHard) {
-    bool ok = false;
-    for (const auto& a : ids)
-      for (const auto& b : ids)
-        ok = ok || (catalog.at(a).may_be_target &&
-                    catalog.at(b).nominal_size_m.z() > catalog.at(a).nominal_size_m.z());
-    if (!ok)
-      throw std::invalid_argument(
-          "SceneGenConfig: complex_hard needs a possible target with a taller object in the set");
-  }
+  const auto candidate = targetCandidates(config, models);
+  if (std::find(candidate.begin(), candidate.end(), true) == candidate.end())
+    throw std::invalid_argument(
+        "SceneGenConfig: no object may be the target (catalogue and target_excluded_last_n)");
+  if (config.kind == SceneKind::ComplexHard && hardTargetCandidates(models, candidate).empty())
+    throw std::invalid_argument(
+        "SceneGenConfig: complex_hard needs a possible target with a taller object in the set");
   Generator g(config, catalog);
   return g.run();
 }

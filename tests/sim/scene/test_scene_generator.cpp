@@ -45,60 +45,125 @@ double pointRectDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& c, dou
   return (q.cwiseAbs() - 0.5 * size).cwiseMax(0.0).norm();
 }
 
-TEST(SceneGenerator, NoInterpenetrationObjectsRestOnTheTopInsideTheSquare) {
+// Closed boxes, as the reference's overlap test treats them: touching counts as overlapping.
+bool overlap(const apm::core::Aabb& a, const apm::core::Aabb& b) {
+  return (a.min_m.array() <= b.max_m.array()).all() && (b.min_m.array() <= a.max_m.array()).all();
+}
+
+apm::core::Aabb tableFrameAabb(const Scene& s, std::size_t i) {
+  return modelAabb(ycbCatalog().at(s.objects[i].model_id),
+                   s.table.T_W_T().inverse() * s.objects[i].pose.T_W_O());
+}
+
+TEST(SceneGenerator, ReferenceTableAtTwoMetresFacingTheRobot) {
+  for (const SceneKind kind : kKinds)
+    for (const Scene& s : scenesOf(kind)) {
+      EXPECT_EQ(s.table.height_m, 0.50);
+      EXPECT_EQ(s.table.top_size_m, Eigen::Vector2d(0.55, 0.77));  // the long side faces the robot
+      EXPECT_NEAR(s.table.center_xy_m.norm(), 2.0, 1e-12);
+      EXPECT_EQ(s.robot_start.position(), Eigen::Vector2d::Zero());
+      const double bearing = std::atan2(s.table.center_xy_m.y(), s.table.center_xy_m.x());
+      EXPECT_NEAR(apm::core::wrapAngle(s.robot_start.yaw_rad - bearing), 0.0, 1e-12);  // facing the table
+      EXPECT_NEAR(apm::core::wrapAngle(s.table.yaw_rad - bearing), 0.0, 1e-12);  // its x away from the robot
+    }
+}
+
+TEST(SceneGenerator, ObjectsStandUprightOnTheTopInsideTheSquare) {
   const SceneGenConfig defaults;
   for (const SceneKind kind : kKinds) {
     const double half = 0.5 * (kind == SceneKind::Simple ? defaults.simple_square_m : defaults.complex_square_m);
     const auto& ids = kind == SceneKind::Simple ? defaults.simple_object_ids : defaults.complex_object_ids;
     for (const Scene& s : scenesOf(kind)) {
-      const auto pairs = findCollisions(s);
-      for (const auto& p : pairs) ADD_FAILURE() << sceneKindName(kind) << " seed " << s.seed << ": " << describe(p, s);
       ASSERT_EQ(s.objects.size(), ids.size());
       for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(s.objects[i].model_id, ids[i]);
-      EXPECT_GE(s.table.height_m, 0.7);
-      EXPECT_LE(s.table.height_m, 0.8);
-      EXPECT_NEAR(s.table.center_xy_m.norm(), 2.0, 1e-12);
-      EXPECT_EQ(s.robot_start.position(), Eigen::Vector2d::Zero());
-      const double bearing = std::atan2(s.table.center_xy_m.y(), s.table.center_xy_m.x());
-      EXPECT_NEAR(apm::core::wrapAngle(s.robot_start.yaw_rad - bearing), 0.0, 1e-12);  // facing the table
       const Eigen::Isometry3d T_T_W = s.table.T_W_T().inverse();
+      const Eigen::Vector2d top_half = 0.5 * s.table.top_size_m;
       for (std::size_t i = 0; i < s.objects.size(); ++i) {
+        const std::string what = std::string(sceneKindName(kind)) + " seed " + std::to_string(s.seed) + " " + ids[i];
         const auto b = objectWorldAabb(s, i);
-        EXPECT_GE(b.min_m.z(), s.table.height_m) << s.seed << " " << s.objects[i].model_id;
-        EXPECT_LE(b.min_m.z(), s.table.height_m + 1e-3) << s.seed << " " << s.objects[i].model_id;
+        EXPECT_GE(b.min_m.z(), s.table.height_m) << what;
+        EXPECT_LE(b.min_m.z(), s.table.height_m + 1e-3) << what;
         const Eigen::Vector3d c_T = T_T_W * b.center();
-        EXPECT_LE(std::abs(c_T.x()), half + 1e-9) << s.seed << " " << s.objects[i].model_id;
-        EXPECT_LE(std::abs(c_T.y()), half + 1e-9) << s.seed << " " << s.objects[i].model_id;
-        // Unit quaternion, z axis either up or horizontal (upright or lying on a face).
+        EXPECT_LE(std::abs(c_T.x()), half + 1e-9) << what;
+        EXPECT_LE(std::abs(c_T.y()), half + 1e-9) << what;
+        const auto f = tableFrameAabb(s, i);  // the footprint on the top
+        EXPECT_TRUE((f.min_m.head<2>().array() >= -top_half.array()).all() &&
+                    (f.max_m.head<2>().array() <= top_half.array()).all()) << what;
         const auto& q = s.objects[i].pose.orientation;
         EXPECT_NEAR(q.norm(), 1.0, 1e-12);
-        const double zz = q.toRotationMatrix()(2, 2);
-        EXPECT_TRUE(std::abs(zz - 1.0) < 1e-9 || std::abs(zz) < 1e-9) << zz;
+        const Eigen::Vector3d z_W = q.toRotationMatrix().col(2);
+        EXPECT_NEAR(z_W.z(), 1.0, 1e-9) << what << ": not upright";
+        EXPECT_NEAR(z_W.head<2>().norm(), 0.0, 1e-9) << what << ": not upright";
       }
     }
   }
 }
 
-TEST(SceneGenerator, TargetIsTheFarthestAllowedObject) {
+TEST(SceneGenerator, WorldBoxesOfObjectsStandApart) {
   for (const SceneKind kind : kKinds)
     for (const Scene& s : scenesOf(kind)) {
-      ASSERT_GE(s.target_index, 0);
-      ASSERT_LT(s.target_index, static_cast<int>(s.objects.size()));
-      const auto ti = static_cast<std::size_t>(s.target_index);
-      const std::string& tid = s.objects[ti].model_id;
-      EXPECT_NE(tid, "003_cracker_box");
-      EXPECT_NE(tid, "021_bleach_cleanser");
-      const double dt = distanceFromStartXY(s, ti);
+      for (const auto& p : findCollisions(s)) ADD_FAILURE() << sceneKindName(kind) << " seed " << s.seed << ": " << describe(p, s);
       for (std::size_t i = 0; i < s.objects.size(); ++i)
-        if (i != ti && ycbCatalog().at(s.objects[i].model_id).may_be_target) {
-          EXPECT_LT(distanceFromStartXY(s, i), dt) << sceneKindName(kind) << " seed " << s.seed;
-        }
-      // Rough box: contains the true bounds, about them.
-      const auto tb = targetAabb(s);
-      EXPECT_TRUE(s.target_rough_box.contains(tb.min_m) && s.target_rough_box.contains(tb.max_m));
-      EXPECT_LT((s.target_rough_box.center() - tb.center()).head<2>().norm(), 0.03);
-      EXPECT_DOUBLE_EQ(s.target_rough_box.min_m.z(), tb.min_m.z());  // rests on the tabletop
+        for (std::size_t j = i + 1; j < s.objects.size(); ++j)
+          EXPECT_FALSE(overlap(objectWorldAabb(s, i), objectWorldAabb(s, j)))
+              << sceneKindName(kind) << " seed " << s.seed << ": " << s.objects[i].model_id << " and "
+              << s.objects[j].model_id;
     }
+}
+
+TEST(SceneGenerator, YawsAndBearingsCoverTheCircle) {
+  double min_b = 10, max_b = -10, min_yaw = 10, max_yaw = -10;
+  for (const Scene& s : scenesOf(SceneKind::Simple)) {
+    min_b = std::min(min_b, s.robot_start.yaw_rad);
+    max_b = std::max(max_b, s.robot_start.yaw_rad);
+    EXPECT_GE(s.robot_start.yaw_rad, -std::numbers::pi);
+    EXPECT_LT(s.robot_start.yaw_rad, std::numbers::pi);
+    for (const auto& o : s.objects) {  // yaw relative to the table
+      const Eigen::Vector3d x_W = o.pose.orientation.toRotationMatrix().col(0);
+      const double yaw = apm::core::wrapAngle(std::atan2(x_W.y(), x_W.x()) - s.table.yaw_rad);
+      min_yaw = std::min(min_yaw, yaw);
+      max_yaw = std::max(max_yaw, yaw);
+    }
+  }
+  EXPECT_LT(min_b, -3.0);
+  EXPECT_GT(max_b, 3.0);
+  EXPECT_LT(min_yaw, -3.0);
+  EXPECT_GT(max_yaw, 3.0);
+}
+
+TEST(SceneGenerator, TargetIsTheFarthestOfAllButTheLastTwo) {
+  for (const SceneKind kind : kKinds)
+    for (const Scene& s : scenesOf(kind)) {
+      const std::size_t candidates = s.objects.size() - 2;
+      int expected = -1;
+      double farthest = -1.0;
+      for (std::size_t i = 0; i < candidates; ++i)
+        if (const double d = distanceFromStartXY(s, i); d > farthest) {
+          farthest = d;
+          expected = static_cast<int>(i);
+        }
+      EXPECT_EQ(s.target_index, expected) << sceneKindName(kind) << " seed " << s.seed;
+    }
+}
+
+TEST(SceneGenerator, RoughBoxIsTheTargetBoxWithTheReferenceMarginsShiftedUpToFourCentimetres) {
+  double max_shift = 0.0;
+  std::set<double> shifts;
+  for (const SceneKind kind : kKinds)
+    for (const Scene& s : scenesOf(kind)) {
+      const auto tb = targetAabb(s);
+      const auto& rb = s.target_rough_box;
+      const std::string what = std::string(sceneKindName(kind)) + " seed " + std::to_string(s.seed);
+      EXPECT_LT((rb.size() - (tb.size() + Eigen::Vector3d(0.08, 0.08, 0.10))).cwiseAbs().maxCoeff(), 1e-12) << what;
+      EXPECT_EQ(rb.min_m.z(), tb.min_m.z()) << what;  // the bottom is the target's
+      const Eigen::Vector2d shift = (rb.center() - tb.center()).head<2>();
+      EXPECT_LE(shift.cwiseAbs().maxCoeff(), 0.04 + 1e-12) << what;
+      EXPECT_TRUE(rb.contains(tb.min_m) && rb.contains(tb.max_m)) << what;
+      max_shift = std::max(max_shift, shift.cwiseAbs().maxCoeff());
+      shifts.insert(shift.x());
+    }
+  EXPECT_GT(max_shift, 0.035);  // the offsets span the reference's +-4 cm
+  EXPECT_GT(shifts.size(), 500u);
 }
 
 TEST(SceneGenerator, ObstacleNearTheTableBearingAndClear) {
@@ -131,7 +196,8 @@ TEST(SceneGenerator, ObstacleNearTheTableBearingAndClear) {
       int free_sides = 0;
       for (int k = 0; k < 4; ++k) {
         const double a = s.table.yaw_rad + k * std::numbers::pi / 2;
-        const Eigen::Vector2d p = s.table.center_xy_m + (0.4 + 0.35) * Eigen::Vector2d(std::cos(a), std::sin(a));
+        const double half = 0.5 * (k % 2 == 0 ? s.table.top_size_m.x() : s.table.top_size_m.y());
+        const Eigen::Vector2d p = s.table.center_xy_m + (half + 0.35) * Eigen::Vector2d(std::cos(a), std::sin(a));
         if (pointRectDistance(p, o.center_xy_m, o.yaw_rad, o.size_m.head<2>()) >= 0.37) ++free_sides;
       }
       EXPECT_GE(free_sides, 2);
@@ -197,20 +263,51 @@ TEST(SceneGenerator, SameSeedSameSceneDifferentSeedsDiffer) {
   EXPECT_EQ(texts.size(), scenesOf(SceneKind::Complex).size());
 }
 
-TEST(SceneGenerator, BothRestingPosesAndAllBearingsOccur) {
-  int lying = 0, upright = 0;
-  double min_b = 10, max_b = -10;
-  for (const Scene& s : scenesOf(SceneKind::Simple)) {
-    min_b = std::min(min_b, s.robot_start.yaw_rad);
-    max_b = std::max(max_b, s.robot_start.yaw_rad);
-    EXPECT_GE(s.robot_start.yaw_rad, -std::numbers::pi);
-    EXPECT_LT(s.robot_start.yaw_rad, std::numbers::pi);
-    for (const auto& o : s.objects) (std::abs(o.pose.orientation.toRotationMatrix()(2, 2)) > 0.5 ? upright : lying)++;
+// The earlier scenes stay reachable: lying objects on a taller, wider table, packed by shape.
+TEST(SceneGenerator, FlatStressConfigKeepsLyingObjectsAndDenseClutter) {
+  int lying = 0, upright = 0, touching_boxes = 0, non_reference_targets = 0;
+  for (int seed = 0; seed < 60; ++seed) {
+    const Scene s = generateScene(flatStressSceneConfig(SceneKind::Complex, static_cast<std::uint64_t>(seed)));
+    EXPECT_GE(s.table.height_m, 0.7);
+    EXPECT_LE(s.table.height_m, 0.8);
+    EXPECT_EQ(s.table.top_size_m, Eigen::Vector2d(0.8, 0.8));
+    for (const auto& p : findCollisions(s)) ADD_FAILURE() << "seed " << seed << ": " << describe(p, s);
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      const double zz = s.objects[i].pose.orientation.toRotationMatrix()(2, 2);
+      EXPECT_TRUE(std::abs(zz - 1.0) < 1e-9 || std::abs(zz) < 1e-9) << zz;  // upright or on a face
+      (zz > 0.5 ? upright : lying)++;
+      for (std::size_t j = i + 1; j < s.objects.size(); ++j)
+        touching_boxes += overlap(objectWorldAabb(s, i), objectWorldAabb(s, j)) ? 1 : 0;
+    }
+    const auto rb = s.target_rough_box, tb = targetAabb(s);
+    EXPECT_LT((rb.size() - (tb.size() + Eigen::Vector3d(0.10, 0.10, 0.05))).cwiseAbs().maxCoeff(), 1e-12);
   }
-  EXPECT_GT(lying, 100);
-  EXPECT_GT(upright, 100);
-  EXPECT_LT(min_b, -3.0);
-  EXPECT_GT(max_b, 3.0);
+  EXPECT_GT(lying, 60);
+  EXPECT_GT(upright, 60);
+  EXPECT_GT(touching_boxes, 0);  // sparser than the shapes allow is the reference's rule only
+  for (int seed = 0; seed < 60; ++seed) {  // any allowed object may be the target, also the last ones
+    const Scene s = generateScene(flatStressSceneConfig(SceneKind::Simple, static_cast<std::uint64_t>(seed)));
+    non_reference_targets += s.target_index >= 2 ? 1 : 0;
+  }
+  EXPECT_GT(non_reference_targets, 0);
+}
+
+TEST(SceneGenerator, TableAlignedSpacingKeepsTableFrameBoxesApart) {
+  SceneGenConfig cfg;
+  cfg.object_spacing = ObjectSpacing::TableAabb;
+  int world_overlaps = 0;
+  for (const SceneKind kind : kKinds)
+    for (int seed = 0; seed < 40; ++seed) {
+      cfg.kind = kind;
+      cfg.seed = static_cast<std::uint64_t>(seed);
+      const Scene s = generateScene(cfg);
+      for (std::size_t i = 0; i < s.objects.size(); ++i)
+        for (std::size_t j = i + 1; j < s.objects.size(); ++j) {
+          EXPECT_FALSE(overlap(tableFrameAabb(s, i), tableFrameAabb(s, j))) << "seed " << seed;
+          world_overlaps += overlap(objectWorldAabb(s, i), objectWorldAabb(s, j)) ? 1 : 0;
+        }
+    }
+  EXPECT_GT(world_overlaps, 0);  // a different rule from the world one
 }
 
 TEST(SceneGenerator, ClearErrorsForBadConfigsAndImpossiblePlacements) {
@@ -224,6 +321,14 @@ TEST(SceneGenerator, ClearErrorsForBadConfigsAndImpossiblePlacements) {
   cfg.simple_object_ids = {"003_cracker_box"};  // never a target
   EXPECT_THROW((void)generateScene(cfg), std::invalid_argument);
   cfg = SceneGenConfig{};
+  cfg.target_excluded_last_n = 4;  // nothing left to be the target
+  EXPECT_THROW((void)generateScene(cfg), std::invalid_argument);
+  cfg.target_excluded_last_n = -1;
+  EXPECT_THROW((void)generateScene(cfg), std::invalid_argument);
+  cfg = SceneGenConfig{};
+  cfg.rough_target_offset_m = 0.05;  // beyond the margin: the box might miss the target
+  EXPECT_THROW((void)generateScene(cfg), std::invalid_argument);
+  cfg = flatStressSceneConfig();
   cfg.table_top_size_m = {0.15, 0.15};  // too small for the sugar box lying
   cfg.lying_probability = 1.0;
   cfg.max_object_attempts = 20;
