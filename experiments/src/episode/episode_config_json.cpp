@@ -113,10 +113,12 @@ nlohmann::json toJson(const sim::SceneGenConfig& c) {
           {"simple_object_ids", c.simple_object_ids},
           {"complex_object_ids", c.complex_object_ids},
           {"lying_probability", c.lying_probability},
+          {"object_spacing", objectSpacingName(c.object_spacing)},
           {"rest_gap_m", c.rest_gap_m},
           {"table_edge_margin_m", c.table_edge_margin_m},
           {"max_object_attempts", c.max_object_attempts},
           {"max_scene_attempts", c.max_scene_attempts},
+          {"target_excluded_last_n", c.target_excluded_last_n},
           {"obstacle_side_min_m", c.obstacle_side_min_m},
           {"obstacle_side_max_m", c.obstacle_side_max_m},
           {"obstacle_height_min_m", c.obstacle_height_min_m},
@@ -133,7 +135,8 @@ nlohmann::json toJson(const sim::SceneGenConfig& c) {
           {"hard_occluder_jitter_m", c.hard_occluder_jitter_m},
           {"hard_occluder_min_gap_m", c.hard_occluder_min_gap_m},
           {"hard_occluder_max_gap_m", c.hard_occluder_max_gap_m},
-          {"rough_target_margin_m", c.rough_target_margin_m},
+          {"rough_target_margin_xy_m", c.rough_target_margin_xy_m},
+          {"rough_target_margin_top_m", c.rough_target_margin_top_m},
           {"rough_target_offset_m", c.rough_target_offset_m}};
 }
 

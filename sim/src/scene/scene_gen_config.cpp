@@ -6,6 +6,15 @@
 
 namespace apm::sim {
 
+const char* objectSpacingName(ObjectSpacing spacing) {
+  switch (spacing) {
+    case ObjectSpacing::TableAabb: return "table_aabb";
+    case ObjectSpacing::WorldAabb: return "world_aabb";
+    case ObjectSpacing::NoCollision: return "no_collision";
+  }
+  return "unknown";
+}
+
 std::string SceneGenConfig::validate() const {
   std::ostringstream err;
   auto pos = [&](double v, const char* name) {

@@ -99,13 +99,13 @@ TEST(SceneGenerator, ObjectsStandUprightOnTheTopInsideTheSquare) {
   }
 }
 
-TEST(SceneGenerator, WorldBoxesOfObjectsStandApart) {
+TEST(SceneGenerator, TableFrameBoxesOfObjectsStandApart) {
   for (const SceneKind kind : kKinds)
     for (const Scene& s : scenesOf(kind)) {
       for (const auto& p : findCollisions(s)) ADD_FAILURE() << sceneKindName(kind) << " seed " << s.seed << ": " << describe(p, s);
       for (std::size_t i = 0; i < s.objects.size(); ++i)
         for (std::size_t j = i + 1; j < s.objects.size(); ++j)
-          EXPECT_FALSE(overlap(objectWorldAabb(s, i), objectWorldAabb(s, j)))
+          EXPECT_FALSE(overlap(tableFrameAabb(s, i), tableFrameAabb(s, j)))
               << sceneKindName(kind) << " seed " << s.seed << ": " << s.objects[i].model_id << " and "
               << s.objects[j].model_id;
     }
@@ -292,10 +292,10 @@ TEST(SceneGenerator, FlatStressConfigKeepsLyingObjectsAndDenseClutter) {
   EXPECT_GT(non_reference_targets, 0);
 }
 
-TEST(SceneGenerator, TableAlignedSpacingKeepsTableFrameBoxesApart) {
+TEST(SceneGenerator, WorldAlignedSpacingKeepsWorldBoxesApart) {
   SceneGenConfig cfg;
-  cfg.object_spacing = ObjectSpacing::TableAabb;
-  int world_overlaps = 0;
+  cfg.object_spacing = ObjectSpacing::WorldAabb;
+  int table_overlaps = 0;
   for (const SceneKind kind : kKinds)
     for (int seed = 0; seed < 40; ++seed) {
       cfg.kind = kind;
@@ -303,11 +303,11 @@ TEST(SceneGenerator, TableAlignedSpacingKeepsTableFrameBoxesApart) {
       const Scene s = generateScene(cfg);
       for (std::size_t i = 0; i < s.objects.size(); ++i)
         for (std::size_t j = i + 1; j < s.objects.size(); ++j) {
-          EXPECT_FALSE(overlap(tableFrameAabb(s, i), tableFrameAabb(s, j))) << "seed " << seed;
-          world_overlaps += overlap(objectWorldAabb(s, i), objectWorldAabb(s, j)) ? 1 : 0;
+          EXPECT_FALSE(overlap(objectWorldAabb(s, i), objectWorldAabb(s, j))) << "seed " << seed;
+          table_overlaps += overlap(tableFrameAabb(s, i), tableFrameAabb(s, j)) ? 1 : 0;
         }
     }
-  EXPECT_GT(world_overlaps, 0);  // a different rule from the world one
+  EXPECT_GT(table_overlaps, 0);  // a different rule from the table-frame one
 }
 
 TEST(SceneGenerator, ClearErrorsForBadConfigsAndImpossiblePlacements) {

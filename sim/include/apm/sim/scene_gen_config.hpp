@@ -2,7 +2,7 @@
 // What the scene generator draws from. The defaults follow the authors' scene set-up
 // (actpermoma/tasks/utils/scene_utils.py in their repository):
 // a 0.77 m x 0.55 m table 0.50 m high, YCB objects upright with a random yaw, standing apart by
-// their axis-aligned boxes, the target the farthest of all but the last two objects.
+// their table-aligned boxes, the target the farthest of all but the last two objects.
 // flatStressSceneConfig() keeps the earlier, denser scenes (objects lying on a taller table).
 #include <cstdint>
 #include <numbers>
@@ -17,11 +17,13 @@ namespace apm::sim {
 
 // How far apart a newly placed object must stand from those already on the table.
 enum class ObjectSpacing {
-  WorldAabb,    // its world axis-aligned box must not touch theirs (the reference's rule)
-  TableAabb,    // the same with boxes aligned to the table's axes (what the reference's check
-                // amounts to: it places in a world-aligned table and rotates the table afterwards)
+  TableAabb,    // its box aligned to the table's axes must not touch theirs: the reference's
+                // check, which places objects on an unrotated table and turns the table after
+  WorldAabb,    // the same with world axis-aligned boxes (sparser when the table is turned)
   NoCollision,  // only the shapes themselves must not intersect (denser clutter)
 };
+// "table_aabb", "world_aabb", "no_collision".
+[[nodiscard]] const char* objectSpacingName(ObjectSpacing spacing);
 
 struct SceneGenConfig {
   SceneKind kind = SceneKind::Simple;
@@ -50,7 +52,7 @@ struct SceneGenConfig {
                                               "006_mustard_bottle", "003_cracker_box",
                                               "021_bleach_cleanser"};
   double lying_probability = 0.0;   // chance of a non-upright resting orientation, if any
-  ObjectSpacing object_spacing = ObjectSpacing::WorldAabb;
+  ObjectSpacing object_spacing = ObjectSpacing::TableAabb;
   double rest_gap_m = 1e-4;         // objects' lowest point this far above the top (no contact)
   double table_edge_margin_m = 0.01;
   int max_object_attempts = 500;    // rejection-sampling draws per object
