@@ -467,8 +467,8 @@ std::string AntipodalGraspDetectorConfig::validate() const {
     err << "support_spacing_vox must be positive; ";
   if (!(unobserved_surface_credit >= 0.0 && unobserved_surface_credit <= 1.0))
     err << "unobserved_surface_credit must be in [0, 1]; ";
-  if (!(unknown_body_penalty >= 0.0) || !std::isfinite(unknown_body_penalty))
-    err << "unknown_body_penalty must be >= 0; ";
+  if (const std::string e = target_segmentation.validate(); !e.empty())
+    err << "target_segmentation: " << e << "; ";
   if (!(body_sample_spacing_vox > 0.05 && body_sample_spacing_vox <= 4.0))
     err << "body_sample_spacing_vox must be in (0.05, 4]; ";
   if (label_radius_vox < 0 || label_radius_vox > 4) err << "label_radius_vox must be in [0, 4]; ";
@@ -573,6 +573,23 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
       }
   d.contacts = contacts.size();
 
+  // The target's observed surface; a contact is on it if a target voxel lies within one voxel
+  // of the point half a voxel inside the contact.
+  const std::vector<std::uint8_t> target =
+      cfg.target_contacts_only ? segmentTarget(tsdf, target_box_W, cfg.target_segmentation)
+                               : std::vector<std::uint8_t>{};
+  const auto onTarget = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+    if (!cfg.target_contacts_only) return true;
+    const Eigen::Vector3i v = tsdf.worldToVoxel(p - 0.5 * voxel * n);
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int dk = -1; dk <= 1; ++dk) {
+          const Eigen::Vector3i q = v + Eigen::Vector3i(di, dj, dk);
+          if (tsdf.inBounds(q.x(), q.y(), q.z()) && target[tsdf.index(q.x(), q.y(), q.z())]) return true;
+        }
+    return false;
+  };
+
   // 2. Antipodal pairs: march from p1 along -n1 to where the TSDF turns positive.
   const double step = 0.5 * voxel;
   const double support_spacing = cfg.support_spacing_vox * voxel;
@@ -608,6 +625,7 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
     if (!ok || width < cfg.min_width_m || width > max_width) continue;
     const Eigen::Vector3d centre = 0.5 * (p1 + p2);
     if (!target_box_W.contains(centre) || !(centre.z() > min_centre_z)) continue;
+    if (!onTarget(p1, n1) || !onTarget(p2, n2)) continue;  // would close on a neighbour
     const double angle1 = std::acos(std::clamp(-n1.dot(y), -1.0, 1.0));
     const double angle2 = std::acos(std::clamp(n2.dot(y), -1.0, 1.0));
     if (angle1 > cone_rad || angle2 > cone_rad) continue;
@@ -632,44 +650,21 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
       addBoxHull(b.T_W_B.translation(), b.half_extents_m, spacing, &body_G);
   }
   const double inv_voxel = 1.0 / voxel;
-  const auto clearanceOf = [&](std::size_t unknown) {
-    return 1.0 - cfg.unknown_body_penalty * double(unknown) / double(body_G.size());
-  };
-  // The clearance of the body at R_W_G, centre, or -1 if it collides. A caller keeps a body only
-  // if bound * clearance > best and clearance > 0; clearanceOf is non-increasing in the unknown
-  // count (rounding is monotone), so once the count passes the largest one that could still be
-  // kept, the body is rejected at once (-1): the caller's decision is the same.
-  const auto clearance = [&](const Eigen::Matrix3d& R_W_G, const Eigen::Vector3d& centre,
-                             double bound, double best) {
-    const auto keeps = [&](std::size_t u) {
-      const double cl = clearanceOf(u);
-      return !(cl <= 0.0) && bound * cl > best;
-    };
-    std::size_t max_unknown = body_G.size();  // the largest count still kept (or none kept)
-    if (!keeps(max_unknown)) {
-      if (!keeps(0)) return -1.0;
-      std::size_t lo = 0, hi = body_G.size();  // keeps(lo), !keeps(hi)
-      while (hi - lo > 1) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        (keeps(mid) ? lo : hi) = mid;
-      }
-      max_unknown = lo;
-    }
+  // Whether the body at R_W_G, centre touches an occupied or an unobserved voxel.
+  const auto bodyCollides = [&](const Eigen::Matrix3d& R_W_G, const Eigen::Vector3d& centre) {
     const Eigen::Matrix3d A = R_W_G * inv_voxel;
     const Eigen::Vector3d b = grid.toGrid(centre);
-    std::size_t unknown = 0;
     for (const Eigen::Vector3d& s : body_G) {
       const Grid::Cell cell = grid.nearestCell(A * s + b);
+      if (cell == Grid::Cell::kUnknown) return true;
       if (cell == Grid::Cell::kOccupied) {
         // Confirm sub-voxel: the nearest voxel is coarse next to a tight face (a 7 cm box in
         // an 8 cm opening leaves 5 mm per finger).
         double observed = 0.0;
-        if (grid.sample<false>(R_W_G * s + centre, &observed) < 0.0) return -1.0;
-        continue;
+        if (grid.sample<false>(R_W_G * s + centre, &observed) < 0.0) return true;
       }
-      if (cell == Grid::Cell::kUnknown && ++unknown > max_unknown) return -1.0;
     }
-    return clearanceOf(unknown);
+    return false;
   };
 
   // 3-5. Orientations, collision checks and the raw quality volumes, one per approach sector.
@@ -751,9 +746,8 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
       R.col(0) = y.cross(ap.z);
       R.col(1) = y;
       R.col(2) = ap.z;
-      const double cl = clearance(R, pair.centre_W, pair.bound, best_q[c]);
-      if (cl <= 0.0 || !(pair.bound * cl > best_q[c])) continue;
-      best_q[c] = pair.bound * cl;
+      if (bodyCollides(R, pair.centre_W)) continue;
+      best_q[c] = pair.bound;
       best_R[c] = R;
     }
     for (std::size_t c = 0; c < best_q.size(); ++c) {

@@ -135,6 +135,10 @@ void read(FieldReader& r, core::GripperModel& c) {
   r.number("min_finger_clearance_m", c.min_finger_clearance_m);
 }
 
+void read(FieldReader& r, core::TargetSegmentationConfig& c) {
+  r.integer("min_component_voxels", c.min_component_voxels);
+}
+
 void read(FieldReader& r, core::AntipodalGraspDetectorConfig& c) {
   nested(r, "gripper", c.gripper);
   r.number("friction_coefficient", c.friction_coefficient);
@@ -142,7 +146,6 @@ void read(FieldReader& r, core::AntipodalGraspDetectorConfig& c) {
   r.integer("approach_count", c.approach_count);
   r.number("support_spacing_vox", c.support_spacing_vox);
   r.number("unobserved_surface_credit", c.unobserved_surface_credit);
-  r.number("unknown_body_penalty", c.unknown_body_penalty);
   r.number("body_sample_spacing_vox", c.body_sample_spacing_vox);
   r.integer("approach_sectors", c.approach_sectors);
   r.integer("label_radius_vox", c.label_radius_vox);
@@ -155,6 +158,8 @@ void read(FieldReader& r, core::AntipodalGraspDetectorConfig& c) {
   r.boolean("reject_top_grasps", c.reject_top_grasps);
   r.number("top_grasp_min_down_z", c.top_grasp_min_down_z);
   r.integer("surface_stride", c.surface_stride);
+  r.boolean("target_contacts_only", c.target_contacts_only);
+  nested(r, "target_segmentation", c.target_segmentation);
 }
 
 void read(FieldReader& r, core::BaseGoalConfig& c) {
@@ -327,6 +332,10 @@ json toJson(const core::GripperModel& c) {
           {"min_finger_clearance_m", c.min_finger_clearance_m}};
 }
 
+json toJson(const core::TargetSegmentationConfig& c) {
+  return {{"min_component_voxels", c.min_component_voxels}};
+}
+
 json toJson(const core::AntipodalGraspDetectorConfig& c) {
   return {{"gripper", toJson(c.gripper)},
           {"friction_coefficient", c.friction_coefficient},
@@ -334,7 +343,6 @@ json toJson(const core::AntipodalGraspDetectorConfig& c) {
           {"approach_count", c.approach_count},
           {"support_spacing_vox", c.support_spacing_vox},
           {"unobserved_surface_credit", c.unobserved_surface_credit},
-          {"unknown_body_penalty", c.unknown_body_penalty},
           {"body_sample_spacing_vox", c.body_sample_spacing_vox},
           {"approach_sectors", c.approach_sectors},
           {"label_radius_vox", c.label_radius_vox},
@@ -346,7 +354,9 @@ json toJson(const core::AntipodalGraspDetectorConfig& c) {
           {"max_approach_up_z", c.max_approach_up_z},
           {"reject_top_grasps", c.reject_top_grasps},
           {"top_grasp_min_down_z", c.top_grasp_min_down_z},
-          {"surface_stride", c.surface_stride}};
+          {"surface_stride", c.surface_stride},
+          {"target_contacts_only", c.target_contacts_only},
+          {"target_segmentation", toJson(c.target_segmentation)}};
 }
 
 json toJson(const core::BaseGoalConfig& c) {

@@ -302,7 +302,6 @@ core::AntipodalGraspDetectorConfig changedDetector() {
   c.approach_count = 8;
   c.support_spacing_vox = 1.5;
   c.unobserved_surface_credit = 0.5;
-  c.unknown_body_penalty = 0.5;
   c.body_sample_spacing_vox = 0.75;
   c.approach_sectors = 4;
   c.label_radius_vox = 1;
@@ -315,6 +314,8 @@ core::AntipodalGraspDetectorConfig changedDetector() {
   c.reject_top_grasps = false;
   c.top_grasp_min_down_z = 0.8;
   c.surface_stride = 2;
+  c.target_contacts_only = false;
+  c.target_segmentation.min_component_voxels = 6;
   return c;
 }
 

@@ -213,7 +213,7 @@ TEST(AntipodalGraspDetector, SingleViewGivesFewerAndWorseGraspsThanMany) {
 
 TEST(AntipodalGraspDetector, UnobservedSpaceLowersQuality) {
   // Two views of the box: fewer observed faces, so the raw quality volume holds less and lower
-  // quality than with six, and a full unknown penalty never raises it.
+  // quality than with six, and no credit for unobserved surface never raises it.
   const Scene s = boxScene();
   const auto tsdf2 = integrate(s, ringViews(s, 2, 0.2));
   const auto tsdf6 = integrate(s, ringViews(s, 6, 0.2));
@@ -222,7 +222,6 @@ TEST(AntipodalGraspDetector, UnobservedSpaceLowersQuality) {
   (void)detector.detect(tsdf2, s.target_W, &d2);
   (void)detector.detect(tsdf6, s.target_W, &d6);
   core::AntipodalGraspDetector::Config strict;
-  strict.unknown_body_penalty = 5.0;
   strict.unobserved_surface_credit = 0.0;
   (void)core::AntipodalGraspDetector(strict).detect(tsdf2, s.target_W, &d2_strict);
   double sum2 = 0.0, sum6 = 0.0, sum2_strict = 0.0;

@@ -16,14 +16,14 @@
 //    closest to straight down), those failing the orientation filters dropped, the rest tried
 //    most horizontal first; each must keep the gripper body (finger and palm box hulls sampled
 //    at body_sample_spacing_vox) out of occupied voxels (nearest voxel observed with tsdf < 0,
-//    confirmed by the trilinear observed TSDF < 0); samples in unobserved voxels count as
-//    partial obstacles (clearance below); outside the grid counts as free.
-// 4. Quality in [0, 1] = antipodality * support(p1) * support(p2) * clearance:
+//    confirmed by the trilinear observed TSDF < 0) and out of unobserved voxels: unseen space
+//    may hold the back of the object or a neighbour, so a body sample there is a collision
+//    (the reference's VGN was trained so); outside the grid counts as free.
+// 4. Quality in [0, 1] = antipodality * support(p1) * support(p2):
 //    antipodality = prod over both contacts of 1 - (angle / atan(mu))^2;
 //    support = share of a 3 x 3 patch around the contact (in its tangent plane, spacing
 //      support_spacing_vox) where the surface is observed (observed inside and outside, sign
-//      change); an unobserved patch point earns unobserved_surface_credit instead of 1;
-//    clearance = 1 - unknown_body_penalty * (share of body samples in unobserved voxels).
+//      change); an unobserved patch point earns unobserved_surface_credit instead of 1.
 //    A clean antipodal grasp on a fully observed face scores about 0.95-1.0 before smoothing.
 // 5. Quality volume ("for every voxel a grasp"): a voxel holds the best grasp whose centre lies
 //    within label_radius_vox (Chebyshev) of it (a grasp tolerates a centre 1-2 voxels off, and
@@ -37,6 +37,9 @@
 //    same voxels; the planner needs approach variety (reachability from goals all around), so
 //    there is one volume per approach_sectors azimuth sector of the approach direction (plus
 //    one for approaches steeper than 60 deg); approach_sectors = 1 is VGN's single volume.
+// Target only (target_contacts_only): both contacts must lie on the target's observed surface
+// (target_segmentation.hpp: the connected observed surface the rough box holds), so a grasp that
+// would close on a neighbour reaching into the rough box is not offered.
 // Filters (reference): the centre lies inside the target box and more than
 // min_height_above_origin_m above the TSDF origin (both applied to candidates, before the volume,
 // so an inadmissible grasp cannot suppress an admissible neighbour); no approach from below
@@ -54,6 +57,7 @@
 
 #include "apm/core/grasp_detector.hpp"
 #include "apm/core/gripper_model.hpp"
+#include "apm/core/target_segmentation.hpp"
 
 namespace apm::core {
 
@@ -65,7 +69,6 @@ struct AntipodalGraspDetectorConfig {
   // Quality terms.
   double support_spacing_vox = 1.0;         // patch spacing around each contact
   double unobserved_surface_credit = 0.25;  // support earned by an unobserved patch point
-  double unknown_body_penalty = 1.0;        // clearance lost per share of body in unknown space
   double body_sample_spacing_vox = 1.0;     // body collision samples at most this far apart
   // VGN post-processing (reference values).
   int approach_sectors = 8;         // quality volumes by approach azimuth (1 = VGN: one per voxel)
@@ -74,16 +77,15 @@ struct AntipodalGraspDetectorConfig {
   double mask_distance_m = 0.04;    // keep voxels this close to an observed surface voxel
   double quality_threshold = 0.8;   // q_th (paper's best setting)
   int nms_size_vox = 3;             // max-filter size of the non-maximum suppression
-  // Filters (reference, but the centre height). The reference keeps grasps more than 0.03 m above
-  // the TSDF origin (which sits 0.01 m above the table); with our grasp centre at the contacts'
-  // midpoint that drops every side grasp of an object under 8 cm (foam brick, pudding and
-  // gelatin boxes lying): measured in episodes, aborts in complex scenes fell from 8 to 2 of 10
-  // with 0.01. The gripper's clearance from the table is checked by the judge.
-  double min_height_above_origin_m = 0.01;
+  // Filters (reference): grasp centres more than 0.03 m above the TSDF origin (which sits 0.01 m
+  // above the table), for upright objects on the table.
+  double min_height_above_origin_m = 0.03;
   double max_approach_up_z = 0.0;       // approach z_W.z above this = from below
   bool reject_top_grasps = true;        // reference code; not in the paper's text
   double top_grasp_min_down_z = 0.7071; // a top grasp: z_W.z < -this (45 deg below horizontal)
   int surface_stride = 1;               // use every n-th contact (1 = all)
+  bool target_contacts_only = true;     // both contacts on the target's observed surface
+  TargetSegmentationConfig target_segmentation;
 
   [[nodiscard]] std::string validate() const;  // empty when usable, else the offending field
   bool operator==(const AntipodalGraspDetectorConfig&) const = default;

@@ -48,6 +48,7 @@ namespace apm::io {
 [[nodiscard]] nlohmann::json toJson(const core::PerceptionConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::PathUtilityConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::GripperModel& c);
+[[nodiscard]] nlohmann::json toJson(const core::TargetSegmentationConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::AntipodalGraspDetectorConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::BaseGoalConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::BaseMotionConfig& c);
