@@ -32,6 +32,7 @@ std::string PerceptionConfig::validate() const {
   if (auto e = tsdf.validate(); !e.empty()) err += "tsdf: " + e + " ";
   if (auto e = navigation.validate(); !e.empty()) err += "navigation: " + e + " ";
   if (auto e = stability.validate(); !e.empty()) err += "stability: " + e + " ";
+  if (auto e = support_plane.validate(); !e.empty()) err += "support_plane: " + e + " ";
   if (!(base_free_radius_m >= 0.0)) err += "base_free_radius_m ";
   return err;
 }
@@ -44,6 +45,7 @@ Perception::Perception(const Aabb& rough_target_W, std::shared_ptr<const GraspDe
       tsdf_(config.tsdf, TsdfVolume::originForTarget(target_W_.center(), target_W_.min_m.z(),
                                                      config.tsdf.size_m)),
       navmap_(centredOn(config.navigation, target_W_)),
+      support_(target_W_, config.support_plane),
       stability_(config.stability) {
   if (const std::string err = config.validate(); !err.empty())
     throw std::invalid_argument("PerceptionConfig: " + err);
@@ -53,6 +55,7 @@ double Perception::integrate(const Observation& obs) {
   const auto t0 = Clock::now();
   tsdf_.integrate(obs.depth, obs.intrinsics, obs.T_W_C);
   navmap_.integrate(obs.depth, obs.intrinsics, obs.T_W_C, config_.tsdf.num_threads);
+  support_.integrate(obs.depth, obs.intrinsics, obs.T_W_C);
   if (config_.base_free_radius_m > 0.0)
     navmap_.markFree(obs.base.position(), config_.base_free_radius_m);
   ++views_integrated_;
@@ -89,6 +92,7 @@ void Perception::resetTarget() {
 void Perception::reset() {
   resetTarget();
   navmap_.reset();
+  support_.reset();
   views_integrated_ = 0;
 }
 

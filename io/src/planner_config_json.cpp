@@ -109,10 +109,23 @@ void read(FieldReader& r, core::GraspStabilityConfig& c) {
   r.enumeration("rule", c.rule, kStabilityRules);
 }
 
+void read(FieldReader& r, core::SupportPlaneConfig& c) {
+  r.number("search_below_m", c.search_below_m);
+  r.number("search_above_m", c.search_above_m);
+  r.number("height_bin_m", c.height_bin_m);
+  r.number("plane_tolerance_m", c.plane_tolerance_m);
+  r.number("cell_m", c.cell_m);
+  r.number("grid_half_size_m", c.grid_half_size_m);
+  r.integer("min_cell_points", c.min_cell_points);
+  r.integer("min_plane_points", c.min_plane_points);
+  r.integer("pixel_stride", c.pixel_stride);
+}
+
 void read(FieldReader& r, core::PerceptionConfig& c) {
   nested(r, "tsdf", c.tsdf);
   nested(r, "navigation", c.navigation);
   nested(r, "stability", c.stability);
+  nested(r, "support_plane", c.support_plane);
   r.number("base_free_radius_m", c.base_free_radius_m);
 }
 
@@ -306,10 +319,23 @@ json toJson(const core::GraspStabilityConfig& c) {
           {"rule", enumName(c.rule, kStabilityRules)}};
 }
 
+json toJson(const core::SupportPlaneConfig& c) {
+  return {{"search_below_m", c.search_below_m},
+          {"search_above_m", c.search_above_m},
+          {"height_bin_m", c.height_bin_m},
+          {"plane_tolerance_m", c.plane_tolerance_m},
+          {"cell_m", c.cell_m},
+          {"grid_half_size_m", c.grid_half_size_m},
+          {"min_cell_points", c.min_cell_points},
+          {"min_plane_points", c.min_plane_points},
+          {"pixel_stride", c.pixel_stride}};
+}
+
 json toJson(const core::PerceptionConfig& c) {
   return {{"tsdf", toJson(c.tsdf)},
           {"navigation", toJson(c.navigation)},
           {"stability", toJson(c.stability)},
+          {"support_plane", toJson(c.support_plane)},
           {"base_free_radius_m", c.base_free_radius_m}};
 }
 

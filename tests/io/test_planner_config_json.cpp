@@ -222,11 +222,26 @@ core::GraspStabilityConfig changedStability() {
   return c;
 }
 
+core::SupportPlaneConfig changedSupportPlane() {
+  core::SupportPlaneConfig c;
+  c.search_below_m = 0.12;
+  c.search_above_m = 0.02;
+  c.height_bin_m = 0.004;
+  c.plane_tolerance_m = 0.015;
+  c.cell_m = 0.05;
+  c.grid_half_size_m = 1.2;
+  c.min_cell_points = 3;
+  c.min_plane_points = 40;
+  c.pixel_stride = 3;
+  return c;
+}
+
 core::PerceptionConfig changedPerception() {
   core::PerceptionConfig c;
   c.tsdf = changedTsdf();
   c.navigation = changedNavigation();
   c.stability = changedStability();
+  c.support_plane = changedSupportPlane();
   c.base_free_radius_m = 0.3;
   return c;
 }

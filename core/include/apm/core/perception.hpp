@@ -1,8 +1,10 @@
 #pragma once
 // The perception state every policy shares: the target TSDF (placed on the rough target box as
 // the reference does), the navigation map (centred on the target), the grasp-detector port and
-// the grasp stability tracker. integrate() and detect() report their wall time.
+// the grasp stability tracker, and the table top under the target (support_plane.hpp).
+// integrate() and detect() report their wall time.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,7 @@
 #include "apm/core/grasp_stability.hpp"
 #include "apm/core/navigation_map.hpp"
 #include "apm/core/observation.hpp"
+#include "apm/core/support_plane.hpp"
 #include "apm/core/tsdf_volume.hpp"
 
 namespace apm::core {
@@ -19,6 +22,7 @@ struct PerceptionConfig {
   TsdfVolumeConfig tsdf;  // tsdf.num_threads: threads of both integrations (TSDF, navigation map)
   NavigationMapConfig navigation;  // centre_W is replaced by the target's xy
   GraspStabilityConfig stability;
+  SupportPlaneConfig support_plane;
   // The base's own footprint is free (its floor is hidden from the head camera); 0 = off.
   double base_free_radius_m = 0.27;  // TIAGo++ base radius
 
@@ -51,7 +55,8 @@ class Perception {
   [[nodiscard]] int viewsIntegrated() const { return views_integrated_; }
   // Detects grasps on the TSDF and updates the stability tracker.
   GraspDetection detect();
-  // After a failed grasp: TSDF and grasp history cleared (the navigation map is kept).
+  // After a failed grasp: TSDF and grasp history cleared (the navigation map and the table
+  // estimate are kept).
   void resetTarget();
   // Everything cleared.
   void reset();
@@ -60,6 +65,7 @@ class Perception {
   [[nodiscard]] Eigen::Vector3d targetCentre_W() const { return target_W_.center(); }
   [[nodiscard]] const TsdfVolume& tsdf() const { return tsdf_; }
   [[nodiscard]] const NavigationMap& navigationMap() const { return navmap_; }
+  [[nodiscard]] std::optional<SupportPlane> supportPlane() const { return support_.estimate(); }
   [[nodiscard]] const Config& config() const { return config_; }
 
  private:
@@ -69,6 +75,7 @@ class Perception {
   std::shared_ptr<const GraspDetector> detector_;
   TsdfVolume tsdf_;
   NavigationMap navmap_;
+  SupportPlaneEstimator support_;
   GraspStabilityTracker stability_;
 };
 

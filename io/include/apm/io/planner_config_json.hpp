@@ -45,6 +45,7 @@ namespace apm::io {
 [[nodiscard]] nlohmann::json toJson(const core::GridAStarConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::MomentumConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::GraspStabilityConfig& c);
+[[nodiscard]] nlohmann::json toJson(const core::SupportPlaneConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::PerceptionConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::PathUtilityConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::GripperModel& c);
