@@ -20,4 +20,8 @@ if(APM_BENCH_PLANNER_SOURCES)
   add_executable(bench_planner ${APM_BENCH_PLANNER_SOURCES})
   target_include_directories(bench_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planner)
   target_link_libraries(bench_planner PRIVATE apm_sim apm_core benchmark::benchmark apm_warnings)
+  if(TARGET apm_robot)  # the executability check in the planning step
+    target_link_libraries(bench_planner PRIVATE apm_robot)
+    target_compile_definitions(bench_planner PRIVATE APM_BENCH_WITH_ROBOT)
+  endif()
 endif()

@@ -1,4 +1,5 @@
-// One full ActPerMoMa planning step (integrate + detect + goals + A* + IG + reachability) on the
+// One full ActPerMoMa planning step (integrate + detect + goals + A* + IG + reachability, with
+// the TIAGo++ executability check of robot/ when the robot library is built) on the
 // first frame of the rendered complex scene (seed 1), per-stage times as counters (ms, mean over
 // iterations; median and maximum of the total). main() is bench/planner/main.cpp; it calls
 // printStepTable() afterwards: per-stage medians of single-threaded and all-threads steps side
@@ -20,6 +21,9 @@
 #include "apm/sim/depth_renderer.hpp"
 #include "apm/sim/scene.hpp"
 #include "apm/sim/scene_generator.hpp"
+#ifdef APM_BENCH_WITH_ROBOT
+#include "apm/robot/tiago_executability.hpp"
+#endif
 
 namespace {
 
@@ -32,6 +36,16 @@ class AnalyticReach final : public apm::core::ReachabilitySource {
     return (p_B.x() > 0.0 && d >= 0.45 && d <= 0.85) ? 1.0 : 0.0;
   }
 };
+
+// The TIAGo++ executability check (null without robot/): IK and arm capsules against the
+// observed world; R comes from AnalyticReach, so both arms are tried.
+std::shared_ptr<const apm::core::GraspExecutability> executability() {
+#ifdef APM_BENCH_WITH_ROBOT
+  static const auto loaded = apm::robot::TiagoModel::load();
+  if (loaded.ok()) return std::make_shared<apm::robot::TiagoExecutability>(loaded.model, nullptr);
+#endif
+  return nullptr;
+}
 
 struct ComplexFrame {
   apm::core::Aabb target_W;
@@ -77,7 +91,7 @@ void BM_PolicyStep_Complex(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     // A fresh policy per step: the step on the first frame, not a TSDF that keeps growing.
-    apm::core::ActPerMoMaPolicy policy(f.target_W, reach, nullptr, cfg);
+    apm::core::ActPerMoMaPolicy policy(f.target_W, reach, nullptr, cfg, executability());
     state.ResumeTiming();
     const apm::core::Decision d = policy.step(f.obs, snap);
     benchmark::DoNotOptimize(d.next_base_W.x_m);
@@ -88,6 +102,7 @@ void BM_PolicyStep_Complex(benchmark::State& state) {
     sum.astar_ms += t.astar_ms;
     sum.ig_ms += t.ig_ms;
     sum.reach_ms += t.reach_ms;
+    sum.exec_check_ms += t.exec_check_ms;
     sum.total_ms += t.total_ms;
     totals.push_back(t.total_ms);
   }
@@ -108,6 +123,7 @@ void BM_PolicyStep_Complex(benchmark::State& state) {
   state.counters["astar_ms"] = sum.astar_ms / n;
   state.counters["ig_ms"] = sum.ig_ms / n;
   state.counters["reach_ms"] = sum.reach_ms / n;
+  state.counters["exec_check_ms"] = sum.exec_check_ms / n;
   state.counters["total_ms"] = sum.total_ms / n;
   state.counters["total_med_ms"] = totals.empty() ? 0.0 : totals[totals.size() / 2];
   state.counters["total_max_ms"] = totals.empty() ? 0.0 : totals.back();
@@ -168,11 +184,13 @@ core::ActPerMoMaConfig tableConfig(int threads) {
   return cfg;
 }
 
-constexpr int kStages = 7;
+// "exec check" is part of "reachability" (the J_exec stage), shown on its own.
+constexpr int kStages = 8;
 constexpr std::array<const char*, kStages> kStageNames = {
-    "integrate", "detect", "goals", "A*", "IG", "reachability", "total"};
+    "integrate", "detect", "goals", "A*", "IG", "reachability", "exec check", "total"};
 std::array<double, kStages> stages(const core::StageTimings& t) {
-  return {t.integrate_ms, t.detect_ms, t.goals_ms, t.astar_ms, t.ig_ms, t.reach_ms, t.total_ms};
+  return {t.integrate_ms, t.detect_ms, t.goals_ms, t.astar_ms,
+          t.ig_ms,        t.reach_ms,  t.exec_check_ms, t.total_ms};
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -241,7 +259,7 @@ void printStepTable() {
   std::vector<core::Observation> observations;
   std::vector<core::StepSnapshot> snaps;
   {
-    core::ActPerMoMaPolicy policy(target, reach, nullptr, tableConfig(1));
+    core::ActPerMoMaPolicy policy(target, reach, nullptr, tableConfig(1), executability());
     core::Pose2 base = world.start();
     for (int s = 0; s < 30; ++s) {
       observations.push_back(world.observe(base));
@@ -272,8 +290,8 @@ void printStepTable() {
   }
 
   std::array<core::ActPerMoMaPolicy, 2> policies = {
-      core::ActPerMoMaPolicy(target, reach, nullptr, tableConfig(1)),
-      core::ActPerMoMaPolicy(target, reach, nullptr, tableConfig(all_threads))};
+      core::ActPerMoMaPolicy(target, reach, nullptr, tableConfig(1), executability()),
+      core::ActPerMoMaPolicy(target, reach, nullptr, tableConfig(all_threads), executability())};
   bool same_decisions = true;
   for (int r = -1; r < reps; ++r)
     for (int v = 0; v < 2; ++v) {

@@ -29,6 +29,8 @@ std::string ActPerMoMaConfig::validate() const {
   if (auto e = utility.validate(); !e.empty()) err += "utility: " + e + " ";
   if (auto e = momentum.validate(); !e.empty()) err += "momentum: " + e + " ";
   if (!(motion.max_step_m > 0.0)) err += "motion.max_step_m ";
+  if (auto e = exec_check.validate(); !e.empty()) err += "exec_check: " + e;
+  if (auto e = observed_world.validate(); !e.empty()) err += "observed_world: " + e;
   if (!(ig_weight >= 0.0)) err += "ig_weight ";
   if (!(exec_weight >= 0.0)) err += "exec_weight ";
   if (!(arm_activation_radius_m >= 0.0)) err += "arm_activation_radius_m ";
@@ -40,9 +42,11 @@ std::string ActPerMoMaConfig::validate() const {
 ActPerMoMaPolicy::ActPerMoMaPolicy(const Aabb& rough_target_W,
                                    std::shared_ptr<const ReachabilitySource> reach,
                                    std::shared_ptr<const GraspDetector> detector,
-                                   const Config& config)
+                                   const Config& config,
+                                   std::shared_ptr<const GraspExecutability> exec)
     : config_(config),
       reach_(std::move(reach)),
+      exec_(std::move(exec)),
       perception_(rough_target_W, std::move(detector), config.perception),
       astar_(config.astar),
       momentum_(config.momentum) {
@@ -125,13 +129,28 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   // 6b. J_exec in grasp mode.
   t0 = StepClock::now();
   const bool use_exec = snap.mode == GoalMode::Grasp && !config_.ig_only && reach_ != nullptr;
+  const bool check_exec = use_exec && exec_ != nullptr && config_.exec_check.enabled;
+  ExecCheckStats exec_stats;
+  ObservedWorld world;
+  if (check_exec) {
+    const auto t_world = StepClock::now();
+    world = buildObservedWorld(perception_, config_.observed_world);
+    exec_stats.check_ms += msSince(t_world);
+  }
+  // J_exec from `from_xy` over the stable grasps (executable ones only when checking).
+  const auto execUtility = [&](const Eigen::Vector2d& from_xy, double length_m) {
+    return check_exec ? executablePathUtility(*reach_, *exec_, world, det.stable_grasps, from_xy,
+                                              target_xy, length_m, config_.utility,
+                                              config_.exec_check, &exec_stats)
+                      : pathExecutionUtility(*reach_, det.stable_grasps, from_xy, target_xy,
+                                             length_m, config_.utility);
+  };
   std::vector<ExecUtility> exec(snap.paths.size());
   if (use_exec) {
     for (std::size_t p = 0; p < snap.paths.size(); ++p) {
       SnapshotPath& sp = snap.paths[p];
       const BaseGoal& goal = goals[path_goal[p]];
-      exec[p] = pathExecutionUtility(*reach_, det.stable_grasps, goal.pose_W.position(), target_xy,
-                                     sp.length_m, config_.utility);
+      exec[p] = execUtility(goal.pose_W.position(), sp.length_m);
       sp.j_exec = exec[p].j_exec;
       sp.best_reach = exec[p].best_reach;
       if (exec[p].best_grasp >= 0) {
@@ -166,12 +185,16 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
     const SnapshotPath& sp = snap.paths[c];
     const BaseGoal& goal = goals[path_goal[c]];
     bool grasp = false;
+    ExecUtility here;  // the grasp's utility from where the robot stands
     if (!config_.ig_only) {
       grasp = use_exec && sp.best_grasp_index >= 0 && sp.j_exec > config_.exec_threshold &&
               (goal.pose_W.position() - robot_xy).norm() <= config_.arm_activation_radius_m;
+      // The goal's grasp, or (checking) the best grasp executable from where the robot stands.
+      here = grasp && check_exec ? execUtility(robot_xy, 0.0) : exec[c];
+      grasp = grasp && here.best_grasp >= 0;
       if (grasp) {
-        d.grasp_index = sp.best_grasp_index;
-        d.grasp = det.stable_grasps[static_cast<std::size_t>(exec[c].best_grasp)];
+        d.grasp = det.stable_grasps[static_cast<std::size_t>(here.best_grasp)];
+        d.grasp_index = det.stable_to_detected[static_cast<std::size_t>(here.best_grasp)];
       }
     } else if (snap.mode == GoalMode::Grasp &&
                (target_xy - robot_xy).norm() <= config_.ig_only_grasp_radius_m) {
@@ -184,7 +207,9 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
       d.look_at_W = target_W;
       // The arm is activated where the robot stands, at the yaw reaching best from there.
       double yaw = facingYaw(robot_xy, target_xy);
-      if (reach_) {
+      if (check_exec) {
+        yaw = here.base_yaw_rad;  // the yaw found executable
+      } else if (reach_) {
         const ReachQuery q = bestReach(*reach_, d.grasp.T_W_G, robot_xy, target_xy, config_.utility);
         if (q.score > 0.0) yaw = q.yaw_rad;
       }
@@ -196,6 +221,7 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
     }
   }
   snap.decision = d;
+  snap.timings.exec_check_ms = exec_stats.check_ms;
   snap.timings.total_ms = msSince(t_step);
   return d;
 }

@@ -203,6 +203,16 @@ void read(FieldReader& r, core::PathViewConfig& c) {
   r.number("min_target_distance_m", c.min_target_distance_m);
 }
 
+void read(FieldReader& r, core::ExecCheckConfig& c) {
+  r.boolean("enabled", c.enabled);
+  r.integer("max_checks_per_goal", c.max_checks_per_goal);
+}
+
+void read(FieldReader& r, core::ObservedWorldConfig& c) {
+  r.number("table_thickness_m", c.table_thickness_m);
+  r.number("obstacle_radius_m", c.obstacle_radius_m);
+}
+
 void read(FieldReader& r, core::ActPerMoMaConfig& c) {
   nested(r, "perception", c.perception);
   nested(r, "goals", c.goals);
@@ -212,6 +222,8 @@ void read(FieldReader& r, core::ActPerMoMaConfig& c) {
   nested(r, "utility", c.utility);
   nested(r, "momentum", c.momentum);
   nested(r, "motion", c.motion);
+  nested(r, "exec_check", c.exec_check);
+  nested(r, "observed_world", c.observed_world);
   r.number("ig_weight", c.ig_weight);
   r.number("exec_weight", c.exec_weight);
   r.number("grasp_mode_min_coverage_rad", c.grasp_mode_min_coverage_rad);
@@ -412,6 +424,14 @@ json toJson(const core::PathViewConfig& c) {
           {"min_target_distance_m", c.min_target_distance_m}};
 }
 
+json toJson(const core::ExecCheckConfig& c) {
+  return {{"enabled", c.enabled}, {"max_checks_per_goal", c.max_checks_per_goal}};
+}
+
+json toJson(const core::ObservedWorldConfig& c) {
+  return {{"table_thickness_m", c.table_thickness_m}, {"obstacle_radius_m", c.obstacle_radius_m}};
+}
+
 json toJson(const core::ActPerMoMaConfig& c) {
   return {{"perception", toJson(c.perception)},
           {"goals", toJson(c.goals)},
@@ -421,6 +441,8 @@ json toJson(const core::ActPerMoMaConfig& c) {
           {"utility", toJson(c.utility)},
           {"momentum", toJson(c.momentum)},
           {"motion", toJson(c.motion)},
+          {"exec_check", toJson(c.exec_check)},
+          {"observed_world", toJson(c.observed_world)},
           {"ig_weight", c.ig_weight},
           {"exec_weight", c.exec_weight},
           {"grasp_mode_min_coverage_rad", c.grasp_mode_min_coverage_rad},

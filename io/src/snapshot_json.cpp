@@ -92,6 +92,7 @@ nlohmann::json toJson(const core::StepSnapshot& s) {
             {"astar", t.astar_ms},
             {"ig", t.ig_ms},
             {"reach", t.reach_ms},
+            {"exec_check", t.exec_check_ms},
             {"total", t.total_ms}}}};
 }
 

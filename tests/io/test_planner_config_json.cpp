@@ -378,6 +378,10 @@ core::ActPerMoMaConfig changedActPerMoMa() {
   c.utility = changedUtility();
   c.momentum = changedMomentum();
   c.motion = changedMotion();
+  c.exec_check.enabled = false;
+  c.exec_check.max_checks_per_goal = 7;
+  c.observed_world.table_thickness_m = 0.05;
+  c.observed_world.obstacle_radius_m = 1.4;
   c.ig_weight = 0.5;
   c.exec_weight = 0.8;
   c.grasp_mode_min_coverage_rad = 0.5;

@@ -6,6 +6,7 @@
 
 #include "apm/core/random.hpp"
 #include "apm/robot/reachability_map.hpp"
+#include "apm/robot/tiago_executability.hpp"
 #include "apm/robot/tiago_model.hpp"
 #include "apm/robot/tiago_reachability.hpp"
 #include "apm/sim/depth_noise.hpp"
@@ -80,7 +81,9 @@ EpisodeResult EpisodeRunner::runScene(const sim::Scene& scene, const EpisodeSpec
 
   std::shared_ptr<const core::ReachabilitySource> reach;
   if (reachability_) reach = std::make_shared<robot::TiagoReachability>(reachability_);
-  BuiltPolicy built = makePolicy(spec, rough, reach, config_.max_views);
+  // Grasps count as executable only with an arm clear of what the robot observed.
+  const auto exec = std::make_shared<robot::TiagoExecutability>(model_, reachability_);
+  BuiltPolicy built = makePolicy(spec, rough, reach, config_.max_views, exec);
   result.config_json = nlohmann::json{{"runner", toJson(config_)}, {"policy", built.config}}.dump();
 
   const core::CameraConfig camera;  // the reference's 320x240 head camera

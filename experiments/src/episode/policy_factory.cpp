@@ -39,7 +39,8 @@ void rejectPlannerOverrides(const EpisodeSpec& spec) {
 }  // namespace
 
 BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W,
-                       std::shared_ptr<const core::ReachabilitySource> reach, int max_views) {
+                       std::shared_ptr<const core::ReachabilitySource> reach, int max_views,
+                       std::shared_ptr<const core::GraspExecutability> exec) {
   core::AntipodalGraspDetectorConfig detector_config;
   BuiltPolicy built;
   auto detector = [&] {
@@ -90,7 +91,8 @@ BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W
     }
     if (const auto e = c.validate(); !e.empty())
       throw std::invalid_argument("policy '" + spec.policy + "': " + e);
-    built.policy = std::make_unique<core::ActPerMoMaPolicy>(rough_target_W, reach, detector(), c);
+    built.policy =
+        std::make_unique<core::ActPerMoMaPolicy>(rough_target_W, reach, detector(), c, std::move(exec));
     built.config = io::toJson(c);
   } else {
     std::string known;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apm/core/aabb.hpp"
+#include "apm/core/grasp_executability.hpp"
 #include "apm/core/policy.hpp"
 #include "apm/core/reachability_source.hpp"
 #include "apm/experiments/episode_result.hpp"
@@ -23,9 +24,11 @@ struct BuiltPolicy {
 };
 
 // Throws std::invalid_argument for an unknown name, an override the policy does not have, or an
-// override out of range (the policy's own validation).
+// override out of range (the policy's own validation). exec: the executability port ActPerMoMa
+// checks its grasps with (null: none).
 [[nodiscard]] BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W,
                                      std::shared_ptr<const core::ReachabilitySource> reach,
-                                     int max_views);
+                                     int max_views,
+                                     std::shared_ptr<const core::GraspExecutability> exec = nullptr);
 
 }  // namespace apm::experiments

@@ -9,8 +9,12 @@
 //     step; views shared by several paths are evaluated once);
 //  6. J_IG (eq. 2) and, in grasp mode, J_exec (eq. 3) per path;
 //  7. tau* = argmax w_IG J_IG + w_exec J_exec (eq. 1) with momentum and the deadlock guard;
-//  8. Grasp if the robot is within arm_activation_radius_m of tau*'s goal and its J_exec exceeds
-//     exec_threshold, Abort once the view budget is spent, else Move along tau*.
+//  8. Grasp if the robot is within arm_activation_radius_m of tau*'s goal, its J_exec exceeds
+//     exec_threshold and a grasp is executable from where the robot stands, Abort once the view
+//     budget is spent, else Move along tau*.
+// With an executability port (grasp_executability.hpp) and exec_check.enabled, J_exec and the
+// activation count only grasps whose IK solution keeps the arm clear of the observed world
+// (executable_utility.hpp, observed_world.hpp).
 // Ablations (section III): ig_only (no J_exec; grasp the best stable grasp once in grasp mode and
 // within ig_only_grasp_radius_m of the target), no_weights (no path-length scaling in eq. 2, 3).
 #include <memory>
@@ -20,6 +24,9 @@
 #include "apm/core/astar.hpp"
 #include "apm/core/azimuth_coverage.hpp"
 #include "apm/core/base_goals.hpp"
+#include "apm/core/executable_utility.hpp"
+#include "apm/core/grasp_executability.hpp"
+#include "apm/core/observed_world.hpp"
 #include "apm/core/information_gain.hpp"
 #include "apm/core/momentum.hpp"
 #include "apm/core/path_utility.hpp"
@@ -48,6 +55,8 @@ struct ActPerMoMaConfig {
   PathUtilityConfig utility;
   MomentumConfig momentum;
   BaseMotionConfig motion;
+  ExecCheckConfig exec_check;
+  ObservedWorldConfig observed_world;
   double ig_weight = 0.2;    // w_IG, paper's best setting
   double exec_weight = 1.0;  // w_exec (reference: reachability added with weight 1)
   double grasp_mode_min_coverage_rad = std::numbers::pi / 4.0;
@@ -67,11 +76,13 @@ class ActPerMoMaPolicy final : public Policy {
   using Config = ActPerMoMaConfig;
 
   // reach: the reachability port (null: J_exec is 0, so only ig_only can grasp);
-  // detector: the grasp detector port (null: AntipodalGraspDetector with defaults).
+  // detector: the grasp detector port (null: AntipodalGraspDetector with defaults);
+  // exec: the executability port (null: every grasp with R > 0 counts as executable).
   // Throws std::invalid_argument for a bad config or target box.
   ActPerMoMaPolicy(const Aabb& rough_target_W, std::shared_ptr<const ReachabilitySource> reach,
                    std::shared_ptr<const GraspDetector> detector = nullptr,
-                   const Config& config = Config{});
+                   const Config& config = Config{},
+                   std::shared_ptr<const GraspExecutability> exec = nullptr);
 
   Decision step(const Observation& observation, StepSnapshot& out) override;
   void reset() override;
@@ -84,6 +95,7 @@ class ActPerMoMaPolicy final : public Policy {
  private:
   Config config_;
   std::shared_ptr<const ReachabilitySource> reach_;
+  std::shared_ptr<const GraspExecutability> exec_;
   Perception perception_;
   GridAStar astar_;
   MomentumSelector momentum_;

@@ -53,7 +53,8 @@ struct StageTimings {
   double goals_ms = 0.0;
   double astar_ms = 0.0;
   double ig_ms = 0.0;
-  double reach_ms = 0.0;
+  double reach_ms = 0.0;       // J_exec, including exec_check_ms
+  double exec_check_ms = 0.0;  // observed world for the arm and executability checks
   double total_ms = 0.0;
 };
 

@@ -54,6 +54,8 @@ namespace apm::io {
 [[nodiscard]] nlohmann::json toJson(const core::BaseGoalConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::BaseMotionConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::PathViewConfig& c);
+[[nodiscard]] nlohmann::json toJson(const core::ExecCheckConfig& c);
+[[nodiscard]] nlohmann::json toJson(const core::ObservedWorldConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::ActPerMoMaConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::BreyerPolicyConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::NaivePolicyConfig& c);
