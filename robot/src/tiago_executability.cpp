@@ -66,6 +66,21 @@ TiagoExecutability::TiagoExecutability(std::shared_ptr<const TiagoModel> model,
   if (!model_) throw std::invalid_argument("TiagoExecutability: no robot model");
   if (const std::string err = config_.validate(); !err.empty())
     throw std::invalid_argument("TiagoExecutabilityConfig: " + err);
+  for (const Arm arm : {Arm::Left, Arm::Right}) {
+    const KinematicChain& chain = model_->armChain(arm);
+    std::vector<Eigen::Isometry3d> frames;
+    JointVector q = JointVector::Zero(kArmDof);
+    q(0) = model_->torsoLower();
+    chain.linkFrames(q, frames);
+    T_T_7_[static_cast<std::size_t>(arm)] = frames[8].inverse() * frames[7];
+  }
+}
+
+bool TiagoExecutability::wristTouches(Arm arm, const Eigen::Isometry3d& T_W_T,
+                                      const core::ObservedWorld& world) const {
+  const Eigen::Isometry3d T_W_7 = T_W_T * T_T_7_[static_cast<std::size_t>(arm)];
+  return capsuleTouches(T_W_7.translation(), T_W_7 * Eigen::Vector3d(0, 0, config_.wrist_length_m),
+                        config_.arm_link_radius_m + config_.padding_m, world);
 }
 
 bool TiagoExecutability::armTouches(Arm arm, const JointVector& q, const core::Pose2& base,
@@ -99,7 +114,7 @@ bool TiagoExecutability::executable(const Eigen::Isometry3d& T_W_G, const core::
     }
   }
   for (std::size_t a = 0; a < 2; ++a) {
-    if (!(score[a] > 0.0)) continue;
+    if (!(score[a] > 0.0) || wristTouches(arms[a], T_W_T, world)) continue;
     const IkSolver ik(model_->armChain(arms[a]), config_.ik);
     core::Rng rng(config_.seed);
     JointVector seed(kArmDof);

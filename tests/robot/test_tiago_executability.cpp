@@ -3,6 +3,8 @@
 // absent.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "apm/robot/tiago_executability.hpp"
 #include "robot_test_util.hpp"
 
@@ -51,6 +53,29 @@ TEST(TiagoExecutability, ObservedVoxelsOnTheArmBlockIt) {
   EXPECT_FALSE(exec.executable(grasp, kBase, w));
   w.occupied_W.clear();
   EXPECT_TRUE(exec.executable(grasp, kBase, w));
+}
+
+// The wrist checked before IK is the one the arm's FK puts there, in any configuration.
+TEST(TiagoExecutability, WristFromTheGraspMatchesTheArm) {
+  const auto model = test::model();
+  const TiagoExecutability exec(model, nullptr);
+  core::Rng rng(11);
+  for (const Arm arm : {Arm::Left, Arm::Right}) {
+    const KinematicChain& chain = model->armChain(arm);
+    for (int trial = 0; trial < 20; ++trial) {
+      JointVector q(kArmDof);
+      for (int i = 0; i < kArmDof; ++i) q[i] = rng.uniform(chain.lowerLimits()[i], chain.upperLimits()[i]);
+      std::vector<Eigen::Isometry3d> frames;
+      chain.linkFrames(q, frames);
+      core::ObservedWorld w;
+      w.occupied_radius_m = 0.001;
+      w.occupied_W.push_back(frames[7] * Eigen::Vector3d(0.0, 0.0, 0.035));  // on the wrist axis
+      EXPECT_TRUE(exec.wristTouches(arm, frames[8], w)) << armName(arm) << " trial " << trial;
+      EXPECT_TRUE(exec.armTouches(arm, q, kBase, w));
+      w.occupied_W[0] = frames[8] * Eigen::Vector3d(0.0, 0.0, 0.6);  // far off the wrist
+      EXPECT_FALSE(exec.wristTouches(arm, frames[8], w));
+    }
+  }
 }
 
 TEST(TiagoExecutability, SameInputsSameAnswer) {

@@ -20,7 +20,7 @@ namespace apm::core {
 
 struct ExecCheckConfig {
   bool enabled = true;         // false: J_exec from R alone (the paper's eq. 3)
-  int max_checks_per_goal = 4; // executability checks per goal, best R first
+  int max_checks_per_goal = 3; // executability checks per goal, best R first
 
   [[nodiscard]] std::string validate() const;  // empty if valid, else the offending fields
   bool operator==(const ExecCheckConfig&) const = default;

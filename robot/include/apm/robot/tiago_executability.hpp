@@ -13,10 +13,13 @@
 //    touches by design). Capsules against the world's voxel spheres exactly (segment-point
 //    distance), against its boxes by points along each capsule axis at most half a radius
 //    apart (misses only grazes under 3% of the radius deep).
+//  - The wrist capsule is rigid with the grasping frame, so it is checked first, before any IK:
+//    a grasp whose wrist would touch the world is rejected at the cost of one capsule test.
 //  - The robot's own body is not checked (the executor's planner does; the observed world is
 //    what the reachability map cannot know).
 // Eigen only, no FCL: one check costs an IK and a few thousand distance tests (FCL's checker
 // probes 300 random configurations for its allowed pairs when built, too slow per grasp).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -31,7 +34,7 @@ namespace apm::robot {
 struct TiagoExecutabilityConfig {
   IkConfig ik = [] {
     IkConfig c;
-    c.max_attempts = 6;  // the seed, then random restarts: a planning step checks many grasps
+    c.max_attempts = 3;  // the seed, then random restarts: a planning step checks many grasps
     return c;
   }();
   double arm_link_radius_m = 0.035;  // the grasp executor's capsules (GraspExecutionConfig)
@@ -60,11 +63,15 @@ class TiagoExecutability final : public core::GraspExecutability {
   // Whether arm `arm` at q = (torso, arm_1..arm_7) from `base` touches `world`.
   [[nodiscard]] bool armTouches(Arm arm, const JointVector& q, const core::Pose2& base,
                                 const core::ObservedWorld& world) const;
+  // Whether arm `arm`'s wrist capsule touches `world` with its grasping frame at T_W_T.
+  [[nodiscard]] bool wristTouches(Arm arm, const Eigen::Isometry3d& T_W_T,
+                                  const core::ObservedWorld& world) const;
 
  private:
   std::shared_ptr<const TiagoModel> model_;
   std::shared_ptr<const ReachabilityMap> map_;
   TiagoExecutabilityConfig config_;
+  std::array<Eigen::Isometry3d, 2> T_T_7_;  // per arm (Arm index): arm_7 link in the grasping frame
 };
 
 }  // namespace apm::robot
