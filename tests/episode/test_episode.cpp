@@ -35,7 +35,7 @@ void expectSameEpisode(const EpisodeResult& a, const EpisodeResult& b) {
 
 TEST(Episode, ActPerMoMaGraspsTheTargetInASimpleScene) {
   EpisodeLog log;
-  const EpisodeResult r = runner().run(spec("actpermoma", sim::SceneKind::Simple, 3), &log);
+  const EpisodeResult r = runner().run(spec("actpermoma", sim::SceneKind::Simple, 7), &log);
   EXPECT_EQ(r.outcome, EpisodeOutcome::Success) << toString(r.outcome) << ": " << r.detail;
   EXPECT_EQ(r.grasp_attempts, 1);
   EXPECT_GE(r.views, 2);
