@@ -109,10 +109,23 @@ void read(FieldReader& r, core::GraspStabilityConfig& c) {
   r.enumeration("rule", c.rule, kStabilityRules);
 }
 
+void read(FieldReader& r, core::SupportPlaneConfig& c) {
+  r.number("search_below_m", c.search_below_m);
+  r.number("search_above_m", c.search_above_m);
+  r.number("height_bin_m", c.height_bin_m);
+  r.number("plane_tolerance_m", c.plane_tolerance_m);
+  r.number("cell_m", c.cell_m);
+  r.number("grid_half_size_m", c.grid_half_size_m);
+  r.integer("min_cell_points", c.min_cell_points);
+  r.integer("min_plane_points", c.min_plane_points);
+  r.integer("pixel_stride", c.pixel_stride);
+}
+
 void read(FieldReader& r, core::PerceptionConfig& c) {
   nested(r, "tsdf", c.tsdf);
   nested(r, "navigation", c.navigation);
   nested(r, "stability", c.stability);
+  nested(r, "support_plane", c.support_plane);
   r.number("base_free_radius_m", c.base_free_radius_m);
 }
 
@@ -135,6 +148,10 @@ void read(FieldReader& r, core::GripperModel& c) {
   r.number("min_finger_clearance_m", c.min_finger_clearance_m);
 }
 
+void read(FieldReader& r, core::TargetSegmentationConfig& c) {
+  r.integer("min_component_voxels", c.min_component_voxels);
+}
+
 void read(FieldReader& r, core::AntipodalGraspDetectorConfig& c) {
   nested(r, "gripper", c.gripper);
   r.number("friction_coefficient", c.friction_coefficient);
@@ -142,7 +159,6 @@ void read(FieldReader& r, core::AntipodalGraspDetectorConfig& c) {
   r.integer("approach_count", c.approach_count);
   r.number("support_spacing_vox", c.support_spacing_vox);
   r.number("unobserved_surface_credit", c.unobserved_surface_credit);
-  r.number("unknown_body_penalty", c.unknown_body_penalty);
   r.number("body_sample_spacing_vox", c.body_sample_spacing_vox);
   r.integer("approach_sectors", c.approach_sectors);
   r.integer("label_radius_vox", c.label_radius_vox);
@@ -155,6 +171,8 @@ void read(FieldReader& r, core::AntipodalGraspDetectorConfig& c) {
   r.boolean("reject_top_grasps", c.reject_top_grasps);
   r.number("top_grasp_min_down_z", c.top_grasp_min_down_z);
   r.integer("surface_stride", c.surface_stride);
+  r.boolean("target_contacts_only", c.target_contacts_only);
+  nested(r, "target_segmentation", c.target_segmentation);
 }
 
 void read(FieldReader& r, core::BaseGoalConfig& c) {
@@ -185,6 +203,16 @@ void read(FieldReader& r, core::PathViewConfig& c) {
   r.number("min_target_distance_m", c.min_target_distance_m);
 }
 
+void read(FieldReader& r, core::ExecCheckConfig& c) {
+  r.boolean("enabled", c.enabled);
+  r.integer("max_checks_per_goal", c.max_checks_per_goal);
+}
+
+void read(FieldReader& r, core::ObservedWorldConfig& c) {
+  r.number("table_thickness_m", c.table_thickness_m);
+  r.number("obstacle_radius_m", c.obstacle_radius_m);
+}
+
 void read(FieldReader& r, core::ActPerMoMaConfig& c) {
   nested(r, "perception", c.perception);
   nested(r, "goals", c.goals);
@@ -194,6 +222,8 @@ void read(FieldReader& r, core::ActPerMoMaConfig& c) {
   nested(r, "utility", c.utility);
   nested(r, "momentum", c.momentum);
   nested(r, "motion", c.motion);
+  nested(r, "exec_check", c.exec_check);
+  nested(r, "observed_world", c.observed_world);
   r.number("ig_weight", c.ig_weight);
   r.number("exec_weight", c.exec_weight);
   r.number("grasp_mode_min_coverage_rad", c.grasp_mode_min_coverage_rad);
@@ -305,10 +335,23 @@ json toJson(const core::GraspStabilityConfig& c) {
           {"rule", enumName(c.rule, kStabilityRules)}};
 }
 
+json toJson(const core::SupportPlaneConfig& c) {
+  return {{"search_below_m", c.search_below_m},
+          {"search_above_m", c.search_above_m},
+          {"height_bin_m", c.height_bin_m},
+          {"plane_tolerance_m", c.plane_tolerance_m},
+          {"cell_m", c.cell_m},
+          {"grid_half_size_m", c.grid_half_size_m},
+          {"min_cell_points", c.min_cell_points},
+          {"min_plane_points", c.min_plane_points},
+          {"pixel_stride", c.pixel_stride}};
+}
+
 json toJson(const core::PerceptionConfig& c) {
   return {{"tsdf", toJson(c.tsdf)},
           {"navigation", toJson(c.navigation)},
           {"stability", toJson(c.stability)},
+          {"support_plane", toJson(c.support_plane)},
           {"base_free_radius_m", c.base_free_radius_m}};
 }
 
@@ -331,6 +374,10 @@ json toJson(const core::GripperModel& c) {
           {"min_finger_clearance_m", c.min_finger_clearance_m}};
 }
 
+json toJson(const core::TargetSegmentationConfig& c) {
+  return {{"min_component_voxels", c.min_component_voxels}};
+}
+
 json toJson(const core::AntipodalGraspDetectorConfig& c) {
   return {{"gripper", toJson(c.gripper)},
           {"friction_coefficient", c.friction_coefficient},
@@ -338,7 +385,6 @@ json toJson(const core::AntipodalGraspDetectorConfig& c) {
           {"approach_count", c.approach_count},
           {"support_spacing_vox", c.support_spacing_vox},
           {"unobserved_surface_credit", c.unobserved_surface_credit},
-          {"unknown_body_penalty", c.unknown_body_penalty},
           {"body_sample_spacing_vox", c.body_sample_spacing_vox},
           {"approach_sectors", c.approach_sectors},
           {"label_radius_vox", c.label_radius_vox},
@@ -350,7 +396,9 @@ json toJson(const core::AntipodalGraspDetectorConfig& c) {
           {"max_approach_up_z", c.max_approach_up_z},
           {"reject_top_grasps", c.reject_top_grasps},
           {"top_grasp_min_down_z", c.top_grasp_min_down_z},
-          {"surface_stride", c.surface_stride}};
+          {"surface_stride", c.surface_stride},
+          {"target_contacts_only", c.target_contacts_only},
+          {"target_segmentation", toJson(c.target_segmentation)}};
 }
 
 json toJson(const core::BaseGoalConfig& c) {
@@ -380,6 +428,14 @@ json toJson(const core::PathViewConfig& c) {
           {"min_target_distance_m", c.min_target_distance_m}};
 }
 
+json toJson(const core::ExecCheckConfig& c) {
+  return {{"enabled", c.enabled}, {"max_checks_per_goal", c.max_checks_per_goal}};
+}
+
+json toJson(const core::ObservedWorldConfig& c) {
+  return {{"table_thickness_m", c.table_thickness_m}, {"obstacle_radius_m", c.obstacle_radius_m}};
+}
+
 json toJson(const core::ActPerMoMaConfig& c) {
   return {{"perception", toJson(c.perception)},
           {"goals", toJson(c.goals)},
@@ -389,6 +445,8 @@ json toJson(const core::ActPerMoMaConfig& c) {
           {"utility", toJson(c.utility)},
           {"momentum", toJson(c.momentum)},
           {"motion", toJson(c.motion)},
+          {"exec_check", toJson(c.exec_check)},
+          {"observed_world", toJson(c.observed_world)},
           {"ig_weight", c.ig_weight},
           {"exec_weight", c.exec_weight},
           {"grasp_mode_min_coverage_rad", c.grasp_mode_min_coverage_rad},

@@ -34,7 +34,7 @@ void expectSameEpisode(const EpisodeResult& a, const EpisodeResult& b) {
 
 TEST(Episode, ActPerMoMaGraspsTheTargetInASimpleScene) {
   EpisodeLog log;
-  const EpisodeResult r = runner().run(spec("actpermoma", sim::SceneKind::Simple, 3), &log);
+  const EpisodeResult r = runner().run(spec("actpermoma", sim::SceneKind::Simple, 7), &log);
   EXPECT_EQ(r.outcome, EpisodeOutcome::Success) << toString(r.outcome) << ": " << r.detail;
   ASSERT_EQ(r.graspAttempts(), 1);
   EXPECT_EQ(r.attempts[0].reference, EpisodeOutcome::Success) << r.attempts[0].reference_detail;

@@ -222,11 +222,26 @@ core::GraspStabilityConfig changedStability() {
   return c;
 }
 
+core::SupportPlaneConfig changedSupportPlane() {
+  core::SupportPlaneConfig c;
+  c.search_below_m = 0.12;
+  c.search_above_m = 0.02;
+  c.height_bin_m = 0.004;
+  c.plane_tolerance_m = 0.015;
+  c.cell_m = 0.05;
+  c.grid_half_size_m = 1.2;
+  c.min_cell_points = 3;
+  c.min_plane_points = 40;
+  c.pixel_stride = 3;
+  return c;
+}
+
 core::PerceptionConfig changedPerception() {
   core::PerceptionConfig c;
   c.tsdf = changedTsdf();
   c.navigation = changedNavigation();
   c.stability = changedStability();
+  c.support_plane = changedSupportPlane();
   c.base_free_radius_m = 0.3;
   return c;
 }
@@ -302,7 +317,6 @@ core::AntipodalGraspDetectorConfig changedDetector() {
   c.approach_count = 8;
   c.support_spacing_vox = 1.5;
   c.unobserved_surface_credit = 0.5;
-  c.unknown_body_penalty = 0.5;
   c.body_sample_spacing_vox = 0.75;
   c.approach_sectors = 4;
   c.label_radius_vox = 1;
@@ -312,9 +326,11 @@ core::AntipodalGraspDetectorConfig changedDetector() {
   c.nms_size_vox = 5;
   c.min_height_above_origin_m = 0.02;
   c.max_approach_up_z = 0.1;
-  c.reject_top_grasps = false;
+  c.reject_top_grasps = true;
   c.top_grasp_min_down_z = 0.8;
   c.surface_stride = 2;
+  c.target_contacts_only = false;
+  c.target_segmentation.min_component_voxels = 6;
   return c;
 }
 
@@ -362,6 +378,10 @@ core::ActPerMoMaConfig changedActPerMoMa() {
   c.utility = changedUtility();
   c.momentum = changedMomentum();
   c.motion = changedMotion();
+  c.exec_check.enabled = false;
+  c.exec_check.max_checks_per_goal = 7;
+  c.observed_world.table_thickness_m = 0.05;
+  c.observed_world.obstacle_radius_m = 1.4;
   c.ig_weight = 0.5;
   c.exec_weight = 0.8;
   c.grasp_mode_min_coverage_rad = 0.5;

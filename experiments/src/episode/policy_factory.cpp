@@ -39,9 +39,9 @@ void rejectPlannerOverrides(const EpisodeSpec& spec) {
 }  // namespace
 
 BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W,
-                       std::shared_ptr<const core::ReachabilitySource> reach, int max_views) {
+                       std::shared_ptr<const core::ReachabilitySource> reach, int max_views,
+                       std::shared_ptr<const core::GraspExecutability> exec) {
   core::AntipodalGraspDetectorConfig detector_config;
-  detector_config.reject_top_grasps = false;  // only ActPerMoMa drops them, in its own step
   BuiltPolicy built;
   auto detector = [&] {
     if (const auto e = detector_config.validate(); !e.empty())
@@ -91,7 +91,8 @@ BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W
     }
     if (const auto e = c.validate(); !e.empty())
       throw std::invalid_argument("policy '" + spec.policy + "': " + e);
-    built.policy = std::make_unique<core::ActPerMoMaPolicy>(rough_target_W, reach, detector(), c);
+    built.policy =
+        std::make_unique<core::ActPerMoMaPolicy>(rough_target_W, reach, detector(), c, std::move(exec));
     built.config = io::toJson(c);
   } else {
     std::string known;

@@ -45,13 +45,17 @@ namespace apm::io {
 [[nodiscard]] nlohmann::json toJson(const core::GridAStarConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::MomentumConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::GraspStabilityConfig& c);
+[[nodiscard]] nlohmann::json toJson(const core::SupportPlaneConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::PerceptionConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::PathUtilityConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::GripperModel& c);
+[[nodiscard]] nlohmann::json toJson(const core::TargetSegmentationConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::AntipodalGraspDetectorConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::BaseGoalConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::BaseMotionConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::PathViewConfig& c);
+[[nodiscard]] nlohmann::json toJson(const core::ExecCheckConfig& c);
+[[nodiscard]] nlohmann::json toJson(const core::ObservedWorldConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::ActPerMoMaConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::BreyerPolicyConfig& c);
 [[nodiscard]] nlohmann::json toJson(const core::NaivePolicyConfig& c);
