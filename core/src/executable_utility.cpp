@@ -49,9 +49,7 @@ ExecUtility executablePathUtility(const ReachabilitySource& reach, const GraspEx
     out.base_yaw_rad = k.yaw_rad;
     break;
   }
-  const double len =
-      utility.distance_weighting ? std::max(path_length_m, utility.min_distance_m) : 1.0;
-  out.j_exec = out.best_reach / len;
+  out.j_exec = out.best_reach / execLengthDivisor(path_length_m, utility);
   return out;
 }
 

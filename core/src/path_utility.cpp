@@ -9,6 +9,7 @@ namespace apm::core {
 std::string PathUtilityConfig::validate() const {
   std::string err;
   if (!(min_distance_m > 0.0) || !std::isfinite(min_distance_m)) err += "min_distance_m ";
+  if (!(min_exec_length_m > 0.0) || !std::isfinite(min_exec_length_m)) err += "min_exec_length_m ";
   if (reach_yaw_count < 1) err += "reach_yaw_count ";
   if (!(reach_yaw_span_rad >= 0.0) || !std::isfinite(reach_yaw_span_rad)) err += "reach_yaw_span_rad ";
   return err;
@@ -69,6 +70,10 @@ ReachQuery bestReach(const ReachabilitySource& reach, const Eigen::Isometry3d& T
   return best;
 }
 
+double execLengthDivisor(double path_length_m, const PathUtilityConfig& config) {
+  return config.distance_weighting ? std::max(path_length_m, config.min_exec_length_m) : 1.0;
+}
+
 ExecUtility pathExecutionUtility(const ReachabilitySource& reach, std::span<const Grasp> grasps,
                                  const Eigen::Vector2d& goal_xy, const Eigen::Vector2d& target_xy,
                                  double path_length_m, const PathUtilityConfig& config) {
@@ -83,8 +88,7 @@ ExecUtility pathExecutionUtility(const ReachabilitySource& reach, std::span<cons
       out.base_yaw_rad = q.yaw_rad;
     }
   }
-  const double len = config.distance_weighting ? std::max(path_length_m, config.min_distance_m) : 1.0;
-  out.j_exec = out.best_reach / len;
+  out.j_exec = out.best_reach / execLengthDivisor(path_length_m, config);
   return out;
 }
 

@@ -132,6 +132,7 @@ void read(FieldReader& r, core::PerceptionConfig& c) {
 void read(FieldReader& r, core::PathUtilityConfig& c) {
   r.boolean("distance_weighting", c.distance_weighting);
   r.number("min_distance_m", c.min_distance_m);
+  r.number("min_exec_length_m", c.min_exec_length_m);
   r.boolean("best_height_per_position", c.best_height_per_position);
   r.integer("reach_yaw_count", c.reach_yaw_count);
   r.number("reach_yaw_span_rad", c.reach_yaw_span_rad);
@@ -358,6 +359,7 @@ json toJson(const core::PerceptionConfig& c) {
 json toJson(const core::PathUtilityConfig& c) {
   return {{"distance_weighting", c.distance_weighting},
           {"min_distance_m", c.min_distance_m},
+          {"min_exec_length_m", c.min_exec_length_m},
           {"best_height_per_position", c.best_height_per_position},
           {"reach_yaw_count", c.reach_yaw_count},
           {"reach_yaw_span_rad", c.reach_yaw_span_rad}};

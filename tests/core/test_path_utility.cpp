@@ -70,9 +70,11 @@ TEST(PathUtility, ExecutionUtilityIsBestReachOverPathLength) {
   EXPECT_DOUBLE_EQ(e.j_exec, 0.5);  // 1 / 2 m
   EXPECT_EQ(reach.calls, 10);       // 5 yaws x 2 grasps
 
-  // Length clamped at 0.3 m; the no-weights ablation takes R itself.
+  // The length is not clamped at eq. (2)'s 0.3 m (the reference divides by the raw length), only
+  // at 1 cm; the no-weights ablation takes R itself.
   reach.scale = 0.6;
-  EXPECT_DOUBLE_EQ(pathExecutionUtility(reach, grasps, {1.0, 0.0}, {0.0, 0.0}, 0.1).j_exec, 2.0);
+  EXPECT_DOUBLE_EQ(pathExecutionUtility(reach, grasps, {1.0, 0.0}, {0.0, 0.0}, 0.1).j_exec, 6.0);
+  EXPECT_DOUBLE_EQ(pathExecutionUtility(reach, grasps, {1.0, 0.0}, {0.0, 0.0}, 0.0).j_exec, 60.0);
   PathUtilityConfig plain;
   plain.distance_weighting = false;
   EXPECT_DOUBLE_EQ(pathExecutionUtility(reach, grasps, {1.0, 0.0}, {0.0, 0.0}, 4.0, plain).j_exec,

@@ -290,6 +290,7 @@ core::PathUtilityConfig changedUtility() {
   core::PathUtilityConfig c;
   c.distance_weighting = false;
   c.min_distance_m = 0.4;
+  c.min_exec_length_m = 0.05;
   c.best_height_per_position = false;
   c.reach_yaw_count = 3;
   c.reach_yaw_span_rad = 2.0;

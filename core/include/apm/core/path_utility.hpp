@@ -2,8 +2,11 @@
 // The two path utilities of eq. (1):
 //  J_IG(tau)   = sum over the views p of tau of IG_rear(p) / dist(p)^2          (eq. 2)
 //  J_exec(tau) = max over stable grasps g of R(g, goal(tau)) / len(tau)          (eq. 3)
-// dist and len are clamped at min_distance_m (a view or goal under the robot would explode the
-// ratio). distance_weighting = false is the "no-weights" ablation: plain sum and plain max.
+// dist is clamped at min_distance_m (a view under the robot would explode the ratio); len only at
+// min_exec_length_m, as the reference divides R by the raw path length: a robot standing on a
+// goal that reaches a grasp makes that goal win, which is how its arm gets activated (within
+// 0.10 m of the chosen goal) instead of the robot circling on to the next goal.
+// distance_weighting = false is the "no-weights" ablation: plain sum and plain max.
 // R(g, goal) is arm-agnostic (the ReachabilitySource takes the best arm) and, as the reference,
 // the best over reach_yaw_count base yaws spread over reach_yaw_span_rad around facing the target.
 #include <numbers>
@@ -21,7 +24,9 @@ namespace apm::core {
 
 struct PathUtilityConfig {
   bool distance_weighting = true;  // false: no-weights ablation (section III)
-  double min_distance_m = 0.3;     // clamp of dist and len (reference min_path_length)
+  double min_distance_m = 0.3;     // clamp of eq. (2)'s dist (reference min_path_length)
+  double min_exec_length_m = 0.01; // clamp of eq. (3)'s len: none in the reference (1 cm keeps
+                                   // the ratio finite for a robot on its goal)
   // Views of one position at several camera heights: only the best counts (reference
   // max_over_height); false sums them all.
   bool best_height_per_position = true;
@@ -62,6 +67,9 @@ struct ExecUtility {
   double best_reach = 0.0;   // its R
   double base_yaw_rad = 0.0; // its best yaw
 };
+// eq. (3)'s divisor: the clamped path length, or 1 without distance weighting.
+[[nodiscard]] double execLengthDivisor(double path_length_m, const PathUtilityConfig& config);
+
 // eq. (3) for a path of length path_length_m ending at goal_xy; `grasps` are the stable ones.
 // Ties keep the earlier grasp (the tracker orders them by quality).
 [[nodiscard]] ExecUtility pathExecutionUtility(const ReachabilitySource& reach,
