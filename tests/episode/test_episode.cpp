@@ -76,7 +76,7 @@ TEST(Episode, WalledOffTargetAbortsWithinBudget) {
   const EpisodeResult r = runner().runScene(scene, spec("actpermoma", cfg.kind, cfg.seed));
   EXPECT_EQ(r.outcome, EpisodeOutcome::Abort) << r.detail;
   EXPECT_EQ(r.graspAttempts(), 0);
-  EXPECT_LE(r.views, runner().config().max_views + 1);
+  EXPECT_LE(r.views, runner().config().max_views);
 }
 
 TEST(Episode, UnknownPolicyAndBadOverridesAreErrors) {

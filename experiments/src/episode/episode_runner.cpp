@@ -116,9 +116,9 @@ EpisodeResult EpisodeRunner::runScene(const sim::Scene& scene, const EpisodeSpec
   bool finished = false;
   std::optional<CriterionVerdict> last_failure;  // the deciding criterion's, of executed attempts
   std::string end_reason;
-  // The policy aborts itself when its view budget is spent; the cap guards against a policy
-  // that would not.
-  for (int step = 0; step <= config_.max_views && !finished; ++step) {
+  // One view per step, max_views in all: the policy aborts itself when its budget is spent, but
+  // a grasp decided on the last view (an IK failure, a failed attempt) must not buy another.
+  for (int step = 0; step < config_.max_views && !finished; ++step) {
     core::Observation obs;
     obs.base = state.base;
     obs.T_W_C = motion.cameraPose(state);
