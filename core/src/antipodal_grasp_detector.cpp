@@ -641,13 +641,21 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
   std::stable_sort(pairs.begin(), pairs.end(),
                    [](const Pair& a, const Pair& b) { return a.bound > b.bound; });
 
-  // Gripper body samples in G (fingers first: they collide most often).
+  // Gripper body samples in G (fingers first: they collide most often). Within each box they are
+  // visited in a strided order, so a body that touches something is found after a few samples
+  // spread over the box rather than after a sweep through its neighbouring ones; whether a body
+  // collides does not depend on the order.
   std::vector<Eigen::Vector3d> body_G;
   {
     const double spacing = cfg.body_sample_spacing_vox * voxel;
     const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-    for (const OrientedBox& b : gripperBoxes(I, gripper))
-      addBoxHull(b.T_W_B.translation(), b.half_extents_m, spacing, &body_G);
+    for (const OrientedBox& b : gripperBoxes(I, gripper)) {
+      std::vector<Eigen::Vector3d> box;
+      addBoxHull(b.T_W_B.translation(), b.half_extents_m, spacing, &box);
+      constexpr std::size_t kStride = 7;
+      for (std::size_t first = 0; first < kStride; ++first)
+        for (std::size_t i = first; i < box.size(); i += kStride) body_G.push_back(box[i]);
+    }
   }
   const double inv_voxel = 1.0 / voxel;
   // Whether the body at R_W_G, centre touches an occupied or an unobserved voxel.
