@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "apm/app/ig_tool.hpp"
 #include "apm/core/information_gain.hpp"
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("apm_ig_tool_test_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("apm_ig_tool_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <unistd.h>
 
 #include "apm/app/mapping_demo.hpp"
 #include "apm/io/tsdf_io.hpp"
@@ -22,7 +23,7 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("apm_demo_test_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("apm_demo_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
   return dir;
 }

@@ -10,6 +10,7 @@
 #include <limits>
 #include <string>
 #include <vector>
+#include <unistd.h>
 
 #include "apm/io/config_json.hpp"
 #include "apm/io/planner_config_json.hpp"
@@ -654,7 +655,7 @@ TEST(PlannerConfigJson, EmbeddedReadKeepsOutAndIsAtomic) {
 
 TEST(PlannerConfigJson, FullConfigThroughAFile) {
   const std::string path =
-      (std::filesystem::temp_directory_path() / "apm_test_planner_config.json").string();
+      (std::filesystem::temp_directory_path() / ("apm_test_planner_config_" + std::to_string(::getpid()) + ".json")).string();
   const core::ActPerMoMaConfig c = changedActPerMoMa();
   writeJsonFile(path, toJson(c));
   EXPECT_EQ(fromJson<core::ActPerMoMaConfig>(readJsonFile(path)), c);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <unistd.h>
 
 #include "robot_test_util.hpp"
 #include "apm/robot/reachability_builder.hpp"
@@ -50,7 +51,7 @@ const ReachabilityMap& smallMap() {
 }
 
 std::string tempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("apm_test_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("apm_test_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
 std::vector<char> readAll(const std::string& path) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <unistd.h>
 
 #include "apm/sim/scene_json.hpp"
 #include "scene_test_util.hpp"
@@ -33,7 +34,7 @@ TEST(SceneJson, RoundTripsExactly) {
 
 TEST(SceneJson, FileRoundTrip) {
   const Scene& s = test::scenesOf(SceneKind::Complex).front();
-  const auto path = (std::filesystem::temp_directory_path() / "apm_test_scene.json").string();
+  const auto path = (std::filesystem::temp_directory_path() / ("apm_test_scene_" + std::to_string(::getpid()) + ".json")).string();
   saveSceneJson(s, path);
   EXPECT_TRUE(loadSceneJson(path) == s);
   std::filesystem::remove(path);
