@@ -11,6 +11,7 @@
 #include "apm/experiments/report_csv.hpp"
 #include "apm/experiments/report_files.hpp"
 #include "apm/experiments/report_markdown.hpp"
+#include "apm/experiments/report_provenance.hpp"
 #include "apm/experiments/report_svg.hpp"
 #include "temp_dir.hpp"
 
@@ -255,18 +256,19 @@ TEST(ReportSvg, BarsWithWilsonErrorBars) {
   EXPECT_NE(svg.find(">Complex scenes (hard grasps)</text>"), std::string::npos);
 }
 
-TEST(ReportFiles, WritesTheFourFiles) {
+TEST(ReportFiles, WritesEveryFile) {
   const test::TempDir dir;
   const auto out = dir / "report" / "nested";
   writeReportFiles(out, fixedSet());
-  for (const char* name : {"episodes.csv", "summary.csv", "results.md", "rates.svg"}) {
+  for (const char* name : {"episodes.csv", "summary.csv", "results.md", "configs.json", "rates.svg"}) {
     ASSERT_TRUE(std::filesystem::is_regular_file(out / name)) << name;
     EXPECT_GT(std::filesystem::file_size(out / name), 100U) << name;
     EXPECT_FALSE(std::filesystem::exists(out / (std::string(name) + ".tmp")));
   }
   std::ifstream md(out / "results.md");
   const std::string text{std::istreambuf_iterator<char>(md), std::istreambuf_iterator<char>()};
-  EXPECT_EQ(text, markdownReport(summarize(fixedSet())));
+  EXPECT_EQ(text, markdownReport(summarize(fixedSet())) +
+                      provenanceMarkdown(provenanceOf(fixedSet())));
 }
 
 TEST(PaperTables, NumbersAndKeys) {

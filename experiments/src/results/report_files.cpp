@@ -7,6 +7,7 @@
 #include "apm/experiments/report.hpp"
 #include "apm/experiments/report_csv.hpp"
 #include "apm/experiments/report_markdown.hpp"
+#include "apm/experiments/report_provenance.hpp"
 #include "apm/experiments/report_svg.hpp"
 
 namespace apm::experiments {
@@ -35,7 +36,9 @@ void writeReportFiles(const std::filesystem::path& dir, const std::vector<Episod
   const std::vector<CellSummary> cells = summarize(results);
   writeFile(dir / "episodes.csv", episodesCsv(results));
   writeFile(dir / "summary.csv", summaryCsv(cells));
-  writeFile(dir / "results.md", markdownReport(cells));
+  const Provenance provenance = provenanceOf(results);
+  writeFile(dir / "results.md", markdownReport(cells) + provenanceMarkdown(provenance));
+  writeFile(dir / "configs.json", provenanceConfigsJson(provenance));
   writeFile(dir / "rates.svg", ratesSvg(cells));
 }
 

@@ -1,7 +1,9 @@
 #pragma once
-// Writes the four report files of a set of episodes into one directory:
+// Writes the report files of a set of episodes into one directory:
 //   episodes.csv (every episode), summary.csv (per scene kind and cell), results.md (the
-//   paper-style tables with the paper's numbers), rates.svg (SR/AR/GFR bars with 95% intervals).
+//   paper-style tables with the paper's numbers, then the commits and configurations that made
+//   them), configs.json (each distinct configuration in full), rates.svg (SR/AR/GFR bars with
+//   95% intervals).
 #include <filesystem>
 #include <vector>
 
