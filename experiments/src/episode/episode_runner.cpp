@@ -2,23 +2,21 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
-#include "apm/core/random.hpp"
 #include "apm/experiments/build_commit.hpp"
+#include "apm/experiments/episode_loop.hpp"
 #include "apm/io/config_json.hpp"
 #include "apm/robot/reachability_map.hpp"
 #include "apm/robot/tiago_executability.hpp"
 #include "apm/robot/tiago_model.hpp"
 #include "apm/robot/tiago_reachability.hpp"
-#include "apm/sim/depth_noise.hpp"
-#include "apm/sim/depth_renderer.hpp"
 #include "apm/sim/scene_generator.hpp"
 #include "episode_config_json.hpp"
-#include "grasp_execution.hpp"
 #include "policy_factory.hpp"
-#include "robot_motion.hpp"
+#include "sim_robot.hpp"
 
 namespace apm::experiments {
 namespace {
@@ -30,19 +28,11 @@ double secondsSince(Clock::time_point t0) {
 
 // The start pose: start_distance_m from the rough target along the generator's start bearing,
 // facing the target (the generator puts the table 2 m from the start; the target sits on it).
-core::Pose2 startPose(const sim::Scene& scene, double distance_m) {
-  const Eigen::Vector2d target = scene.target_rough_box.center().head<2>();
+core::Pose2 startPose(const core::Aabb& rough_W, const sim::Scene& scene, double distance_m) {
+  const Eigen::Vector2d target = rough_W.center().head<2>();
   Eigen::Vector2d away = scene.robot_start.position() - target;
   if (away.norm() < 1e-9) away = Eigen::Vector2d::UnitX();
   const Eigen::Vector2d p = target + distance_m * away.normalized();
-  return {p.x(), p.y(), std::atan2(-away.y(), -away.x())};
-}
-
-// The reference after a failed grasp: the base moves back_off_m straight away from the target.
-core::Pose2 backedOff(const core::Pose2& base, const Eigen::Vector3d& target_W, double back_off_m) {
-  Eigen::Vector2d away = base.position() - target_W.head<2>();
-  if (away.norm() < 1e-9) away = -Eigen::Vector2d(std::cos(base.yaw_rad), std::sin(base.yaw_rad));
-  const Eigen::Vector2d p = base.position() + back_off_m * away.normalized();
   return {p.x(), p.y(), std::atan2(-away.y(), -away.x())};
 }
 
@@ -80,110 +70,89 @@ EpisodeResult EpisodeRunner::run(const EpisodeSpec& spec, EpisodeLog* log) const
 
 EpisodeResult EpisodeRunner::runScene(const sim::Scene& scene, const EpisodeSpec& spec,
                                       EpisodeLog* log) const {
-  const auto t_episode = Clock::now();
-  EpisodeResult result;
-  result.spec = spec;
-  const core::Aabb& rough = scene.target_rough_box;
-  const Eigen::Vector3d target_W = rough.center();
+  const std::unique_ptr<EpisodeSession> session = open(scene, spec);
+  session->runToEnd(log);
+  return session->result();
+}
+
+struct EpisodeSession::Impl {
+  sim::Scene scene;
+  core::Aabb rough_W;
+  EpisodeSpec spec;
+  std::string config_json;
+  BuiltPolicy built;
+  std::unique_ptr<SimRobot> robot;
+  std::unique_ptr<EpisodeLoop> loop;
+  double busy_s = 0.0;  // setup and steps
+};
+
+EpisodeSession::EpisodeSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+EpisodeSession::~EpisodeSession() = default;
+
+bool EpisodeSession::step(core::StepSnapshot* snapshot) {
+  const auto t0 = Clock::now();
+  const bool stepped = impl_->loop->step(snapshot);
+  impl_->busy_s += secondsSince(t0);
+  return stepped;
+}
+
+void EpisodeSession::runToEnd(EpisodeLog* log) {
+  core::StepSnapshot snap;
+  while (step(log ? &snap : nullptr))
+    if (log) log->steps.push_back(snap);
+}
+
+void EpisodeSession::stop() { impl_->loop->stop(); }
+bool EpisodeSession::finished() const { return impl_->loop->finished(); }
+bool EpisodeSession::stoppedByUser() const { return impl_->loop->stoppedByUser(); }
+const sim::Scene& EpisodeSession::scene() const { return impl_->scene; }
+const core::Aabb& EpisodeSession::roughTarget() const { return impl_->rough_W; }
+
+EpisodeResult EpisodeSession::result() const {
+  EpisodeResult r = impl_->loop->result();
+  r.spec = impl_->spec;
+  r.config_json = impl_->config_json;
+  r.wall_s = impl_->busy_s;
+  return r;
+}
+
+std::unique_ptr<EpisodeSession> EpisodeRunner::open(
+    const sim::Scene& scene, const EpisodeSpec& spec,
+    const std::optional<core::Aabb>& rough_target_W) const {
+  const auto t_setup = Clock::now();
+  auto s = std::make_unique<EpisodeSession::Impl>();
+  s->scene = scene;
+  s->spec = spec;
+  s->rough_W = rough_target_W.value_or(scene.target_rough_box);
+  if (!s->rough_W.min_m.allFinite() || !s->rough_W.max_m.allFinite() ||
+      !(s->rough_W.min_m.array() <= s->rough_W.max_m.array()).all())
+    throw std::invalid_argument("rough target: min_m must be finite and <= max_m on every axis");
+  const Eigen::Vector3d target_W = s->rough_W.center();
 
   std::shared_ptr<const core::ReachabilitySource> reach;
   if (reachability_) reach = std::make_shared<robot::TiagoReachability>(reachability_);
   // Grasps count as executable only with an arm clear of what the robot observed.
   const auto exec = std::make_shared<robot::TiagoExecutability>(model_, reachability_);
-  BuiltPolicy built = makePolicy(spec, rough, reach, config_.max_views, exec);
+  s->built = makePolicy(spec, s->rough_W, reach, config_.max_views, exec);
 
-  const core::CameraConfig camera;  // the reference's 320x240 head camera
-  sim::DepthRenderer renderer(camera);
-  renderer.setScene(sim::sceneWorldMesh(scene));
-  const RobotMotionConfig motion_config;
-  const RobotMotion motion(*model_, motion_config);
-  GraspExecutionConfig grasp_config;
-  grasp_config.arm_planner.time_budget_s = config_.arm_plan_budget_s;
-  result.config_json = nlohmann::json{{"commit", buildCommit()},
-                                      {"runner", toJson(config_)},
-                                      {"camera", io::toJson(camera)},
-                                      {"motion", toJson(motion_config)},
-                                      {"grasp_execution", toJson(grasp_config)},
-                                      {"policy", built.config}}
-                           .dump();
-  // Own streams per purpose, derived from the episode seed.
-  core::Rng grasp_rng(spec.seed ^ 0x6772617370ULL);  // "grasp"
-  core::Rng noise_rng(spec.seed ^ 0x6e6f697365ULL);  // "noise"
-
-  robot::HeadBaseState state = motion.restingState(startPose(scene, config_.start_distance_m),
-                                                   target_W);
-  double plan_ms_sum = 0.0;
-  bool finished = false;
-  std::optional<CriterionVerdict> last_failure;  // the deciding criterion's, of executed attempts
-  std::string end_reason;
-  // One view per step, max_views in all: the policy aborts itself when its budget is spent, but
-  // a grasp decided on the last view (an IK failure, a failed attempt) must not buy another.
-  for (int step = 0; step < config_.max_views && !finished; ++step) {
-    core::Observation obs;
-    obs.base = state.base;
-    obs.T_W_C = motion.cameraPose(state);
-    obs.intrinsics = camera.intrinsics;
-    obs.depth = renderer.render(obs.T_W_C);
-    if (config_.depth_noise.enabled) sim::applyDepthNoise(obs.depth, config_.depth_noise, noise_rng);
-
-    core::StepSnapshot snap;
-    const core::Decision decision = built.policy->step(obs, snap);
-    ++result.steps;
-    ++result.views;
-    plan_ms_sum += snap.timings.total_ms;
-    result.plan_ms_max = std::max(result.plan_ms_max, snap.timings.total_ms);
-    if (log) log->steps.push_back(snap);
-
-    switch (decision.kind) {
-      case core::DecisionKind::Move: {
-        const MotionResult moved = motion.moveTo(state, decision.next_base_W, decision.look_at_W);
-        result.base_distance_m += moved.base_distance_m;
-        state = moved.state;
-        break;
-      }
-      case core::DecisionKind::Grasp: {
-        // The base turns (holonomic: and steps) to the pose the policy activates the arm from;
-        // its yaw is the one that reaches best, not the one facing the target, so the base is
-        // placed directly rather than through the camera controller (which faces the target).
-        result.base_distance_m += (decision.next_base_W.position() - state.base.position()).norm();
-        state.base = decision.next_base_W;
-        const GraspExecutionResult executed = executeGrasp(
-            model_, reachability_.get(), scene, state.base, decision.grasp, grasp_rng, grasp_config);
-        result.attempts.push_back({step, decision.grasp.quality, executed.reference.outcome,
-                                   executed.reference.detail, executed.physical.outcome,
-                                   executed.physical.detail});
-        const CriterionVerdict& decided = executed.by(spec.criterion);
-        if (decided.outcome == EpisodeOutcome::Success) {
-          result.outcome = decided.outcome;
-          result.detail = decided.detail;
-          finished = true;
-        } else if (decided.outcome != EpisodeOutcome::NoIk) {
-          // The reference after a failed grasp: forget the target's map, back off, go on. (After
-          // an IK failure it simply goes on.)
-          last_failure = decided;
-          built.policy->forgetTarget();
-          const MotionResult moved =
-              motion.moveTo(state, backedOff(state.base, target_W, config_.back_off_m), target_W);
-          result.base_distance_m += moved.base_distance_m;
-          state = moved.state;
-        }
-        break;
-      }
-      case core::DecisionKind::Abort:
-        end_reason = std::string("policy aborted: ") + core::toString(decision.abort_reason);
-        finished = true;
-        break;
-    }
-  }
-  if (result.outcome != EpisodeOutcome::Success) {
-    if (end_reason.empty()) end_reason = "view budget of " + std::to_string(config_.max_views) + " spent";
-    // An episode whose executed grasp failed ended in grasp failure (GFR), whatever ended it.
-    result.outcome = last_failure ? last_failure->outcome : EpisodeOutcome::Abort;
-    result.detail = last_failure ? last_failure->detail + "; then " + end_reason : end_reason;
-  }
-  result.plan_ms_mean = result.steps ? plan_ms_sum / result.steps : 0.0;
-  result.wall_s = secondsSince(t_episode);
-  return result;
+  SimRobotConfig robot_config;
+  robot_config.grasp.arm_planner.time_budget_s = config_.arm_plan_budget_s;
+  robot_config.depth_noise = config_.depth_noise;
+  s->config_json = nlohmann::json{{"commit", buildCommit()},
+                                  {"runner", toJson(config_)},
+                                  {"camera", io::toJson(robot_config.camera)},
+                                  {"motion", toJson(robot_config.motion)},
+                                  {"grasp_execution", toJson(robot_config.grasp)},
+                                  {"policy", s->built.config}}
+                       .dump();
+  s->robot = std::make_unique<SimRobot>(model_, reachability_, scene,
+                                        startPose(s->rough_W, scene, config_.start_distance_m),
+                                        target_W, spec.seed, robot_config);
+  s->loop = std::make_unique<EpisodeLoop>(
+      *s->robot, *s->built.policy, target_W,
+      EpisodeLoopConfig{config_.max_views, config_.back_off_m, spec.criterion});
+  s->busy_s = secondsSince(t_setup);
+  return std::make_unique<EpisodeSession>(std::move(s));
 }
 
 }  // namespace apm::experiments

@@ -29,28 +29,28 @@ robot::CollisionScene armCollisionScene(const sim::Scene& scene) {
   return out;
 }
 
-EpisodeOutcome outcomeOf(robot::ArmPlanStatus status) {
+core::GraspOutcome outcomeOf(robot::ArmPlanStatus status) {
   switch (status) {
-    case robot::ArmPlanStatus::Success: return EpisodeOutcome::Success;
-    case robot::ArmPlanStatus::NoIk: return EpisodeOutcome::NoIk;
+    case robot::ArmPlanStatus::Success: return core::GraspOutcome::Success;
+    case robot::ArmPlanStatus::NoIk: return core::GraspOutcome::NoIk;
     // The arm or gripper would hit the scene at the grasp or along the approach.
     case robot::ArmPlanStatus::GoalInCollision:
-    case robot::ArmPlanStatus::ApproachBlocked: return EpisodeOutcome::Collided;
+    case robot::ArmPlanStatus::ApproachBlocked: return core::GraspOutcome::Collided;
     case robot::ArmPlanStatus::StartInCollision:
     case robot::ArmPlanStatus::Timeout:
-    case robot::ArmPlanStatus::InvalidInput: return EpisodeOutcome::NoArmPlan;
+    case robot::ArmPlanStatus::InvalidInput: return core::GraspOutcome::NoArmPlan;
   }
-  return EpisodeOutcome::NoArmPlan;
+  return core::GraspOutcome::NoArmPlan;
 }
 
-EpisodeOutcome outcomeOf(sim::GraspJudgement j) {
+core::GraspOutcome outcomeOf(sim::GraspJudgement j) {
   switch (j) {
-    case sim::GraspJudgement::Success: return EpisodeOutcome::Success;
-    case sim::GraspJudgement::Slipped: return EpisodeOutcome::Slipped;
-    case sim::GraspJudgement::Collided: return EpisodeOutcome::Collided;
-    case sim::GraspJudgement::Missed: return EpisodeOutcome::Missed;
+    case sim::GraspJudgement::Success: return core::GraspOutcome::Success;
+    case sim::GraspJudgement::Slipped: return core::GraspOutcome::Slipped;
+    case sim::GraspJudgement::Collided: return core::GraspOutcome::Collided;
+    case sim::GraspJudgement::Missed: return core::GraspOutcome::Missed;
   }
-  return EpisodeOutcome::Missed;
+  return core::GraspOutcome::Missed;
 }
 
 
@@ -113,14 +113,14 @@ std::optional<std::string> referenceArmPlacement(const robot::TiagoModel& model,
 // Our arm motion: IK over torso + arm, then OMPL + FCL against the scene's truth at the IK torso
 // and at the highest one. Success means the arm reached the grasp (the judge decides the rest);
 // otherwise the most informative failure: collision beats timeout beats no IK.
-CriterionVerdict physicalArmMotion(const std::shared_ptr<const robot::TiagoModel>& model,
+core::GraspVerdict physicalArmMotion(const std::shared_ptr<const robot::TiagoModel>& model,
                                    const sim::Scene& scene, const std::vector<Candidate>& candidates,
                                    const Eigen::Isometry3d& T_W_T, core::Rng& rng,
                                    const GraspExecutionConfig& config) {
-  auto rank = [](EpisodeOutcome o) {
-    return o == EpisodeOutcome::Collided ? 3 : o == EpisodeOutcome::NoArmPlan ? 2 : 1;
+  auto rank = [](core::GraspOutcome o) {
+    return o == core::GraspOutcome::Collided ? 3 : o == core::GraspOutcome::NoArmPlan ? 2 : 1;
   };
-  CriterionVerdict best{EpisodeOutcome::NoIk, "no IK from any of " +
+  core::GraspVerdict best{core::GraspOutcome::NoIk, "no IK from any of " +
                                                   std::to_string(candidates.size()) +
                                                   " arm/yaw candidates"};
   const robot::CollisionScene collision_scene = armCollisionScene(scene);
@@ -136,19 +136,19 @@ CriterionVerdict physicalArmMotion(const std::shared_ptr<const robot::TiagoModel
     for (const double torso_m : {solved.q(0), model->torsoUpper()}) {
       auto built = robot::ArmCollisionChecker::create(model, c.arm, c.base, torso_m,
                                                       collision_scene, config.arm_collision);
-      if (!built.ok()) return {EpisodeOutcome::NoArmPlan, "collision model: " + built.error};
+      if (!built.ok()) return {core::GraspOutcome::NoArmPlan, "collision model: " + built.error};
       const robot::ArmPlan plan = robot::planArmToGrasp(*model, c.arm, c.base, *built.checker,
                                                         homeArmJoints(), T_W_T, rng,
                                                         config.arm_planner);
-      if (plan.ok()) return {EpisodeOutcome::Success, describe(c, torso_m)};
-      const EpisodeOutcome o = outcomeOf(plan.status);
+      if (plan.ok()) return {core::GraspOutcome::Success, describe(c, torso_m)};
+      const core::GraspOutcome o = outcomeOf(plan.status);
       if (rank(o) >= rank(best.outcome)) best = {o, describe(c, torso_m) + ": " + plan.reason};
     }
   }
   return best;
 }
 
-CriterionVerdict verdictOf(const std::string& who, const sim::GraspJudgeResult& judged) {
+core::GraspVerdict verdictOf(const std::string& who, const sim::GraspJudgeResult& judged) {
   return {outcomeOf(judged.judgement), who + ": " + judged.detail};
 }
 }  // namespace
@@ -172,7 +172,7 @@ robot::JointVector homeArmJoints() {
   return q;
 }
 
-GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>& model,
+core::GraspReport executeGrasp(const std::shared_ptr<const robot::TiagoModel>& model,
                                   const robot::ReachabilityMap* reachability,
                                   const sim::Scene& scene, const core::Pose2& base,
                                   const core::Grasp& grasp, core::Rng& rng,
@@ -181,20 +181,20 @@ GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>
   T_W_T.linear() = grasp.T_W_G.linear() * robot::tiagoFromVgnGraspRotation();
 
   const std::vector<Candidate> candidates = rankedCandidates(reachability, base, T_W_T, config);
-  GraspExecutionResult result;
+  core::GraspReport result;
   if (candidates.empty()) {
-    result.physical = {EpisodeOutcome::NoIk,
+    result.physical = {core::GraspOutcome::NoIk,
                        "no IK: the reachability map rates the grasp unreachable from every base yaw"};
     result.reference = result.physical;
     return result;
   }
   const std::optional<std::string> placed =
       referenceArmPlacement(*model, candidates, T_W_T, rng, config);
-  result.reference = {EpisodeOutcome::NoIk,
+  result.reference = {core::GraspOutcome::NoIk,
                       "no IK at the reference torso from any of " +
                           std::to_string(candidates.size()) + " arm/yaw candidates"};
   result.physical = physicalArmMotion(model, scene, candidates, T_W_T, rng, config);
-  const bool arm_reached = result.physical.outcome == EpisodeOutcome::Success;
+  const bool arm_reached = result.physical.outcome == core::GraspOutcome::Success;
   if (!placed && !arm_reached) return result;
 
   const sim::GraspJudgements judged =

@@ -18,7 +18,7 @@
 #include "apm/core/gripper_model.hpp"
 #include "apm/core/pose2.hpp"
 #include "apm/core/random.hpp"
-#include "apm/experiments/episode_result.hpp"
+#include "apm/core/robot_port.hpp"
 #include "apm/robot/arm_collision.hpp"
 #include "apm/robot/arm_planner.hpp"
 #include "apm/robot/reachability_map.hpp"
@@ -60,28 +60,15 @@ struct GraspExecutionConfig {
   [[nodiscard]] std::string validate() const;
 };
 
-// One criterion's verdict on an attempt; detail names the arm, base yaw and torso height.
-struct CriterionVerdict {
-  EpisodeOutcome outcome = EpisodeOutcome::NoIk;
-  std::string detail;
-};
-
-struct GraspExecutionResult {
-  CriterionVerdict physical;
-  CriterionVerdict reference;
-  [[nodiscard]] const CriterionVerdict& by(SuccessCriterion criterion) const {
-    return criterion == SuccessCriterion::Reference ? reference : physical;
-  }
-};
-
 // The arm's home (tucked) joints, the same values for both arms (their URDF origins mirror).
 [[nodiscard]] robot::JointVector homeArmJoints();
 
 // base: where the base stands when the arm is activated; grasp: VGN-convention grasp in world.
-[[nodiscard]] GraspExecutionResult executeGrasp(const std::shared_ptr<const robot::TiagoModel>& model,
-                                                const robot::ReachabilityMap* reachability,
-                                                const sim::Scene& scene, const core::Pose2& base,
-                                                const core::Grasp& grasp, core::Rng& rng,
-                                                const GraspExecutionConfig& config);
+// Each verdict's detail names the arm, base yaw and torso height.
+[[nodiscard]] core::GraspReport executeGrasp(const std::shared_ptr<const robot::TiagoModel>& model,
+                                             const robot::ReachabilityMap* reachability,
+                                             const sim::Scene& scene, const core::Pose2& base,
+                                             const core::Grasp& grasp, core::Rng& rng,
+                                             const GraspExecutionConfig& config);
 
 }  // namespace apm::experiments

@@ -12,6 +12,7 @@ struct Observation {
   CameraIntrinsics intrinsics;
   Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();  // optical frame -> world
   Pose2 base;                                               // base_footprint in world
+  double stamp_s = 0.0;  // when the image was taken (robot clock; simulated time in the simulator)
 };
 
 }  // namespace apm::core

@@ -1,16 +1,16 @@
 #pragma once
-// One whole episode in the internal simulator: scene from the seed, robot 2 m from the rough
-// target, policy steps executed by the bounded base/head controller with a fresh rendered depth
-// image each step; a grasp is executed and scored by both success criteria (grasp_execution.hpp),
-// and, as the reference, a failed one makes the policy forget the target, the base back off and
-// the episode go on within its view budget.
-// The runner holds what every episode shares (robot model, reachability map); run() is const and
-// thread-safe, so a sweep calls it from several threads at once.
+// Episodes in the internal simulator: scene from the seed, robot 2 m from the rough target, the
+// episode loop (episode_loop.hpp) over the simulated robot (a rendered depth image each step, the
+// bounded base/head controller for moves, the arm planner and both success criteria for grasps).
+// The runner holds what every episode shares (robot model, reachability map); run() and open()
+// are const and thread-safe, so a sweep calls them from several threads at once.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "apm/core/aabb.hpp"
 #include "apm/core/step_snapshot.hpp"
 #include "apm/experiments/episode_result.hpp"
 #include "apm/sim/depth_noise.hpp"
@@ -39,6 +39,35 @@ struct EpisodeLog {
   std::vector<core::StepSnapshot> steps;
 };
 
+// One episode, stepped by its owner (the server steps manual episodes) or run to the end. Not
+// thread-safe except stop(), which may come from any thread.
+class EpisodeSession {
+ public:
+  struct Impl;
+  explicit EpisodeSession(std::unique_ptr<Impl> impl);
+  ~EpisodeSession();
+  EpisodeSession(const EpisodeSession&) = delete;
+  EpisodeSession& operator=(const EpisodeSession&) = delete;
+
+  // One planning step; false once the episode has ended. `snapshot`: what the step saw.
+  bool step(core::StepSnapshot* snapshot = nullptr);
+  // Steps to the end, appending each step's snapshot to `log` if given.
+  void runToEnd(EpisodeLog* log = nullptr);
+  // Halts the robot; the episode ends before its next command.
+  void stop();
+  [[nodiscard]] bool finished() const;
+  [[nodiscard]] bool stoppedByUser() const;
+  // The episode so far (final once finished()): spec, outcome, metrics, attempts, the full
+  // configuration and the commit; wall_s counts setup and steps, not time between steps.
+  [[nodiscard]] EpisodeResult result() const;
+  [[nodiscard]] const sim::Scene& scene() const;
+  // The rough target the policy was given.
+  [[nodiscard]] const core::Aabb& roughTarget() const;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 class EpisodeRunner {
  public:
   EpisodeRunner(std::shared_ptr<const robot::TiagoModel> model,
@@ -52,6 +81,12 @@ class EpisodeRunner {
   // the policy's and the grasp's random streams).
   [[nodiscard]] EpisodeResult runScene(const sim::Scene& scene, const EpisodeSpec& spec,
                                        EpisodeLog* log = nullptr) const;
+  // An episode on `scene`, ready to step. rough_target_W replaces the scene's rough target box
+  // (a user's pick; the scene's target_index names the object the judge scores). Throws
+  // std::invalid_argument as run(), or for an empty or non-finite rough target.
+  [[nodiscard]] std::unique_ptr<EpisodeSession> open(
+      const sim::Scene& scene, const EpisodeSpec& spec,
+      const std::optional<core::Aabb>& rough_target_W = std::nullopt) const;
   [[nodiscard]] const EpisodeRunnerConfig& config() const { return config_; }
 
  private:
