@@ -17,6 +17,21 @@ struct Split {
   bool parsed = false;
 };
 
+// Seeds derive from each episode's seed (a policy's random stream, say): left in, every episode
+// would be its own configuration.
+void markSeedsPerEpisode(nlohmann::json& j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() == "seed")
+        it.value() = "per episode";
+      else
+        markSeedsPerEpisode(it.value());
+    }
+  } else if (j.is_array()) {
+    for (auto& v : j) markSeedsPerEpisode(v);
+  }
+}
+
 Split splitConfig(const std::string& config_json) {
   Split s{"unknown", config_json, false};
   const nlohmann::json j = nlohmann::json::parse(config_json, nullptr, /*allow_exceptions=*/false);
@@ -26,6 +41,7 @@ Split splitConfig(const std::string& config_json) {
     if (it->is_string()) s.commit = it->get<std::string>();
     rest.erase(it);
   }
+  markSeedsPerEpisode(rest);
   s.config = rest.dump();
   s.parsed = true;
   return s;
@@ -57,24 +73,25 @@ Provenance provenanceOf(const std::vector<EpisodeResult>& results) {
 }
 
 std::string provenanceMarkdown(const Provenance& p) {
+  // Appends only: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string temporaries.
   std::string md = "\n## Provenance\n\n| commit | episodes |\n|---|---:|\n";
-  for (const auto& [commit, n] : p.commits)
-    md += "| `" + commit + "` | " + std::to_string(n) + " |\n";
-  md += "\n" + std::to_string(p.configs.size()) +
-        " distinct configurations (runner, scene generator, depth noise, camera, motion, grasp "
-        "execution and judge, policy and detector), in full in configs.json:\n\n"
+  for (const auto& [commit, n] : p.commits) md.append("| `").append(commit).append("` | ")
+                                                .append(std::to_string(n)).append(" |\n");
+  md.append("\n").append(std::to_string(p.configs.size()));
+  md += " distinct configurations (runner, scene generator, depth noise, camera, motion, grasp "
+        "execution and judge, policy and detector; seeds, which derive from each episode's seed, "
+        "read \"per episode\"), in full in configs.json:\n\n"
         "| config | episodes | cells |\n|---:|---:|---|\n";
   for (std::size_t i = 0; i < p.configs.size(); ++i) {
-    std::string cells;
-    for (const std::string& c : p.configs[i].cells) {
-      if (!cells.empty()) cells += "; ";
-      cells += c;
-    }
-    md += "| " + std::to_string(i + 1) + " | " + std::to_string(p.configs[i].episodes) + " | " +
-          cells + " |\n";
+    md.append("| ").append(std::to_string(i + 1)).append(" | ");
+    md.append(std::to_string(p.configs[i].episodes)).append(" | ");
+    for (std::size_t c = 0; c < p.configs[i].cells.size(); ++c)
+      md.append(c == 0 ? "" : "; ").append(p.configs[i].cells[c]);
+    md += " |\n";
   }
   if (p.unparsable > 0)
-    md += "\n" + std::to_string(p.unparsable) + " episodes stored a config that is not JSON.\n";
+    md.append("\n").append(std::to_string(p.unparsable)).append(
+        " episodes stored a config that is not JSON.\n");
   return md;
 }
 

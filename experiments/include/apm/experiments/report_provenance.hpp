@@ -11,7 +11,9 @@
 namespace apm::experiments {
 
 struct ConfigGroup {
-  std::string config_json;          // the stored config without its "commit" field
+  // The stored config without its "commit" field, every "seed" field (derived from the
+  // episode's seed) reading "per episode".
+  std::string config_json;
   std::vector<std::string> cells;   // "<scene kind> / <cell label>", sorted, each once
   std::size_t episodes = 0;
 };
