@@ -41,7 +41,7 @@ constexpr const char* kUsage =
     "         each override value adds one cell per policy (Table I's rows); an override flag\n"
     "         takes a list and may be repeated; episodes already\n"
     "         in the database are skipped, so rerunning a command resumes it\n"
-    "  report --db PATH --out DIR   writes episodes.csv, summary.csv, results.md, rates.svg\n"
+    "  report --db PATH --out DIR   writes episodes.csv, summary.csv, results.md, configs.json, rates.svg\n"
     "  status --db PATH             episodes per scene kind and cell\n";
 
 // A bad command line: exit code 2.
@@ -298,7 +298,7 @@ int reportCommand(const CommandLine& cl, std::ostream& out) {
   const ex::ResultStore store(db, ex::ResultStore::Open::ExistingOnly);
   const std::vector<ex::EpisodeResult> results = store.all();
   ex::writeReportFiles(dir, results);
-  out << "wrote " << (dir / "episodes.csv").string() << ", summary.csv, results.md, rates.svg ("
+  out << "wrote " << (dir / "episodes.csv").string() << ", summary.csv, results.md, configs.json, rates.svg ("
       << results.size() << " episodes, " << ex::summarize(results).size() << " cells)\n";
   return kExitOk;
 }

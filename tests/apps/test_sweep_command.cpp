@@ -162,7 +162,7 @@ TEST_F(SweepCommandTest, RunStatusReportAndResume) {
 
   const fs::path out_dir = dir_ / "report";
   ASSERT_EQ(run({"report", "--db", db(), "--out", out_dir.string()}), 0) << err_.str();
-  for (const char* f : {"episodes.csv", "summary.csv", "results.md", "rates.svg"})
+  for (const char* f : {"episodes.csv", "summary.csv", "results.md", "configs.json", "rates.svg"})
     EXPECT_TRUE(fs::is_regular_file(out_dir / f)) << f;
   std::ifstream md(out_dir / "results.md");
   std::stringstream text;

@@ -9,7 +9,7 @@
 //          [--dry-run]
 //          Each override value adds one cell per policy (Table I's rows); the policy defaults
 //          are always a cell. Override flags take lists and may be repeated. Already stored episodes are skipped, so rerunning resumes.
-//   report --db PATH --out DIR     episodes.csv, summary.csv, results.md, rates.svg
+//   report --db PATH --out DIR     episodes.csv, summary.csv, results.md, configs.json, rates.svg
 //   status --db PATH               episodes per scene kind and cell
 //
 // Exit codes: 0 done, 1 a runtime error or failed episodes (rerun retries them), 2 a bad
