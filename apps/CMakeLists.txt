@@ -3,7 +3,8 @@ file(GLOB APM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cp
 if(APM_APP_SOURCES)
   add_library(apm_app ${APM_APP_SOURCES})
   target_include_directories(apm_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(apm_app PUBLIC apm_episode apm_results apm_robot apm_sim apm_io apm_core PRIVATE apm_warnings)
+  target_link_libraries(apm_app PUBLIC apm_episode apm_results apm_robot apm_sim apm_io apm_core apm_server
+    PRIVATE apm_warnings)
   add_executable(actpermoma actpermoma_main.cpp)
   target_link_libraries(actpermoma PRIVATE apm_app apm_warnings)
   # Builds (or checks) the TIAGo++ reachability map cache.
@@ -19,4 +20,9 @@ endif()
 if(TARGET apm_app AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/actpermoma_sweep_main.cpp)
   add_executable(actpermoma-sweep actpermoma_sweep_main.cpp)
   target_link_libraries(actpermoma-sweep PRIVATE apm_app apm_warnings)
+endif()
+# actpermoma-server: the planning server.
+if(TARGET apm_app)
+  add_executable(actpermoma-server actpermoma_server_main.cpp)
+  target_link_libraries(actpermoma-server PRIVATE apm_app apm_warnings)
 endif()
