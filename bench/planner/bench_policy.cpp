@@ -145,16 +145,16 @@ namespace {
 
 constexpr double kCameraHeight_m = 1.2;
 
-// The complex scene (seed 1) with a camera that follows the base, as tests/mapping does.
+// A scene with a camera that follows the base, as tests/mapping does.
 struct EpisodeWorld {
   sim::Scene scene;
   core::CameraConfig camera;
   std::unique_ptr<sim::DepthRenderer> renderer;
 
-  EpisodeWorld() {
+  EpisodeWorld(sim::SceneKind kind, std::uint64_t seed) {
     sim::SceneGenConfig cfg;
-    cfg.kind = sim::SceneKind::Complex;
-    cfg.seed = 1;
+    cfg.kind = kind;
+    cfg.seed = seed;
     scene = sim::generateScene(cfg);
     renderer = std::make_unique<sim::DepthRenderer>(camera);
     renderer->setScene(sim::sceneWorldMesh(scene));
@@ -239,45 +239,55 @@ void printScenario(const Scenario& sc, int all_threads) {
   std::printf("    %-14s %20s %26s\n", "", triple(t1).c_str(), triple(tn).c_str());
 }
 
-}  // namespace
 
-// The table: an episode of the complex scene (seed 1) is run once to record its observations
+// The table: an episode of a scene is run once to record its observations
 // (the camera follows the base); then a single-threaded and an all-threads policy replay it
 // `reps` times each, alternately, reset() before every replay (the same decisions each time,
 // checked), and the chosen steps' stage times are collected. One replay per policy before the
 // timed ones warms them: one-time costs of a new policy (first touch of its buffers, the TSDF's
 // per-pixel ray factors) are left out, as for a policy reused across episodes; the first step of
 // a fresh policy is what BM_PolicyStep_Complex measures.
-void printStepTable() {
-  const EpisodeWorld world;
+// The episode's observations and snapshots, policy single-threaded.
+struct RecordedEpisode {
+  std::vector<core::Observation> observations;
+  std::vector<core::StepSnapshot> snaps;
+  [[nodiscard]] int firstGraspMode() const {
+    for (std::size_t s = 0; s < snaps.size(); ++s)
+      if (snaps[s].mode == core::GoalMode::Grasp) return static_cast<int>(s);
+    return -1;
+  }
+};
+
+RecordedEpisode recordEpisode(const EpisodeWorld& world,
+                              const std::shared_ptr<const core::ReachabilitySource>& reach) {
+  RecordedEpisode e;
+  core::ActPerMoMaPolicy policy(world.scene.target_rough_box, reach, nullptr, tableConfig(1),
+                                executability());
+  core::Pose2 base = world.start();
+  for (int s = 0; s < 30; ++s) {
+    e.observations.push_back(world.observe(base));
+    core::StepSnapshot snap;
+    const core::Decision d = policy.step(e.observations.back(), snap);
+    e.snaps.push_back(snap);
+    if (d.kind != core::DecisionKind::Move) break;
+    base = d.next_base_W;
+  }
+  return e;
+}
+
+void printStepTableFor(sim::SceneKind kind, std::uint64_t seed) {
+  const EpisodeWorld world(kind, seed);
   const auto reach = std::make_shared<AnalyticReach>();
   const int all_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int reps = 30;
   const core::Aabb& target = world.scene.target_rough_box;
 
-  // The episode (single-threaded).
-  std::vector<core::Observation> observations;
-  std::vector<core::StepSnapshot> snaps;
-  {
-    core::ActPerMoMaPolicy policy(target, reach, nullptr, tableConfig(1), executability());
-    core::Pose2 base = world.start();
-    for (int s = 0; s < 30; ++s) {
-      observations.push_back(world.observe(base));
-      core::StepSnapshot snap;
-      const core::Decision d = policy.step(observations.back(), snap);
-      snaps.push_back(snap);
-      if (d.kind != core::DecisionKind::Move) break;
-      base = d.next_base_W;
-    }
-  }
+  const RecordedEpisode recorded = recordEpisode(world, reach);
+  const std::vector<core::Observation>& observations = recorded.observations;
+  const std::vector<core::StepSnapshot>& snaps = recorded.snaps;
   std::vector<Scenario> scenarios;
   scenarios.push_back({"step 0 (first view, explore mode)", 0, {}, {}});
-  int first_grasp_mode = -1;
-  for (std::size_t s = 0; s < snaps.size(); ++s)
-    if (snaps[s].mode == core::GoalMode::Grasp) {
-      first_grasp_mode = static_cast<int>(s);
-      break;
-    }
+  const int first_grasp_mode = recorded.firstGraspMode();
   const int last = static_cast<int>(snaps.size()) - 1;
   if (first_grasp_mode >= 0) {
     scenarios.push_back({"step " + std::to_string(first_grasp_mode) +
@@ -311,15 +321,32 @@ void printStepTable() {
       }
     }
 
-  std::printf("\nPlanning step, per stage (complex scene seed 1, an episode of %zu steps%s; each "
+  std::printf("\nPlanning step, per stage (%s scene seed %llu, an episode of %zu steps%s; each "
               "step timed in %d replays of the episode per thread count; ms)\n",
-              snaps.size(),
+              sim::sceneKindName(kind), static_cast<unsigned long long>(seed), snaps.size(),
               first_grasp_mode >= 0 ? "" : ", grasp mode never reached: no reachability step",
               reps);
   for (const Scenario& sc : scenarios) printScenario(sc, all_threads);
   std::printf("\n  decisions in every replay equal the episode's (1 and %d threads): %s\n",
               all_threads, same_decisions ? "yes" : "NO");
   std::fflush(stdout);
+}
+
+// The first simple-scene seed from 1 whose episode reaches grasp mode, so the table shows the
+// J_exec stages (reachability and the arm's executability check) too.
+std::uint64_t firstSimpleSeedWithGraspMode() {
+  const auto reach = std::make_shared<AnalyticReach>();
+  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+    if (recordEpisode(EpisodeWorld(sim::SceneKind::Simple, seed), reach).firstGraspMode() >= 0)
+      return seed;
+  return 1;
+}
+
+}  // namespace
+
+void printStepTable() {
+  printStepTableFor(sim::SceneKind::Complex, 1);
+  printStepTableFor(sim::SceneKind::Simple, firstSimpleSeedWithGraspMode());
 }
 
 }  // namespace apm::bench
