@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "apm/app/command_line.hpp"
+#include "apm/app/sim_scene_source.hpp"
 #include "apm/experiments/build_commit.hpp"
 #include "apm/server/api.hpp"
 #include "apm/server/http_server.hpp"
@@ -61,8 +62,10 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  const server::ApiInfo info{"0.1.0", experiments::buildCommit()};
-  server::HttpServer http(command.config, server::makeApiRouter(info));
+  server::ApiContext api;
+  api.info = {"0.1.0", experiments::buildCommit()};
+  api.scenes = std::make_shared<server::SceneRegistry>(std::make_shared<SimSceneSource>());
+  server::HttpServer http(command.config, server::makeApiRouter(api));
   try {
     http.start();
   } catch (const std::runtime_error& e) {

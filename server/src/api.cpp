@@ -1,6 +1,10 @@
 #include "apm/server/api.hpp"
 
 #include <chrono>
+#include <stdexcept>
+
+#include "apm/server/api_error.hpp"
+#include "apm/server/request_json.hpp"
 
 namespace apm::server {
 namespace {
@@ -23,6 +27,29 @@ nlohmann::json jsonResponse(const std::string& description, const std::string& s
           {"content", {{"application/json", {{"schema", {{"$ref", schema_ref}}}}}}}};
 }
 
+nlohmann::json errorResponseDoc(const std::string& description) {
+  return jsonResponse(description, "#/components/schemas/Error");
+}
+
+constexpr std::int64_t kMaxSeed = (std::int64_t{1} << 53) - 1;  // exact in a JSON double
+
+nlohmann::json sceneSchema() {
+  return {{"type", "object"},
+          {"required", {"id", "kind", "seed", "scene"}},
+          {"properties",
+           {{"id", {{"type", "string"}}},
+            {"kind", {{"type", "string"}, {"enum", {"simple", "complex", "complex_hard"}}}},
+            {"seed", {{"type", "integer"}, {"minimum", 0}, {"maximum", kMaxSeed}}},
+            {"scene",
+             {{"type", "object"},
+              {"description", "the scene file format: table, objects with poses, obstacles, "
+                              "target_index, target_rough_box, robot_start"}}}}}};
+}
+
+Response json(int status, const nlohmann::json& body) {
+  return {status, "application/json", body.dump()};
+}
+
 }  // namespace
 
 nlohmann::json openApiDocument(const ApiInfo& info) {
@@ -33,6 +60,35 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
   paths["/api/openapi.json"]["get"] = {
       {"summary", "This document"},
       {"responses", {{"200", {{"description", "the OpenAPI 3 document"}}}}}};
+  paths["/api/scenes"]["post"] = {
+      {"summary", "Generate a scene of the internal simulator from its kind and seed"},
+      {"security", nlohmann::json::array({{{"bearer", nlohmann::json::array()}}})},
+      {"requestBody",
+       {{"required", true},
+        {"content",
+         {{"application/json",
+           {{"schema",
+             {{"type", "object"},
+              {"required", {"kind", "seed"}},
+              {"additionalProperties", false},
+              {"properties",
+               {{"kind", {{"type", "string"}, {"enum", {"simple", "complex", "complex_hard"}}}},
+                {"seed", {{"type", "integer"}, {"minimum", 0}, {"maximum", kMaxSeed}}}}}}}}}}}}},
+      {"responses",
+       {{"201", jsonResponse("the scene, with its id", "#/components/schemas/Scene")},
+        {"400", errorResponseDoc("malformed body, unknown field or wrong type")},
+        {"401", errorResponseDoc("a token is set and the request lacks it")},
+        {"413", errorResponseDoc("body too large")},
+        {"422", errorResponseDoc("kind unknown or seed out of range")},
+        {"429", errorResponseDoc("the server holds too many scenes")}}}};
+  paths["/api/scenes/{id}"]["get"] = {
+      {"summary", "A scene created earlier"},
+      {"parameters",
+       nlohmann::json::array(
+           {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}})},
+      {"responses",
+       {{"200", jsonResponse("the scene", "#/components/schemas/Scene")},
+        {"404", errorResponseDoc("no scene with that id")}}}};
   return {{"openapi", "3.0.3"},
           {"info",
            {{"title", "actpermoma planning server"},
@@ -43,6 +99,7 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
           {"components",
            {{"schemas",
              {{"Error", errorSchema()},
+              {"Scene", sceneSchema()},
               {"Health",
                {{"type", "object"},
                 {"required", {"status", "version", "commit", "uptime_s"}},
@@ -54,7 +111,9 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
             {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
 }
 
-std::shared_ptr<Router> makeApiRouter(const ApiInfo& info) {
+std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
+  if (!context.scenes) throw std::invalid_argument("makeApiRouter: no scene registry");
+  const ApiInfo& info = context.info;
   auto router = std::make_shared<Router>();
   const auto started = std::chrono::steady_clock::now();
   router->add("GET", "/api/health", [info, started](const Request&) {
@@ -70,6 +129,21 @@ std::shared_ptr<Router> makeApiRouter(const ApiInfo& info) {
   const std::string document = openApiDocument(info).dump(1);
   router->add("GET", "/api/openapi.json", [document](const Request&) {
     return Response{200, "application/json", document};
+  });
+  const std::shared_ptr<SceneRegistry> scenes = context.scenes;
+  router->add(
+      "POST", "/api/scenes",
+      [scenes](const Request& r) {
+        const nlohmann::json body = parseBodyObject(r.body, {"kind", "seed"});
+        const std::string kind = requiredString(body, "kind");
+        const auto seed = static_cast<std::uint64_t>(requiredInteger(body, "seed", 0, kMaxSeed));
+        return json(201, scenes->create(kind, seed).toJson());
+      },
+      /*mutating=*/true);
+  router->add("GET", "/api/scenes/{id}", [scenes](const Request& r) {
+    const auto record = scenes->find(r.params.at("id"));
+    if (!record) throw ApiError(404, "not_found", "no scene '" + r.params.at("id") + "'", "id");
+    return json(200, record->toJson());
   });
   return router;
 }

@@ -11,6 +11,7 @@
 
 #include "apm/server/api.hpp"
 #include "apm/server/http_server.hpp"
+#include "fake_scene_source.hpp"
 #include "http_client.hpp"
 
 namespace apm::server {
@@ -28,7 +29,7 @@ ServerConfig testConfig() {
 
 struct RunningServer {
   explicit RunningServer(ServerConfig config = testConfig(),
-                         std::shared_ptr<const Router> router = makeApiRouter({"9.9", "abc"}))
+                         std::shared_ptr<const Router> router = makeApiRouter(test::testContext()))
       : http(std::move(config), std::move(router)) {
     http.start();
   }
@@ -219,17 +220,17 @@ TEST(HttpServer, StopReturnsWithAClientConnectedAndFreesThePort) {
 TEST(HttpServer, AnUnusableConfigOrAddressIsAnError) {
   ServerConfig c = testConfig();
   c.threads = 0;
-  EXPECT_THROW(HttpServer(c, makeApiRouter({})), std::invalid_argument);
+  EXPECT_THROW(HttpServer(c, makeApiRouter(test::testContext())), std::invalid_argument);
   c = testConfig();
   c.host = "not-an-address";
-  HttpServer http(c, makeApiRouter({}));
+  HttpServer http(c, makeApiRouter(test::testContext()));
   EXPECT_THROW(http.start(), std::runtime_error);
 }
 
 TEST(ApiDocument, ListsExactlyTheRoutesTheRouterServes) {
-  const ApiInfo info{"1", "c"};
-  const auto router = makeApiRouter(info);
-  const nlohmann::json doc = openApiDocument(info);
+  const ApiContext context = test::testContext();
+  const auto router = makeApiRouter(context);
+  const nlohmann::json doc = openApiDocument(context.info);
   std::set<std::pair<std::string, std::string>> documented, served;
   for (const auto& [path, ops] : doc["paths"].items())
     for (const auto& [method, op] : ops.items()) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apm/server/router.hpp"
+#include "apm/server/scene_registry.hpp"
 
 namespace apm::server {
 
@@ -14,8 +15,14 @@ struct ApiInfo {
   std::string commit;   // the build's
 };
 
-// GET /api/health, GET /api/openapi.json; later issues add scenes, episodes and sweeps here.
-[[nodiscard]] std::shared_ptr<Router> makeApiRouter(const ApiInfo& info);
+struct ApiContext {
+  ApiInfo info;
+  std::shared_ptr<SceneRegistry> scenes;  // required
+};
+
+// GET /api/health, GET /api/openapi.json, POST /api/scenes, GET /api/scenes/{id}; episodes and
+// sweeps come next. Throws std::invalid_argument without a scene registry.
+[[nodiscard]] std::shared_ptr<Router> makeApiRouter(const ApiContext& context);
 
 [[nodiscard]] nlohmann::json openApiDocument(const ApiInfo& info);
 
