@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "apm/app/command_line.hpp"
+#include "apm/app/episode_command.hpp"
+#include "apm/app/sim_episode_backend.hpp"
 #include "apm/app/sim_scene_source.hpp"
 #include "apm/experiments/build_commit.hpp"
 #include "apm/server/api.hpp"
@@ -17,7 +19,7 @@ std::string serverUsage() {
   return "usage: actpermoma-server [--host ADDR] [--port N] [--threads N] [--web DIR] [--token T]\n"
          "  --host ADDR   address to listen on (default 127.0.0.1: this machine only)\n"
          "  --port N      TCP port, 0 = any free port (default 8080)\n"
-         "  --threads N   I/O threads, 1..64 (default 2)\n"
+         "  --threads N   I/O threads, and workers running episodes, 1..64 (default 2)\n"
          "  --web DIR     folder of the browser UI's files (default: a built-in index page)\n"
          "  --token T     require 'Authorization: Bearer T' on mutating endpoints\n"
          "                (default: $APM_TOKEN if set, else none)\n"
@@ -65,6 +67,12 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
   server::ApiContext api;
   api.info = {"0.1.0", experiments::buildCommit()};
   api.scenes = std::make_shared<server::SceneRegistry>(std::make_shared<SimSceneSource>());
+  // The reachability map is loaded with the first episode ($APM_REACHABILITY or the cache).
+  const char* map_env = std::getenv("APM_REACHABILITY");
+  const std::string map_path = map_env ? map_env : kDefaultReachabilityPath;
+  api.episodes = std::make_shared<server::EpisodeManager>(
+      std::make_shared<SimEpisodeBackend>([map_path, &err] { return makeEpisodeRunner(map_path, err); }),
+      server::EpisodeManagerConfig{command.config.threads, 8, 1000});
   server::HttpServer http(command.config, server::makeApiRouter(api));
   try {
     http.start();

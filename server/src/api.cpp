@@ -5,6 +5,7 @@
 
 #include "apm/server/api_error.hpp"
 #include "apm/server/request_json.hpp"
+#include "episode_routes.hpp"
 
 namespace apm::server {
 namespace {
@@ -89,6 +90,7 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
       {"responses",
        {{"200", jsonResponse("the scene", "#/components/schemas/Scene")},
         {"404", errorResponseDoc("no scene with that id")}}}};
+  documentEpisodeRoutes(paths);
   return {{"openapi", "3.0.3"},
           {"info",
            {{"title", "actpermoma planning server"},
@@ -113,6 +115,7 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
 
 std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
   if (!context.scenes) throw std::invalid_argument("makeApiRouter: no scene registry");
+  if (!context.episodes) throw std::invalid_argument("makeApiRouter: no episode manager");
   const ApiInfo& info = context.info;
   auto router = std::make_shared<Router>();
   const auto started = std::chrono::steady_clock::now();
@@ -145,6 +148,7 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
     if (!record) throw ApiError(404, "not_found", "no scene '" + r.params.at("id") + "'", "id");
     return json(200, record->toJson());
   });
+  addEpisodeRoutes(*router, context);
   return router;
 }
 

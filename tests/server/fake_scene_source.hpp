@@ -1,6 +1,10 @@
 #pragma once
-// A scene source for the server tests: a deterministic JSON "scene" from (kind, seed).
+// A scene source and an episode backend for the server tests: deterministic JSON "scenes" from
+// (kind, seed), and episodes that end after a set number of steps.
+#include <atomic>
+#include <chrono>
 #include <memory>
+#include <thread>
 
 #include "apm/server/api.hpp"
 #include "apm/server/scene_registry.hpp"
@@ -14,10 +18,51 @@ struct FakeSceneSource final : SceneSource {
   }
 };
 
-inline ApiContext testContext(std::size_t max_scenes = 10000) {
+// Episodes that end after `steps` steps (each taking step_ms), recording what they were given.
+struct FakeEpisodeHandle final : EpisodeHandle {
+  FakeEpisodeHandle(EpisodeRequest r, int steps, int ms_per_step)
+      : request(std::move(r)), steps_to_end(steps), step_ms(ms_per_step) {}
+  bool step() override {
+    if (finished()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(step_ms));
+    ++taken;
+    return true;
+  }
+  void stop() override { halted = true; }
+  bool finished() const override { return halted || taken >= steps_to_end; }
+  bool stoppedByUser() const override { return halted.load(); }
+  nlohmann::json result() const override {
+    return {{"policy", request.policy}, {"steps", taken.load()},
+            {"outcome", halted ? "abort" : taken >= steps_to_end ? "success" : "abort"}};
+  }
+  nlohmann::json lastSnapshot() const override {
+    return taken == 0 ? nlohmann::json() : nlohmann::json{{"step", taken - 1}};
+  }
+  EpisodeRequest request;
+  int steps_to_end;
+  int step_ms;
+  std::atomic<int> taken{0};
+  std::atomic<bool> halted{false};
+};
+
+struct FakeEpisodeBackend final : EpisodeBackend {
+  int steps = 3;
+  int step_ms = 1;
+  std::vector<std::string> policies() const override { return {"actpermoma", "naive"}; }
+  std::unique_ptr<EpisodeHandle> open(const EpisodeRequest& r) const override {
+    return std::make_unique<FakeEpisodeHandle>(r, steps, step_ms);
+  }
+};
+
+inline ApiContext testContext(std::size_t max_scenes = 10000, int steps = 3, int step_ms = 1,
+                              EpisodeManagerConfig episodes = {}) {
   ApiContext c;
   c.info = {"9.9", "abc"};
   c.scenes = std::make_shared<SceneRegistry>(std::make_shared<FakeSceneSource>(), max_scenes);
+  auto backend = std::make_shared<FakeEpisodeBackend>();
+  backend->steps = steps;
+  backend->step_ms = step_ms;
+  c.episodes = std::make_shared<EpisodeManager>(backend, episodes);
   return c;
 }
 

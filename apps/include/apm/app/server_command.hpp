@@ -1,6 +1,6 @@
 #pragma once
 // actpermoma-server: the planning server's command line.
-//   --host ADDR (127.0.0.1)  --port N (8080; 0 = any free port)  --threads N (2)
+//   --host ADDR (127.0.0.1)  --port N (8080; 0 = any free port)  --threads N (2; I/O and episodes)
 //   --web DIR (the UI's files; default: the built-in index page)  --token T (or $APM_TOKEN)
 // It prints the URL to open, serves until SIGINT or SIGTERM, then shuts down gracefully.
 #include <iosfwd>

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apm/server/episode_manager.hpp"
 #include "apm/server/router.hpp"
 #include "apm/server/scene_registry.hpp"
 
@@ -17,11 +18,12 @@ struct ApiInfo {
 
 struct ApiContext {
   ApiInfo info;
-  std::shared_ptr<SceneRegistry> scenes;  // required
+  std::shared_ptr<SceneRegistry> scenes;      // required
+  std::shared_ptr<EpisodeManager> episodes;   // required
 };
 
-// GET /api/health, GET /api/openapi.json, POST /api/scenes, GET /api/scenes/{id}; episodes and
-// sweeps come next. Throws std::invalid_argument without a scene registry.
+// GET /api/health, GET /api/openapi.json, scenes, episodes and POST /api/stop; sweeps come
+// next. Throws std::invalid_argument without a scene registry or an episode manager.
 [[nodiscard]] std::shared_ptr<Router> makeApiRouter(const ApiContext& context);
 
 [[nodiscard]] nlohmann::json openApiDocument(const ApiInfo& info);

@@ -1,0 +1,32 @@
+#pragma once
+// The server's episodes in the internal simulator: the episode loop over the simulated robot
+// port (EpisodeRunner::open), its records and snapshots as the episode log's JSON.
+#include <functional>
+#include <memory>
+#include <mutex>
+
+#include "apm/experiments/episode_runner.hpp"
+#include "apm/server/episode_backend.hpp"
+
+namespace apm::app {
+
+class SimEpisodeBackend final : public server::EpisodeBackend {
+ public:
+  // The runner is made on the first episode (loading, or building, the reachability map), so a
+  // server that only serves scenes never waits for it.
+  using RunnerFactory = std::function<std::shared_ptr<const experiments::EpisodeRunner>()>;
+  explicit SimEpisodeBackend(RunnerFactory make_runner);
+
+  [[nodiscard]] std::vector<std::string> policies() const override;
+  // 422 naming "scene" for a scene that does not parse, "policy" / "criterion" for unknown ones.
+  [[nodiscard]] std::unique_ptr<server::EpisodeHandle> open(
+      const server::EpisodeRequest& request) const override;
+
+ private:
+  std::shared_ptr<const experiments::EpisodeRunner> runner() const;
+  RunnerFactory make_runner_;
+  mutable std::once_flag once_;
+  mutable std::shared_ptr<const experiments::EpisodeRunner> runner_;
+};
+
+}  // namespace apm::app

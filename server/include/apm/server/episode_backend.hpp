@@ -1,0 +1,43 @@
+#pragma once
+// What the server asks of whatever runs episodes: apps/ gives it the episode loop over the
+// simulator's robot port; a real robot's adapter gives it the same loop over its own port.
+// Episodes and their snapshots travel as JSON (the episode log's schema).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace apm::server {
+
+class EpisodeHandle {
+ public:
+  virtual ~EpisodeHandle() = default;
+  // One planning step; false once the episode has ended. Called from one thread at a time.
+  virtual bool step() = 0;
+  // Thread-safe: halts the robot; the episode ends before its next command.
+  virtual void stop() = 0;
+  [[nodiscard]] virtual bool finished() const = 0;
+  [[nodiscard]] virtual bool stoppedByUser() const = 0;
+  // The episode record so far (final once finished): spec, outcome, metrics, attempts, config.
+  [[nodiscard]] virtual nlohmann::json result() const = 0;
+  // The last step's snapshot; null before the first step.
+  [[nodiscard]] virtual nlohmann::json lastSnapshot() const = 0;
+};
+
+struct EpisodeRequest {
+  nlohmann::json scene;           // the scene file format
+  std::string policy = "actpermoma";
+  std::string criterion = "reference";
+  std::uint64_t seed = 0;         // drives the policy's and the grasp's random streams
+};
+
+class EpisodeBackend {
+ public:
+  virtual ~EpisodeBackend() = default;
+  [[nodiscard]] virtual std::vector<std::string> policies() const = 0;
+  // Throws ApiError (422 naming the field) for a request it cannot run.
+  [[nodiscard]] virtual std::unique_ptr<EpisodeHandle> open(const EpisodeRequest& request) const = 0;
+};
+
+}  // namespace apm::server

@@ -1,0 +1,75 @@
+#pragma once
+// The server's episodes: each runs on a worker thread to its end, or, when manual, waits for
+// POST .../step. At most max_active episodes are queued or running at once (more: 429). Status:
+// queued, running, paused (manual, between steps), finished, stopped, error. Thread-safe; a
+// reader never waits for a planning step (each episode publishes a copy after every step).
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apm/server/episode_backend.hpp"
+
+namespace apm::server {
+
+struct EpisodeManagerConfig {
+  int workers = 1;              // threads running automatic episodes
+  std::size_t max_active = 8;   // queued + running + paused
+  std::size_t max_kept = 1000;  // ended episodes kept in memory; the oldest go first
+};
+
+class EpisodeManager {
+ public:
+  EpisodeManager(std::shared_ptr<const EpisodeBackend> backend, EpisodeManagerConfig config = {});
+  ~EpisodeManager();  // stops every episode and joins the workers
+  EpisodeManager(const EpisodeManager&) = delete;
+  EpisodeManager& operator=(const EpisodeManager&) = delete;
+
+  // Opens the episode (backend errors pass through) and queues it, or parks it paused when
+  // manual. Returns its view. 429 past max_active.
+  nlohmann::json create(const EpisodeRequest& request, const nlohmann::json& labels, bool manual);
+  // {id, status, manual, labels, steps, result, last_snapshot}; 404 for an unknown id.
+  [[nodiscard]] nlohmann::json get(const std::string& id) const;
+  // Every step's snapshot so far.
+  [[nodiscard]] nlohmann::json steps(const std::string& id) const;
+  // Newest first, without snapshots; status "" = any.
+  [[nodiscard]] nlohmann::json list(const std::string& status, std::size_t offset,
+                                    std::size_t limit) const;
+  // One step of a manual, paused episode (409 otherwise); returns its view.
+  nlohmann::json step(const std::string& id);
+  // Halts it (409 once ended); returns its view.
+  nlohmann::json stop(const std::string& id);
+  // Forgets an ended episode (409 while active).
+  void remove(const std::string& id);
+  // Halts every active episode; returns how many.
+  std::size_t stopAll();
+
+  [[nodiscard]] const EpisodeBackend& backend() const { return *backend_; }
+
+ private:
+  struct Episode;
+  std::shared_ptr<Episode> find(const std::string& id) const;
+  void workerLoop();
+  void runStep(Episode& e);
+  void forgetOldest();
+
+  std::shared_ptr<const EpisodeBackend> backend_;
+  EpisodeManagerConfig config_;
+  mutable std::mutex mutex_;
+  std::condition_variable work_cv_;
+  std::map<std::string, std::shared_ptr<Episode>> episodes_;
+  std::deque<std::string> order_;                  // creation order
+  std::deque<std::shared_ptr<Episode>> queue_;      // automatic episodes waiting for a worker
+  std::uint64_t next_id_ = 1;
+  bool shutting_down_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace apm::server

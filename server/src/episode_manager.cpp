@@ -1,0 +1,241 @@
+#include "apm/server/episode_manager.hpp"
+
+#include <stdexcept>
+
+#include "apm/server/api_error.hpp"
+
+namespace apm::server {
+namespace {
+
+bool isActive(const std::string& status) {
+  return status == "queued" || status == "running" || status == "paused";
+}
+
+}  // namespace
+
+struct EpisodeManager::Episode {
+  std::string id;
+  bool manual = false;
+  nlohmann::json labels;
+  std::unique_ptr<EpisodeHandle> handle;
+  std::mutex step_mutex;  // one stepper at a time
+  // Published after every step, so readers never wait for one.
+  mutable std::mutex view_mutex;
+  std::string status;
+  std::string error;
+  nlohmann::json result;
+  nlohmann::json last_snapshot;
+  std::vector<nlohmann::json> snapshots;
+
+  std::string currentStatus() const {
+    std::lock_guard lock(view_mutex);
+    return status;
+  }
+  nlohmann::json view(bool with_snapshot) const {
+    std::lock_guard lock(view_mutex);
+    nlohmann::json v{{"id", id},       {"status", status}, {"manual", manual},
+                     {"labels", labels}, {"steps", snapshots.size()}, {"result", result}};
+    if (!error.empty()) v["error"] = error;
+    if (with_snapshot) v["last_snapshot"] = last_snapshot;
+    return v;
+  }
+  // After a step (or a stop): copies what the handle holds and sets the status.
+  void publish(bool stepped) {
+    nlohmann::json r = handle->result();
+    nlohmann::json snap = stepped ? handle->lastSnapshot() : nlohmann::json();
+    std::lock_guard lock(view_mutex);
+    result = std::move(r);
+    if (stepped) {
+      last_snapshot = snap;
+      snapshots.push_back(std::move(snap));
+    }
+    if (handle->finished())
+      status = handle->stoppedByUser() ? "stopped" : "finished";
+    else
+      status = manual ? "paused" : "running";
+  }
+  void fail(const std::string& message) {
+    std::lock_guard lock(view_mutex);
+    status = "error";
+    error = message;
+  }
+};
+
+EpisodeManager::EpisodeManager(std::shared_ptr<const EpisodeBackend> backend,
+                               EpisodeManagerConfig config)
+    : backend_(std::move(backend)), config_(config) {
+  if (!backend_) throw std::invalid_argument("EpisodeManager: no backend");
+  if (config_.workers < 1) throw std::invalid_argument("EpisodeManager: workers must be >= 1");
+  for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { workerLoop(); });
+}
+
+EpisodeManager::~EpisodeManager() {
+  stopAll();
+  {
+    std::lock_guard lock(mutex_);
+    shutting_down_ = true;
+  }
+  work_cv_.notify_all();
+  for (std::thread& t : workers_) t.join();
+}
+
+nlohmann::json EpisodeManager::create(const EpisodeRequest& request, const nlohmann::json& labels,
+                                      bool manual) {
+  auto e = std::make_shared<Episode>();
+  e->manual = manual;
+  e->labels = labels;
+  e->handle = backend_->open(request);  // may be slow: outside the lock
+  e->status = manual ? "paused" : "queued";
+  e->result = e->handle->result();
+  {
+    std::lock_guard lock(mutex_);
+    std::size_t active = 0;
+    for (const auto& [id, other] : episodes_) active += isActive(other->currentStatus()) ? 1 : 0;
+    if (active >= config_.max_active)
+      throw ApiError(429, "too_many_episodes",
+                     "the server runs " + std::to_string(config_.max_active) +
+                         " episodes already; stop one or wait");
+    e->id = "episode-" + std::to_string(next_id_++);
+    episodes_[e->id] = e;
+    order_.push_back(e->id);
+    if (!manual) queue_.push_back(e);
+    forgetOldest();
+  }
+  work_cv_.notify_one();
+  return e->view(true);
+}
+
+std::shared_ptr<EpisodeManager::Episode> EpisodeManager::find(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = episodes_.find(id);
+  if (it == episodes_.end()) throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
+  return it->second;
+}
+
+nlohmann::json EpisodeManager::get(const std::string& id) const { return find(id)->view(true); }
+
+nlohmann::json EpisodeManager::steps(const std::string& id) const {
+  const auto e = find(id);
+  std::lock_guard lock(e->view_mutex);
+  return e->snapshots;
+}
+
+nlohmann::json EpisodeManager::list(const std::string& status, std::size_t offset,
+                                    std::size_t limit) const {
+  std::vector<std::shared_ptr<Episode>> matching;
+  {
+    std::lock_guard lock(mutex_);
+    for (auto it = order_.rbegin(); it != order_.rend(); ++it) {
+      const auto& e = episodes_.at(*it);
+      if (status.empty() || e->currentStatus() == status) matching.push_back(e);
+    }
+  }
+  nlohmann::json page = nlohmann::json::array();
+  for (std::size_t i = offset; i < matching.size() && page.size() < limit; ++i)
+    page.push_back(matching[i]->view(false));
+  return {{"total", matching.size()}, {"offset", offset}, {"episodes", page}};
+}
+
+void EpisodeManager::runStep(Episode& e) {
+  try {
+    const bool stepped = e.handle->step();
+    e.publish(stepped);
+  } catch (const std::exception& ex) {
+    e.fail(ex.what());
+  }
+}
+
+nlohmann::json EpisodeManager::step(const std::string& id) {
+  const auto e = find(id);
+  if (!e->manual) throw ApiError(409, "conflict", "episode '" + id + "' is not manual");
+  std::unique_lock step_lock(e->step_mutex, std::try_to_lock);
+  if (!step_lock.owns_lock())
+    throw ApiError(409, "conflict", "episode '" + id + "' is taking a step already");
+  if (e->currentStatus() != "paused")
+    throw ApiError(409, "conflict", "episode '" + id + "' has ended (" + e->currentStatus() + ")");
+  {
+    std::lock_guard lock(e->view_mutex);
+    e->status = "running";
+  }
+  runStep(*e);
+  return e->view(true);
+}
+
+nlohmann::json EpisodeManager::stop(const std::string& id) {
+  const auto e = find(id);
+  if (!isActive(e->currentStatus()))
+    throw ApiError(409, "conflict", "episode '" + id + "' has ended (" + e->currentStatus() + ")");
+  e->handle->stop();
+  // A paused or still queued episode has no stepper to notice: end it here.
+  const std::string status = e->currentStatus();
+  if (status == "paused" || status == "queued") {
+    std::lock_guard step_lock(e->step_mutex);
+    const std::string now = e->currentStatus();
+    if (now == "paused" || now == "queued") runStep(*e);
+  }
+  return e->view(true);
+}
+
+void EpisodeManager::remove(const std::string& id) {
+  const auto e = find(id);
+  if (isActive(e->currentStatus()))
+    throw ApiError(409, "conflict", "episode '" + id + "' is " + e->currentStatus() + "; stop it first");
+  std::lock_guard lock(mutex_);
+  episodes_.erase(id);
+  std::erase(order_, id);
+}
+
+std::size_t EpisodeManager::stopAll() {
+  std::vector<std::string> active;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, e] : episodes_)
+      if (isActive(e->currentStatus())) active.push_back(id);
+  }
+  std::size_t stopped = 0;
+  for (const std::string& id : active) {
+    try {
+      (void)stop(id);
+      ++stopped;
+    } catch (const ApiError&) {
+      // ended meanwhile
+    }
+  }
+  return stopped;
+}
+
+void EpisodeManager::workerLoop() {
+  for (;;) {
+    std::shared_ptr<Episode> e;
+    {
+      std::unique_lock lock(mutex_);
+      work_cv_.wait(lock, [this] { return shutting_down_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // shutting down with nothing queued
+      e = queue_.front();
+      queue_.pop_front();
+    }
+    {
+      std::lock_guard lock(e->view_mutex);
+      if (e->status == "queued") e->status = "running";
+    }
+    std::lock_guard step_lock(e->step_mutex);
+    while (isActive(e->currentStatus())) runStep(*e);
+  }
+}
+
+// Caller holds mutex_. Drops the oldest ended episodes past max_kept.
+void EpisodeManager::forgetOldest() {
+  std::size_t ended = 0;
+  for (const auto& [id, e] : episodes_) ended += isActive(e->currentStatus()) ? 0 : 1;
+  for (auto it = order_.begin(); ended > config_.max_kept && it != order_.end();) {
+    if (isActive(episodes_.at(*it)->currentStatus())) {
+      ++it;
+      continue;
+    }
+    episodes_.erase(*it);
+    it = order_.erase(it);
+    --ended;
+  }
+}
+
+}  // namespace apm::server

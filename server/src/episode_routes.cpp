@@ -1,0 +1,181 @@
+#include "episode_routes.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "apm/server/api_error.hpp"
+#include "apm/server/request_json.hpp"
+
+namespace apm::server {
+namespace {
+
+constexpr std::int64_t kMaxSeed = (std::int64_t{1} << 53) - 1;
+
+Response json(int status, const nlohmann::json& body) {
+  return {status, "application/json", body.dump()};
+}
+
+std::size_t queryCount(const Request& r, const char* name, std::size_t fallback, std::size_t max) {
+  const auto it = r.query.find(name);
+  if (it == r.query.end()) return fallback;
+  std::size_t used = 0;
+  long long v = -1;
+  try {
+    v = std::stoll(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != it->second.size())
+    throw ApiError(400, "bad_request", std::string(name) + " must be an integer", name);
+  if (v < 0 || static_cast<unsigned long long>(v) > max)
+    throw ApiError(422, "out_of_range",
+                   std::string(name) + " must be in [0, " + std::to_string(max) + "]", name);
+  return static_cast<std::size_t>(v);
+}
+
+// The scene an episode runs on: an existing one by id, or {kind, seed} generated now.
+SceneRecord sceneOf(const nlohmann::json& body, SceneRegistry& scenes) {
+  const bool by_id = body.contains("scene_id");
+  if (by_id == body.contains("scene"))
+    throw ApiError(400, "bad_request", "give exactly one of scene_id and scene", "scene");
+  if (by_id) {
+    const std::string id = requiredString(body, "scene_id");
+    auto record = scenes.find(id);
+    if (!record) throw ApiError(404, "not_found", "no scene '" + id + "'", "scene_id");
+    return *record;
+  }
+  const nlohmann::json& scene = body["scene"];
+  if (!scene.is_object()) throw ApiError(400, "bad_request", "scene must be an object", "scene");
+  for (const auto& [key, value] : scene.items())
+    if (key != "kind" && key != "seed")
+      throw ApiError(400, "bad_request", "unknown field 'scene." + key + "'", "scene." + key);
+  return scenes.create(requiredString(scene, "kind"),
+                       static_cast<std::uint64_t>(requiredInteger(scene, "seed", 0, kMaxSeed)));
+}
+
+Response createEpisode(const Request& r, const ApiContext& c) {
+  const nlohmann::json body =
+      parseBodyObject(r.body, {"scene_id", "scene", "policy", "criterion", "seed", "manual"});
+  const SceneRecord scene = sceneOf(body, *c.scenes);
+  EpisodeRequest request;
+  request.scene = scene.scene;
+  request.seed = scene.seed;
+  if (body.contains("policy")) request.policy = requiredString(body, "policy");
+  const auto policies = c.episodes->backend().policies();
+  if (std::find(policies.begin(), policies.end(), request.policy) == policies.end())
+    throw ApiError(422, "out_of_range", "unknown policy '" + request.policy + "'", "policy");
+  if (body.contains("criterion")) request.criterion = requiredString(body, "criterion");
+  if (request.criterion != "reference" && request.criterion != "physical")
+    throw ApiError(422, "out_of_range", "criterion must be reference or physical", "criterion");
+  if (body.contains("seed"))
+    request.seed = static_cast<std::uint64_t>(requiredInteger(body, "seed", 0, kMaxSeed));
+  bool manual = false;
+  if (const auto it = body.find("manual"); it != body.end()) {
+    if (!it->is_boolean()) throw ApiError(400, "bad_request", "manual must be a boolean", "manual");
+    manual = it->get<bool>();
+  }
+  const nlohmann::json labels{{"policy", request.policy}, {"criterion", request.criterion},
+                              {"scene_id", scene.id},     {"scene_kind", scene.kind},
+                              {"scene_seed", scene.seed}, {"seed", request.seed}};
+  return json(201, c.episodes->create(request, labels, manual));
+}
+
+}  // namespace
+
+void addEpisodeRoutes(Router& router, const ApiContext& context) {
+  const ApiContext c = context;
+  const auto& m = c.episodes;
+  router.add("POST", "/api/episodes", [c](const Request& r) { return createEpisode(r, c); }, true);
+  router.add("GET", "/api/episodes", [m](const Request& r) {
+    const auto status = r.query.count("status") ? r.query.at("status") : std::string();
+    return json(200, m->list(status, queryCount(r, "offset", 0, 1'000'000),
+                             queryCount(r, "limit", 50, 500)));
+  });
+  router.add("GET", "/api/episodes/{id}",
+             [m](const Request& r) { return json(200, m->get(r.params.at("id"))); });
+  router.add("GET", "/api/episodes/{id}/steps",
+             [m](const Request& r) { return json(200, m->steps(r.params.at("id"))); });
+  router.add("POST", "/api/episodes/{id}/step",
+             [m](const Request& r) { return json(200, m->step(r.params.at("id"))); }, true);
+  router.add("POST", "/api/episodes/{id}/stop",
+             [m](const Request& r) { return json(200, m->stop(r.params.at("id"))); }, true);
+  router.add(
+      "DELETE", "/api/episodes/{id}",
+      [m](const Request& r) {
+        m->remove(r.params.at("id"));
+        return Response{204, "application/json", ""};
+      },
+      true);
+  router.add("POST", "/api/stop",
+             [m](const Request&) { return json(200, {{"stopped", m->stopAll()}}); }, true);
+}
+
+void documentEpisodeRoutes(nlohmann::json& paths) {
+  const nlohmann::json error{{"$ref", "#/components/schemas/Error"}};
+  auto err = [&error](const char* d) {
+    return nlohmann::json{{"description", d}, {"content", {{"application/json", {{"schema", error}}}}}};
+  };
+  const nlohmann::json episode{{"description", "the episode: id, status (queued, running, paused, "
+                                               "finished, stopped, error), manual, labels, steps, "
+                                               "result (the episode record), last_snapshot"}};
+  const nlohmann::json id_param = nlohmann::json::array(
+      {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}});
+  const nlohmann::json bearer = nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
+  paths["/api/episodes"]["post"] = {
+      {"summary", "Start an episode on a scene (scene_id, or scene {kind, seed}); manual waits "
+                  "for steps"},
+      {"security", bearer},
+      {"requestBody",
+       {{"required", true},
+        {"content",
+         {{"application/json",
+           {{"schema",
+             {{"type", "object"},
+              {"additionalProperties", false},
+              {"properties",
+               {{"scene_id", {{"type", "string"}}},
+                {"scene", {{"type", "object"}, {"properties", {{"kind", {{"type", "string"}}}, {"seed", {{"type", "integer"}}}}}}},
+                {"policy", {{"type", "string"}, {"default", "actpermoma"}}},
+                {"criterion", {{"type", "string"}, {"enum", {"reference", "physical"}}}},
+                {"seed", {{"type", "integer"}, {"minimum", 0}}},
+                {"manual", {{"type", "boolean"}, {"default", false}}}}}}}}}}}}},
+      {"responses",
+       {{"201", episode},
+        {"400", err("malformed body, unknown field or wrong type")},
+        {"401", err("a token is set and the request lacks it")},
+        {"404", err("no such scene_id")},
+        {"422", err("unknown policy or criterion, seed out of range")},
+        {"429", err("too many active episodes")}}}};
+  paths["/api/episodes"]["get"] = {
+      {"summary", "Episodes, newest first (?status=&offset=&limit=)"},
+      {"responses", {{"200", {{"description", "{total, offset, episodes}"}}}, {"400", err("bad query")}, {"422", err("offset or limit out of range")}}}};
+  paths["/api/episodes/{id}"]["get"] = {
+      {"summary", "One episode with its last snapshot"},
+      {"parameters", id_param},
+      {"responses", {{"200", episode}, {"404", err("no such episode")}}}};
+  paths["/api/episodes/{id}"]["delete"] = {
+      {"summary", "Forget an ended episode"},
+      {"security", bearer},
+      {"parameters", id_param},
+      {"responses", {{"204", {{"description", "forgotten"}}}, {"404", err("no such episode")}, {"409", err("still active")}}}};
+  paths["/api/episodes/{id}/steps"]["get"] = {
+      {"summary", "Every step's snapshot so far (the episode log's schema)"},
+      {"parameters", id_param},
+      {"responses", {{"200", {{"description", "array of snapshots"}}}, {"404", err("no such episode")}}}};
+  paths["/api/episodes/{id}/step"]["post"] = {
+      {"summary", "One planning step of a manual episode"},
+      {"security", bearer},
+      {"parameters", id_param},
+      {"responses", {{"200", episode}, {"404", err("no such episode")}, {"409", err("not manual, ended, or stepping")}}}};
+  paths["/api/episodes/{id}/stop"]["post"] = {
+      {"summary", "Halt an episode (the robot stops; the episode ends before its next command)"},
+      {"security", bearer},
+      {"parameters", id_param},
+      {"responses", {{"200", episode}, {"404", err("no such episode")}, {"409", err("already ended")}}}};
+  paths["/api/stop"]["post"] = {
+      {"summary", "Halt every active episode at once"},
+      {"security", bearer},
+      {"responses", {{"200", {{"description", "{stopped: count}"}}}}}};
+}
+
+}  // namespace apm::server

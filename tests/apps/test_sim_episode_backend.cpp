@@ -1,0 +1,108 @@
+// The server's simulator backend over HTTP: an episode created by REST on a generated scene runs
+// to the end on a worker and gives the record run() gives for the same spec; a manual one steps.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "../episode/episode_test_util.hpp"
+#include "../server/http_client.hpp"
+#include "apm/app/sim_episode_backend.hpp"
+#include "apm/app/sim_scene_source.hpp"
+#include "apm/experiments/episode_json.hpp"
+#include "apm/server/api.hpp"
+#include "apm/server/api_error.hpp"
+#include "apm/server/http_server.hpp"
+
+namespace apm::app {
+namespace {
+
+struct SimServer {
+  SimServer() : http(config(), server::makeApiRouter(context())) { http.start(); }
+  static server::ServerConfig config() {
+    server::ServerConfig c;
+    c.port = 0;
+    return c;
+  }
+  static server::ApiContext context() {
+    server::ApiContext c;
+    c.info = {"t", "t"};
+    c.scenes = std::make_shared<server::SceneRegistry>(
+        std::make_shared<SimSceneSource>(experiments::test::runner().config().scene));
+    c.episodes = std::make_shared<server::EpisodeManager>(
+        std::make_shared<SimEpisodeBackend>([] {
+          return std::shared_ptr<const experiments::EpisodeRunner>(
+              &experiments::test::runner(), [](const experiments::EpisodeRunner*) {});
+        }),
+        server::EpisodeManagerConfig{1, 4, 100});
+    return c;
+  }
+  nlohmann::json post(const std::string& target, const std::string& body) {
+    return nlohmann::json::parse(server::test::request(http.port(), "POST", target, body).body);
+  }
+  nlohmann::json get(const std::string& target) {
+    return nlohmann::json::parse(server::test::request(http.port(), "GET", target).body);
+  }
+  server::HttpServer http;
+};
+
+TEST(SimEpisodeBackend, ARestEpisodeIsTheEpisodeRunGives) {
+  SimServer s;
+  const auto created =
+      s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 7}, "policy": "actpermoma"})");
+  ASSERT_TRUE(created.contains("id")) << created.dump();
+  nlohmann::json e;
+  for (int i = 0; i < 6000; ++i) {
+    e = s.get("/api/episodes/" + created["id"].get<std::string>());
+    if (e["status"] != "queued" && e["status"] != "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(e["status"], "finished") << e.dump();
+  experiments::EpisodeSpec spec;
+  spec.policy = "actpermoma";
+  spec.scene_kind = sim::SceneKind::Simple;
+  spec.seed = 7;
+  const experiments::EpisodeResult expected = experiments::test::runner().run(spec);
+  EXPECT_EQ(e["result"]["outcome"], experiments::toString(expected.outcome));
+  EXPECT_EQ(e["result"]["steps"], expected.steps);
+  EXPECT_EQ(e["result"]["base_distance_m"].get<double>(), expected.base_distance_m);
+  EXPECT_EQ(e["steps"], expected.steps);
+  EXPECT_TRUE(e["last_snapshot"].contains("decision")) << e["last_snapshot"].dump().substr(0, 200);
+  const auto steps = s.get("/api/episodes/" + created["id"].get<std::string>() + "/steps");
+  EXPECT_EQ(steps.size(), static_cast<std::size_t>(expected.steps));
+}
+
+TEST(SimEpisodeBackend, AManualEpisodeStepsAndStops) {
+  SimServer s;
+  const auto scene = s.post("/api/scenes", R"({"kind": "complex", "seed": 3})");
+  const auto created = s.post("/api/episodes", R"({"scene_id": ")" +
+                                                   scene["id"].get<std::string>() +
+                                                   R"(", "policy": "random", "manual": true})");
+  const std::string id = created["id"];
+  EXPECT_EQ(created["status"], "paused");
+  EXPECT_EQ(s.post("/api/episodes/" + id + "/step", "{}")["steps"], 1);
+  EXPECT_EQ(s.post("/api/episodes/" + id + "/step", "{}")["steps"], 2);
+  const auto stopped = s.post("/api/episodes/" + id + "/stop", "{}");
+  EXPECT_EQ(stopped["status"], "stopped");
+  EXPECT_EQ(stopped["result"]["outcome"], "abort");
+  EXPECT_EQ(stopped["result"]["detail"], "stopped after 2 steps");
+}
+
+TEST(SimEpisodeBackend, AnUnreadableSceneIs422NamingTheScene) {
+  const SimEpisodeBackend backend([]() -> std::shared_ptr<const experiments::EpisodeRunner> {
+    ADD_FAILURE() << "no runner needed for a bad request";
+    return nullptr;
+  });
+  server::EpisodeRequest r;
+  r.scene = {{"version", 1}};
+  try {
+    (void)backend.open(r);
+    FAIL() << "no error";
+  } catch (const server::ApiError& e) {
+    EXPECT_EQ(e.status(), 422);
+    EXPECT_EQ(e.field(), "scene");
+  }
+}
+
+}  // namespace
+}  // namespace apm::app

@@ -1,0 +1,163 @@
+// Episodes over REST against a scripted backend: created, run by a worker to the end, stepped by
+// hand, stopped (one and all), listed, deleted; every misuse a JSON error.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "apm/server/http_server.hpp"
+#include "fake_scene_source.hpp"
+#include "http_client.hpp"
+
+namespace apm::server {
+namespace {
+
+using test::request;
+
+struct EpisodesServer {
+  explicit EpisodesServer(int steps = 3, int step_ms = 1, EpisodeManagerConfig episodes = {})
+      : http(config(), makeApiRouter(test::testContext(10000, steps, step_ms, episodes))) {
+    http.start();
+  }
+  static ServerConfig config() {
+    ServerConfig c;
+    c.port = 0;
+    return c;
+  }
+  test::ClientResponse post(const std::string& target, const std::string& body = "{}") {
+    return request(http.port(), "POST", target, body);
+  }
+  nlohmann::json get(const std::string& target) {
+    return nlohmann::json::parse(request(http.port(), "GET", target).body);
+  }
+  // Polls until the episode's status is `status` (or 10 s pass).
+  nlohmann::json waitFor(const std::string& id, const std::string& status) {
+    nlohmann::json e;
+    for (int i = 0; i < 2000; ++i) {
+      e = get("/api/episodes/" + id);
+      if (e["status"] == status) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return e;
+  }
+  HttpServer http;
+};
+
+std::string idOf(const test::ClientResponse& r) {
+  return nlohmann::json::parse(r.body)["id"].get<std::string>();
+}
+
+TEST(EpisodesApi, AnAutomaticEpisodeRunsToItsEnd) {
+  EpisodesServer s;
+  const auto created = s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 4}, "policy": "naive"})");
+  ASSERT_EQ(created.status, 201) << created.body;
+  const auto e = s.waitFor(idOf(created), "finished");
+  EXPECT_EQ(e["status"], "finished");
+  EXPECT_EQ(e["steps"], 3);
+  EXPECT_EQ(e["result"]["outcome"], "success");
+  EXPECT_EQ(e["result"]["policy"], "naive");
+  EXPECT_EQ(e["labels"]["scene_kind"], "simple");
+  EXPECT_EQ(e["last_snapshot"]["step"], 2);
+  EXPECT_EQ(s.get("/api/episodes/" + idOf(created) + "/steps").size(), 3U);
+}
+
+TEST(EpisodesApi, AManualEpisodeWaitsForEachStep) {
+  EpisodesServer s;
+  const auto scene = s.post("/api/scenes", R"({"kind": "complex", "seed": 2})");
+  const auto created = s.post("/api/episodes", R"({"scene_id": ")" + idOf(scene) + R"(", "manual": true})");
+  ASSERT_EQ(created.status, 201) << created.body;
+  const std::string id = idOf(created);
+  EXPECT_EQ(s.get("/api/episodes/" + id)["status"], "paused");
+  EXPECT_EQ(s.get("/api/episodes/" + id)["steps"], 0);
+  for (int i = 1; i <= 3; ++i) {
+    const auto stepped = s.post("/api/episodes/" + id + "/step");
+    ASSERT_EQ(stepped.status, 200) << stepped.body;
+    EXPECT_EQ(nlohmann::json::parse(stepped.body)["steps"], i);
+  }
+  EXPECT_EQ(s.get("/api/episodes/" + id)["status"], "finished");
+  const auto again = s.post("/api/episodes/" + id + "/step");
+  EXPECT_EQ(again.status, 409);
+}
+
+TEST(EpisodesApi, StopHaltsOneAndStopAllHaltsEvery) {
+  EpisodesServer s(/*steps=*/100000, /*step_ms=*/2, {/*workers=*/2, 8, 1000});
+  const std::string a = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})"));
+  const std::string b = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 2}})"));
+  const std::string m = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 3}, "manual": true})"));
+  EXPECT_EQ(s.waitFor(a, "running")["status"], "running");
+  const auto stopped = s.post("/api/episodes/" + a + "/stop");
+  EXPECT_EQ(stopped.status, 200);
+  EXPECT_EQ(s.waitFor(a, "stopped")["status"], "stopped");
+  EXPECT_EQ(s.post("/api/episodes/" + a + "/stop").status, 409);
+  const auto all = s.post("/api/stop");
+  EXPECT_EQ(nlohmann::json::parse(all.body)["stopped"], 2);
+  EXPECT_EQ(s.waitFor(b, "stopped")["status"], "stopped");
+  EXPECT_EQ(s.get("/api/episodes/" + m)["status"], "stopped");
+}
+
+TEST(EpisodesApi, TooManyActiveEpisodesIs429) {
+  EpisodesServer s(100000, 1, {1, 2, 1000});
+  for (int i = 0; i < 2; ++i)
+    EXPECT_EQ(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})").status, 201);
+  const auto r = s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})");
+  EXPECT_EQ(r.status, 429);
+  EXPECT_EQ(nlohmann::json::parse(r.body)["error"]["code"], "too_many_episodes");
+}
+
+TEST(EpisodesApi, ListFiltersAndPagesNewestFirst) {
+  EpisodesServer s;
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i)
+    ids.push_back(idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})")));
+  auto page = s.get("/api/episodes?limit=2");
+  EXPECT_EQ(page["total"], 3);
+  ASSERT_EQ(page["episodes"].size(), 2U);
+  EXPECT_EQ(page["episodes"][0]["id"], ids[2]);
+  page = s.get("/api/episodes?offset=2&limit=2");
+  ASSERT_EQ(page["episodes"].size(), 1U);
+  EXPECT_EQ(page["episodes"][0]["id"], ids[0]);
+  EXPECT_EQ(s.get("/api/episodes?status=finished")["total"], 0);
+  EXPECT_EQ(request(s.http.port(), "GET", "/api/episodes?limit=x").status, 400);
+  EXPECT_EQ(request(s.http.port(), "GET", "/api/episodes?limit=100000").status, 422);
+}
+
+TEST(EpisodesApi, DeleteForgetsOnlyEndedEpisodes) {
+  EpisodesServer s;
+  const std::string id = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})"));
+  EXPECT_EQ(request(s.http.port(), "DELETE", "/api/episodes/" + id).status, 409);
+  EXPECT_EQ(s.post("/api/episodes/" + id + "/stop").status, 200);
+  EXPECT_EQ(request(s.http.port(), "DELETE", "/api/episodes/" + id).status, 204);
+  EXPECT_EQ(request(s.http.port(), "GET", "/api/episodes/" + id).status, 404);
+}
+
+TEST(EpisodesApi, BadRequestsAreJsonErrorsNamingTheField) {
+  EpisodesServer s;
+  struct Case {
+    const char* body;
+    int status;
+    const char* field;
+  };
+  for (const Case& c : {Case{R"({"policy": "naive"})", 400, "scene"},
+                        Case{R"({"scene_id": "scene-1", "scene": {"kind": "simple", "seed": 1}})", 400, "scene"},
+                        Case{R"({"scene_id": "scene-404"})", 404, "scene_id"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "policy": "telepathy"})", 422, "policy"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "criterion": "vibes"})", 422, "criterion"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "manual": "yes"})", 400, "manual"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1, "size": 2}})", 400, "scene.size"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "seed": -3})", 422, "seed"},
+                        Case{R"({"scene": {"kind": "kitchen", "seed": 1}})", 422, "kind"}}) {
+    const auto r = s.post("/api/episodes", c.body);
+    EXPECT_EQ(r.status, c.status) << c.body;
+    const auto j = nlohmann::json::parse(r.body);
+    EXPECT_EQ(j["error"]["field"], c.field) << c.body;
+  }
+  EXPECT_EQ(request(s.http.port(), "GET", "/api/episodes/episode-77").status, 404);
+  EXPECT_EQ(s.post("/api/episodes/episode-77/step").status, 404);
+  const std::string automatic = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})"));
+  EXPECT_EQ(s.post("/api/episodes/" + automatic + "/step").status, 409);  // not manual
+}
+
+}  // namespace
+}  // namespace apm::server
