@@ -72,7 +72,7 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
   const std::string map_path = map_env ? map_env : kDefaultReachabilityPath;
   api.episodes = std::make_shared<server::EpisodeManager>(
       std::make_shared<SimEpisodeBackend>([map_path, &err] { return makeEpisodeRunner(map_path, err); }),
-      server::EpisodeManagerConfig{command.config.threads, 8, 1000});
+      server::EpisodeManagerConfig{command.config.threads, 8, 200});
   server::HttpServer http(command.config, server::makeApiRouter(api));
   try {
     http.start();

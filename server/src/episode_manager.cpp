@@ -25,7 +25,9 @@ struct EpisodeManager::Episode {
   std::string error;
   nlohmann::json result;
   nlohmann::json last_snapshot;
-  std::vector<nlohmann::json> snapshots;
+  // Serialised once: compact text is ~5x smaller than the parsed tree, and it is what a reader
+  // is sent anyway.
+  std::vector<std::string> snapshots;
 
   std::string currentStatus() const {
     std::lock_guard lock(view_mutex);
@@ -46,8 +48,8 @@ struct EpisodeManager::Episode {
     std::lock_guard lock(view_mutex);
     result = std::move(r);
     if (stepped) {
-      last_snapshot = snap;
-      snapshots.push_back(std::move(snap));
+      snapshots.push_back(snap.dump());
+      last_snapshot = std::move(snap);
     }
     if (handle->finished())
       status = handle->stoppedByUser() ? "stopped" : "finished";
@@ -114,10 +116,20 @@ std::shared_ptr<EpisodeManager::Episode> EpisodeManager::find(const std::string&
 
 nlohmann::json EpisodeManager::get(const std::string& id) const { return find(id)->view(true); }
 
-nlohmann::json EpisodeManager::steps(const std::string& id) const {
+std::string EpisodeManager::steps(const std::string& id) const {
   const auto e = find(id);
   std::lock_guard lock(e->view_mutex);
-  return e->snapshots;
+  std::size_t size = 2;
+  for (const std::string& s : e->snapshots) size += s.size() + 1;
+  std::string out;
+  out.reserve(size);
+  out += '[';
+  for (std::size_t i = 0; i < e->snapshots.size(); ++i) {
+    if (i > 0) out += ',';
+    out += e->snapshots[i];
+  }
+  out += ']';
+  return out;
 }
 
 nlohmann::json EpisodeManager::list(const std::string& status, std::size_t offset,

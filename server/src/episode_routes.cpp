@@ -94,7 +94,7 @@ void addEpisodeRoutes(Router& router, const ApiContext& context) {
   router.add("GET", "/api/episodes/{id}",
              [m](const Request& r) { return json(200, m->get(r.params.at("id"))); });
   router.add("GET", "/api/episodes/{id}/steps",
-             [m](const Request& r) { return json(200, m->steps(r.params.at("id"))); });
+             [m](const Request& r) { return Response{200, "application/json", m->steps(r.params.at("id"))}; });
   router.add("POST", "/api/episodes/{id}/step",
              [m](const Request& r) { return json(200, m->step(r.params.at("id"))); }, true);
   router.add("POST", "/api/episodes/{id}/stop",

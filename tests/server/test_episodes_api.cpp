@@ -132,6 +132,20 @@ TEST(EpisodesApi, DeleteForgetsOnlyEndedEpisodes) {
   EXPECT_EQ(request(s.http.port(), "GET", "/api/episodes/" + id).status, 404);
 }
 
+TEST(EpisodesApi, OnlyTheNewestEndedEpisodesAreKept) {
+  EpisodesServer s(3, 1, {1, 8, 2});
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) {
+    ids.push_back(idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})")));
+    EXPECT_EQ(s.waitFor(ids.back(), "finished")["status"], "finished");
+  }
+  // Forgetting happens as an episode is created: one more makes the oldest go.
+  const std::string last = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})"));
+  EXPECT_EQ(s.waitFor(last, "finished")["status"], "finished");
+  EXPECT_EQ(request(s.http.port(), "GET", "/api/episodes/" + ids[0]).status, 404);
+  EXPECT_EQ(request(s.http.port(), "GET", "/api/episodes/" + ids[2]).status, 200);
+}
+
 TEST(EpisodesApi, BadRequestsAreJsonErrorsNamingTheField) {
   EpisodesServer s;
   struct Case {

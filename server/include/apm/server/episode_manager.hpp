@@ -22,7 +22,9 @@ namespace apm::server {
 struct EpisodeManagerConfig {
   int workers = 1;              // threads running automatic episodes
   std::size_t max_active = 8;   // queued + running + paused
-  std::size_t max_kept = 1000;  // ended episodes kept in memory; the oldest go first
+  // Ended episodes kept in memory, the oldest forgotten first: a 30-step episode's snapshots are
+  // about 1.6 MB of JSON.
+  std::size_t max_kept = 200;
 };
 
 class EpisodeManager {
@@ -37,8 +39,8 @@ class EpisodeManager {
   nlohmann::json create(const EpisodeRequest& request, const nlohmann::json& labels, bool manual);
   // {id, status, manual, labels, steps, result, last_snapshot}; 404 for an unknown id.
   [[nodiscard]] nlohmann::json get(const std::string& id) const;
-  // Every step's snapshot so far.
-  [[nodiscard]] nlohmann::json steps(const std::string& id) const;
+  // Every step's snapshot so far, as a JSON array's text.
+  [[nodiscard]] std::string steps(const std::string& id) const;
   // Newest first, without snapshots; status "" = any.
   [[nodiscard]] nlohmann::json list(const std::string& status, std::size_t offset,
                                     std::size_t limit) const;
