@@ -54,11 +54,16 @@ Response serveStatic(const std::filesystem::path& web_root, const std::string& u
 Response builtinIndexPage() {
   return {200, "text/html; charset=utf-8",
           "<!doctype html><html><head><meta charset=\"utf-8\"><title>actpermoma</title></head>"
-          "<body><h1>actpermoma planning server</h1><p>The browser UI is not installed "
-          "(start with <code>--web DIR</code> to serve it).</p><ul>"
-          "<li><a href=\"/api/health\">/api/health</a></li>"
-          "<li><a href=\"/api/openapi.json\">/api/openapi.json</a>: the API document</li>"
-          "</ul></body></html>"};
+          "<body><h1>actpermoma planning server</h1>"
+          "<p>The browser UI is not installed (start with <code>--web DIR</code> to serve it). "
+          "The REST API is described in <a href=\"/api/openapi.json\">/api/openapi.json</a>; "
+          "<a href=\"/api/health\">/api/health</a> says the server is up.</p>"
+          "<p>An episode from a shell:</p><pre>"
+          "curl -X POST $URL/api/scenes -d '{\"kind\": \"complex\", \"seed\": 7}'\n"
+          "curl -X POST $URL/api/episodes -d '{\"scene_id\": \"scene-1\", \"policy\": "
+          "\"actpermoma\"}'\n"
+          "curl $URL/api/episodes/episode-1\n"
+          "curl -X POST $URL/api/stop</pre></body></html>"};
 }
 
 }  // namespace apm::server
