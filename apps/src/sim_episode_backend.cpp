@@ -5,6 +5,7 @@
 #include "apm/experiments/episode_json.hpp"
 #include "apm/io/snapshot_json.hpp"
 #include "apm/server/api_error.hpp"
+#include "apm/sim/scene.hpp"
 #include "apm/sim/scene_json.hpp"
 
 namespace apm::app {
@@ -30,6 +31,24 @@ class SimEpisodeHandle final : public server::EpisodeHandle {
   std::unique_ptr<experiments::EpisodeSession> session_;
   nlohmann::json last_;
 };
+
+// The object a user's box picks: the one whose bounds hold the box's centre, else the one whose
+// bounds' centre is nearest it in the plane within 0.3 m (a box drawn a little off an object).
+int pickedObject(const sim::Scene& scene, const core::Aabb& box) {
+  const Eigen::Vector3d c = box.center();
+  int best = -1;
+  double best_d = 0.3;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const core::Aabb b = sim::objectWorldAabb(scene, i);
+    if (b.contains(c)) return static_cast<int>(i);
+    const double d = (b.center().head<2>() - c.head<2>()).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
 
 }  // namespace
 
@@ -64,7 +83,17 @@ std::unique_ptr<server::EpisodeHandle> SimEpisodeBackend::open(
   }
   if (const auto err = experiments::validateEpisodeSpec(spec); !err.empty())
     throw server::ApiError(422, "out_of_range", err, "policy");
-  return std::make_unique<SimEpisodeHandle>(runner()->open(scene, spec));
+  std::optional<core::Aabb> rough;
+  if (request.target) {
+    const auto& t = *request.target;
+    rough = core::Aabb{{t.min_m[0], t.min_m[1], t.min_m[2]}, {t.max_m[0], t.max_m[1], t.max_m[2]}};
+    const int picked = pickedObject(scene, *rough);
+    if (picked < 0)
+      throw server::ApiError(422, "out_of_range",
+                             "target: no object within 0.3 m of the box's centre", "target");
+    scene.target_index = picked;  // the judge scores the object the user picked
+  }
+  return std::make_unique<SimEpisodeHandle>(runner()->open(scene, spec, rough));
 }
 
 }  // namespace apm::app

@@ -1,6 +1,7 @@
 #include "episode_routes.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "apm/server/api_error.hpp"
@@ -53,9 +54,43 @@ SceneRecord sceneOf(const nlohmann::json& body, SceneRegistry& scenes) {
                        static_cast<std::uint64_t>(requiredInteger(scene, "seed", 0, kMaxSeed)));
 }
 
+std::array<double, 3> point3(const nlohmann::json& target, const char* field) {
+  const std::string name = std::string("target.") + field;
+  const auto it = target.find(field);
+  if (it == target.end()) throw ApiError(400, "bad_request", "missing field '" + name + "'", name);
+  if (!it->is_array() || it->size() != 3)
+    throw ApiError(400, "bad_request", name + " must be an array of 3 numbers (metres)", name);
+  std::array<double, 3> p{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!(*it)[i].is_number())
+      throw ApiError(400, "bad_request", name + " must be an array of 3 numbers (metres)", name);
+    p[i] = (*it)[i].get<double>();
+    if (!std::isfinite(p[i]) || std::abs(p[i]) > 100.0)
+      throw ApiError(422, "out_of_range", name + " must be finite and within 100 m", name);
+  }
+  return p;
+}
+
+// {"min_m": [x, y, z], "max_m": [x, y, z]}: at most 1 m on a side, min below max.
+TargetBox targetOf(const nlohmann::json& target) {
+  if (!target.is_object())
+    throw ApiError(400, "bad_request", "target must be an object {min_m, max_m}", "target");
+  for (const auto& [key, value] : target.items())
+    if (key != "min_m" && key != "max_m")
+      throw ApiError(400, "bad_request", "unknown field 'target." + key + "'", "target." + key);
+  TargetBox box{point3(target, "min_m"), point3(target, "max_m")};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double side = box.max_m[i] - box.min_m[i];
+    if (!(side > 0.0 && side <= 1.0))
+      throw ApiError(422, "out_of_range", "target.max_m - target.min_m must be in (0, 1] m on every axis",
+                     "target.max_m");
+  }
+  return box;
+}
+
 Response createEpisode(const Request& r, const ApiContext& c) {
-  const nlohmann::json body =
-      parseBodyObject(r.body, {"scene_id", "scene", "policy", "criterion", "seed", "manual"});
+  const nlohmann::json body = parseBodyObject(
+      r.body, {"scene_id", "scene", "policy", "criterion", "seed", "manual", "target"});
   const SceneRecord scene = sceneOf(body, *c.scenes);
   EpisodeRequest request;
   request.scene = scene.scene;
@@ -69,6 +104,7 @@ Response createEpisode(const Request& r, const ApiContext& c) {
     throw ApiError(422, "out_of_range", "criterion must be reference or physical", "criterion");
   if (body.contains("seed"))
     request.seed = static_cast<std::uint64_t>(requiredInteger(body, "seed", 0, kMaxSeed));
+  if (body.contains("target")) request.target = targetOf(body["target"]);
   bool manual = false;
   if (const auto it = body.find("manual"); it != body.end()) {
     if (!it->is_boolean()) throw ApiError(400, "bad_request", "manual must be a boolean", "manual");
@@ -138,13 +174,20 @@ void documentEpisodeRoutes(nlohmann::json& paths) {
                 {"policy", {{"type", "string"}, {"default", "actpermoma"}}},
                 {"criterion", {{"type", "string"}, {"enum", {"reference", "physical"}}}},
                 {"seed", {{"type", "integer"}, {"minimum", 0}}},
-                {"manual", {{"type", "boolean"}, {"default", false}}}}}}}}}}}}},
+                {"manual", {{"type", "boolean"}, {"default", false}}},
+                {"target",
+                 {{"type", "object"},
+                  {"description", "a rough target box (world, metres) instead of the scene's; the "
+                                  "object it covers becomes the target"},
+                  {"properties",
+                   {{"min_m", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}}},
+                    {"max_m", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}}}}}}}}}}}}}}}}},
       {"responses",
        {{"201", episode},
         {"400", err("malformed body, unknown field or wrong type")},
         {"401", err("a token is set and the request lacks it")},
         {"404", err("no such scene_id")},
-        {"422", err("unknown policy or criterion, seed out of range")},
+        {"422", err("unknown policy or criterion, seed or target out of range, no object at the target")},
         {"429", err("too many active episodes")}}}};
   paths["/api/episodes"]["get"] = {
       {"summary", "Episodes, newest first (?status=&offset=&limit=)"},

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "../episode/episode_test_util.hpp"
@@ -13,6 +14,8 @@
 #include "apm/server/api.hpp"
 #include "apm/server/api_error.hpp"
 #include "apm/server/http_server.hpp"
+#include "apm/sim/scene.hpp"
+#include "apm/sim/scene_json.hpp"
 
 namespace apm::app {
 namespace {
@@ -86,6 +89,42 @@ TEST(SimEpisodeBackend, AManualEpisodeStepsAndStops) {
   EXPECT_EQ(stopped["status"], "stopped");
   EXPECT_EQ(stopped["result"]["outcome"], "abort");
   EXPECT_EQ(stopped["result"]["detail"], "stopped after 2 steps");
+}
+
+TEST(SimEpisodeBackend, AUserBoxPicksTheObjectAndBecomesTheRoughTarget) {
+  SimServer s;
+  const auto scene = s.post("/api/scenes", R"({"kind": "complex", "seed": 3})");
+  const sim::Scene parsed = sim::sceneFromJson(scene["scene"]);
+  // A 10 cm box around an object other than the scene's target.
+  const std::size_t other = parsed.target_index == 0 ? 1 : 0;
+  const Eigen::Vector3d c = sim::objectWorldAabb(parsed, other).center();
+  const nlohmann::json target{{"min_m", {c.x() - 0.05, c.y() - 0.05, c.z() - 0.05}},
+                              {"max_m", {c.x() + 0.05, c.y() + 0.05, c.z() + 0.05}}};
+  const auto created = s.post("/api/episodes", nlohmann::json{{"scene_id", scene["id"]},
+                                                              {"policy", "random"},
+                                                              {"manual", true},
+                                                              {"target", target}}
+                                                   .dump());
+  ASSERT_TRUE(created.contains("id")) << created.dump();
+  const auto stepped = s.post("/api/episodes/" + created["id"].get<std::string>() + "/step", "{}");
+  // The robot starts 2 m from the picked box and looks at it.
+  const auto& base = stepped["last_snapshot"]["base"];
+  ASSERT_TRUE(base.is_object()) << stepped["last_snapshot"].dump().substr(0, 300);
+  const double dx = base["x_m"].get<double>() - c.x();
+  const double dy = base["y_m"].get<double>() - c.y();
+  EXPECT_NEAR(std::hypot(dx, dy), 2.0, 1e-6);
+
+  const nlohmann::json nowhere{{"min_m", {9.0, 9.0, 0.5}}, {"max_m", {9.1, 9.1, 0.6}}};
+  const auto missed = server::test::request(
+      s.http.port(), "POST", "/api/episodes",
+      nlohmann::json{{"scene_id", scene["id"]}, {"target", nowhere}}.dump());
+  EXPECT_EQ(missed.status, 422);
+  EXPECT_EQ(nlohmann::json::parse(missed.body)["error"]["field"], "target");
+  const nlohmann::json inverted{{"min_m", {1.0, 1.0, 1.0}}, {"max_m", {0.9, 1.1, 1.1}}};
+  const auto bad = server::test::request(
+      s.http.port(), "POST", "/api/episodes",
+      nlohmann::json{{"scene_id", scene["id"]}, {"target", inverted}}.dump());
+  EXPECT_EQ(bad.status, 422);
 }
 
 TEST(SimEpisodeBackend, AnUnreadableSceneIs422NamingTheScene) {

@@ -161,7 +161,13 @@ TEST(EpisodesApi, BadRequestsAreJsonErrorsNamingTheField) {
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "manual": "yes"})", 400, "manual"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1, "size": 2}})", 400, "scene.size"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "seed": -3})", 422, "seed"},
-                        Case{R"({"scene": {"kind": "kitchen", "seed": 1}})", 422, "kind"}}) {
+                        Case{R"({"scene": {"kind": "kitchen", "seed": 1}})", 422, "kind"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": [1, 2]})", 400, "target"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0]}})", 400, "target.max_m"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0], "max_m": [1, 1, 1]}})", 400, "target.min_m"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0], "max_m": [2, 1, 1]}})", 422, "target.max_m"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0], "max_m": [1e300, 1, 1]}})", 422, "target.max_m"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1], "colour": 1}})", 400, "target.colour"}}) {
     const auto r = s.post("/api/episodes", c.body);
     EXPECT_EQ(r.status, c.status) << c.body;
     const auto j = nlohmann::json::parse(r.body);

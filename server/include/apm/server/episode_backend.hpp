@@ -2,7 +2,9 @@
 // What the server asks of whatever runs episodes: apps/ gives it the episode loop over the
 // simulator's robot port; a real robot's adapter gives it the same loop over its own port.
 // Episodes and their snapshots travel as JSON (the episode log's schema).
+#include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,8 +27,15 @@ class EpisodeHandle {
   [[nodiscard]] virtual nlohmann::json lastSnapshot() const = 0;
 };
 
+// A rough target box in the world frame (metres), as a user draws it.
+struct TargetBox {
+  std::array<double, 3> min_m{};
+  std::array<double, 3> max_m{};
+};
+
 struct EpisodeRequest {
   nlohmann::json scene;           // the scene file format
+  std::optional<TargetBox> target;  // replaces the scene's rough target (and picks the object)
   std::string policy = "actpermoma";
   std::string criterion = "reference";
   std::uint64_t seed = 0;         // drives the policy's and the grasp's random streams
