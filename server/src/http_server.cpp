@@ -184,6 +184,10 @@ HttpServer::~HttpServer() { stop(); }
 
 void HttpServer::start() {
   Impl& s = *impl_;
+  {
+    std::lock_guard lock(s.mutex);
+    if (s.started) throw std::logic_error("HttpServer::start: already started");
+  }
   beast::error_code ec;
   const auto address = net::ip::make_address(s.config.host, ec);
   if (ec) throw std::runtime_error("cannot listen on '" + s.config.host + "': not an IP address");
@@ -213,13 +217,13 @@ void HttpServer::stop() {
     if (!s.started || s.stopping) return;
     s.stopping = true;
   }
-  net::post(s.ioc, [&s] {
-    beast::error_code ignored;
-    if (s.acceptor) s.acceptor->close(ignored);
-  });
   s.ioc.stop();
   for (std::thread& t : s.threads)
     if (t.joinable() && t.get_id() != std::this_thread::get_id()) t.join();
+  // The I/O threads are gone: nothing else touches the acceptor. Closing it frees the port even
+  // while this object lives on.
+  beast::error_code ignored;
+  if (s.acceptor) s.acceptor->close(ignored);
   {
     std::lock_guard lock(s.mutex);
     s.finished = true;

@@ -210,11 +210,12 @@ TEST(HttpServer, StopReturnsWithAClientConnectedAndFreesThePort) {
   idle.connect({boost::asio::ip::make_address("127.0.0.1"), port});
   s->http.stop();
   s->http.stop();  // idempotent
-  s.reset();
+  EXPECT_THROW(s->http.start(), std::logic_error);
   ServerConfig again = testConfig();
   again.port = port;
-  RunningServer rebound(again);  // the port is free again
+  RunningServer rebound(again);  // the port is free again, with the stopped server still alive
   EXPECT_EQ(request(rebound.port(), "GET", "/api/health").status, 200);
+  s.reset();
 }
 
 TEST(HttpServer, AnUnusableConfigOrAddressIsAnError) {

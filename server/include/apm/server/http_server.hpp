@@ -22,11 +22,13 @@ class HttpServer {
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
 
-  // Binds host:port and starts the I/O threads. Throws std::runtime_error if it cannot bind.
+  // Binds host:port and starts the I/O threads. Throws std::runtime_error if it cannot bind,
+  // std::logic_error when called a second time (a stopped server is not restarted).
   void start();
   // The bound port (the chosen one when the config asked for 0).
   [[nodiscard]] std::uint16_t port() const;
-  // Idempotent.
+  // Stops the I/O threads, drops every session and closes the listener (the port is free once
+  // it returns). Idempotent.
   void stop();
   // Blocks until stop() has finished.
   void wait();
