@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apm/server/http_server.hpp"
-#include "fake_scene_source.hpp"
+#include "fake_backends.hpp"
 #include "http_client.hpp"
 
 namespace apm::server {
