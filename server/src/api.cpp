@@ -5,6 +5,7 @@
 
 #include "apm/server/api_error.hpp"
 #include "apm/server/request_json.hpp"
+#include "api_shared.hpp"
 #include "episode_routes.hpp"
 
 namespace apm::server {
@@ -23,17 +24,6 @@ nlohmann::json errorSchema() {
                 {"field", {{"type", "string"}}}}}}}}}};
 }
 
-nlohmann::json jsonResponse(const std::string& description, const std::string& schema_ref) {
-  return {{"description", description},
-          {"content", {{"application/json", {{"schema", {{"$ref", schema_ref}}}}}}}};
-}
-
-nlohmann::json errorResponseDoc(const std::string& description) {
-  return jsonResponse(description, "#/components/schemas/Error");
-}
-
-constexpr std::int64_t kMaxSeed = (std::int64_t{1} << 53) - 1;  // exact in a JSON double
-
 nlohmann::json sceneSchema() {
   return {{"type", "object"},
           {"required", {"id", "kind", "seed", "scene"}},
@@ -47,9 +37,6 @@ nlohmann::json sceneSchema() {
                               "target_index, target_rough_box, robot_start"}}}}}};
 }
 
-Response json(int status, const nlohmann::json& body) {
-  return {status, "application/json", body.dump()};
-}
 
 }  // namespace
 
@@ -57,7 +44,7 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
   nlohmann::json paths;
   paths["/api/health"]["get"] = {
       {"summary", "Liveness: the server's version, commit and uptime"},
-      {"responses", {{"200", jsonResponse("the server is up", "#/components/schemas/Health")}}}};
+      {"responses", {{"200", jsonResponseDoc("the server is up", "#/components/schemas/Health")}}}};
   paths["/api/openapi.json"]["get"] = {
       {"summary", "This document"},
       {"responses", {{"200", {{"description", "the OpenAPI 3 document"}}}}}};
@@ -76,7 +63,7 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
                {{"kind", {{"type", "string"}, {"enum", {"simple", "complex", "complex_hard"}}}},
                 {"seed", {{"type", "integer"}, {"minimum", 0}, {"maximum", kMaxSeed}}}}}}}}}}}}},
       {"responses",
-       {{"201", jsonResponse("the scene, with its id", "#/components/schemas/Scene")},
+       {{"201", jsonResponseDoc("the scene, with its id", "#/components/schemas/Scene")},
         {"400", errorResponseDoc("malformed body, unknown field or wrong type")},
         {"401", errorResponseDoc("a token is set and the request lacks it")},
         {"413", errorResponseDoc("body too large")},
@@ -84,11 +71,9 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
         {"429", errorResponseDoc("the server holds too many scenes")}}}};
   paths["/api/scenes/{id}"]["get"] = {
       {"summary", "A scene created earlier"},
-      {"parameters",
-       nlohmann::json::array(
-           {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}})},
+      {"parameters", idPathParameterDoc()},
       {"responses",
-       {{"200", jsonResponse("the scene", "#/components/schemas/Scene")},
+       {{"200", jsonResponseDoc("the scene", "#/components/schemas/Scene")},
         {"404", errorResponseDoc("no scene with that id")}}}};
   documentEpisodeRoutes(paths);
   return {{"openapi", "3.0.3"},
@@ -140,13 +125,13 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
         const nlohmann::json body = parseBodyObject(r.body, {"kind", "seed"});
         const std::string kind = requiredString(body, "kind");
         const auto seed = static_cast<std::uint64_t>(requiredInteger(body, "seed", 0, kMaxSeed));
-        return json(201, scenes->create(kind, seed).toJson());
+        return jsonReply(201, scenes->create(kind, seed).toJson());
       },
       /*mutating=*/true);
   router->add("GET", "/api/scenes/{id}", [scenes](const Request& r) {
     const auto record = scenes->find(r.params.at("id"));
     if (!record) throw ApiError(404, "not_found", "no scene '" + r.params.at("id") + "'", "id");
-    return json(200, record->toJson());
+    return jsonReply(200, record->toJson());
   });
   addEpisodeRoutes(*router, context);
   return router;

@@ -6,15 +6,10 @@
 
 #include "apm/server/api_error.hpp"
 #include "apm/server/request_json.hpp"
+#include "api_shared.hpp"
 
 namespace apm::server {
 namespace {
-
-constexpr std::int64_t kMaxSeed = (std::int64_t{1} << 53) - 1;
-
-Response json(int status, const nlohmann::json& body) {
-  return {status, "application/json", body.dump()};
-}
 
 std::size_t queryCount(const Request& r, const char* name, std::size_t fallback, std::size_t max) {
   const auto it = r.query.find(name);
@@ -113,7 +108,7 @@ Response createEpisode(const Request& r, const ApiContext& c) {
   const nlohmann::json labels{{"policy", request.policy}, {"criterion", request.criterion},
                               {"scene_id", scene.id},     {"scene_kind", scene.kind},
                               {"scene_seed", scene.seed}, {"seed", request.seed}};
-  return json(201, c.episodes->create(request, labels, manual));
+  return jsonReply(201, c.episodes->create(request, labels, manual));
 }
 
 }  // namespace
@@ -124,17 +119,17 @@ void addEpisodeRoutes(Router& router, const ApiContext& context) {
   router.add("POST", "/api/episodes", [c](const Request& r) { return createEpisode(r, c); }, true);
   router.add("GET", "/api/episodes", [m](const Request& r) {
     const auto status = r.query.count("status") ? r.query.at("status") : std::string();
-    return json(200, m->list(status, queryCount(r, "offset", 0, 1'000'000),
+    return jsonReply(200, m->list(status, queryCount(r, "offset", 0, 1'000'000),
                              queryCount(r, "limit", 50, 500)));
   });
   router.add("GET", "/api/episodes/{id}",
-             [m](const Request& r) { return json(200, m->get(r.params.at("id"))); });
+             [m](const Request& r) { return jsonReply(200, m->get(r.params.at("id"))); });
   router.add("GET", "/api/episodes/{id}/steps",
              [m](const Request& r) { return Response{200, "application/json", m->steps(r.params.at("id"))}; });
   router.add("POST", "/api/episodes/{id}/step",
-             [m](const Request& r) { return json(200, m->step(r.params.at("id"))); }, true);
+             [m](const Request& r) { return jsonReply(200, m->step(r.params.at("id"))); }, true);
   router.add("POST", "/api/episodes/{id}/stop",
-             [m](const Request& r) { return json(200, m->stop(r.params.at("id"))); }, true);
+             [m](const Request& r) { return jsonReply(200, m->stop(r.params.at("id"))); }, true);
   router.add(
       "DELETE", "/api/episodes/{id}",
       [m](const Request& r) {
@@ -143,19 +138,14 @@ void addEpisodeRoutes(Router& router, const ApiContext& context) {
       },
       true);
   router.add("POST", "/api/stop",
-             [m](const Request&) { return json(200, {{"stopped", m->stopAll()}}); }, true);
+             [m](const Request&) { return jsonReply(200, {{"stopped", m->stopAll()}}); }, true);
 }
 
 void documentEpisodeRoutes(nlohmann::json& paths) {
-  const nlohmann::json error{{"$ref", "#/components/schemas/Error"}};
-  auto err = [&error](const char* d) {
-    return nlohmann::json{{"description", d}, {"content", {{"application/json", {{"schema", error}}}}}};
-  };
   const nlohmann::json episode{{"description", "the episode: id, status (queued, running, paused, "
                                                "finished, stopped, error), manual, labels, steps, "
                                                "result (the episode record), last_snapshot"}};
-  const nlohmann::json id_param = nlohmann::json::array(
-      {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}});
+  const nlohmann::json id_param = idPathParameterDoc();
   const nlohmann::json bearer = nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
   paths["/api/episodes"]["post"] = {
       {"summary", "Start an episode on a scene (scene_id, or scene {kind, seed}); manual waits "
@@ -184,37 +174,37 @@ void documentEpisodeRoutes(nlohmann::json& paths) {
                     {"max_m", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}}}}}}}}}}}}}}}}},
       {"responses",
        {{"201", episode},
-        {"400", err("malformed body, unknown field or wrong type")},
-        {"401", err("a token is set and the request lacks it")},
-        {"404", err("no such scene_id")},
-        {"422", err("unknown policy or criterion, seed or target out of range, no object at the target")},
-        {"429", err("too many active episodes")}}}};
+        {"400", errorResponseDoc("malformed body, unknown field or wrong type")},
+        {"401", errorResponseDoc("a token is set and the request lacks it")},
+        {"404", errorResponseDoc("no such scene_id")},
+        {"422", errorResponseDoc("unknown policy or criterion, seed or target out of range, no object at the target")},
+        {"429", errorResponseDoc("too many active episodes")}}}};
   paths["/api/episodes"]["get"] = {
       {"summary", "Episodes, newest first (?status=&offset=&limit=)"},
-      {"responses", {{"200", {{"description", "{total, offset, episodes}"}}}, {"400", err("bad query")}, {"422", err("offset or limit out of range")}}}};
+      {"responses", {{"200", {{"description", "{total, offset, episodes}"}}}, {"400", errorResponseDoc("bad query")}, {"422", errorResponseDoc("offset or limit out of range")}}}};
   paths["/api/episodes/{id}"]["get"] = {
       {"summary", "One episode with its last snapshot"},
       {"parameters", id_param},
-      {"responses", {{"200", episode}, {"404", err("no such episode")}}}};
+      {"responses", {{"200", episode}, {"404", errorResponseDoc("no such episode")}}}};
   paths["/api/episodes/{id}"]["delete"] = {
       {"summary", "Forget an ended episode"},
       {"security", bearer},
       {"parameters", id_param},
-      {"responses", {{"204", {{"description", "forgotten"}}}, {"404", err("no such episode")}, {"409", err("still active")}}}};
+      {"responses", {{"204", {{"description", "forgotten"}}}, {"404", errorResponseDoc("no such episode")}, {"409", errorResponseDoc("still active")}}}};
   paths["/api/episodes/{id}/steps"]["get"] = {
       {"summary", "Every step's snapshot so far (the episode log's schema)"},
       {"parameters", id_param},
-      {"responses", {{"200", {{"description", "array of snapshots"}}}, {"404", err("no such episode")}}}};
+      {"responses", {{"200", {{"description", "array of snapshots"}}}, {"404", errorResponseDoc("no such episode")}}}};
   paths["/api/episodes/{id}/step"]["post"] = {
       {"summary", "One planning step of a manual episode"},
       {"security", bearer},
       {"parameters", id_param},
-      {"responses", {{"200", episode}, {"404", err("no such episode")}, {"409", err("not manual, ended, or stepping")}}}};
+      {"responses", {{"200", episode}, {"404", errorResponseDoc("no such episode")}, {"409", errorResponseDoc("not manual, ended, or stepping")}}}};
   paths["/api/episodes/{id}/stop"]["post"] = {
       {"summary", "Halt an episode (the robot stops; the episode ends before its next command)"},
       {"security", bearer},
       {"parameters", id_param},
-      {"responses", {{"200", episode}, {"404", err("no such episode")}, {"409", err("already ended")}}}};
+      {"responses", {{"200", episode}, {"404", errorResponseDoc("no such episode")}, {"409", errorResponseDoc("already ended")}}}};
   paths["/api/stop"]["post"] = {
       {"summary", "Halt every active episode at once"},
       {"security", bearer},

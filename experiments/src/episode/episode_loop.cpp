@@ -35,7 +35,6 @@ EpisodeLoop::EpisodeLoop(core::RobotPort& robot, core::Policy& policy,
     : robot_(&robot), policy_(&policy), target_W_(target_W), config_(config) {
   if (config_.max_views < 1) throw std::invalid_argument("EpisodeLoop: max_views must be >= 1");
   if (!(config_.back_off_m >= 0.0)) throw std::invalid_argument("EpisodeLoop: back_off_m must be >= 0");
-  result_.spec.criterion = config_.criterion;
 }
 
 bool EpisodeLoop::step(core::StepSnapshot* snapshot) {
