@@ -76,7 +76,6 @@ EpisodeResult EpisodeRunner::runScene(const sim::Scene& scene, const EpisodeSpec
 }
 
 struct EpisodeSession::Impl {
-  sim::Scene scene;
   core::Aabb rough_W;
   EpisodeSpec spec;
   std::string config_json;
@@ -105,7 +104,6 @@ void EpisodeSession::runToEnd(EpisodeLog* log) {
 void EpisodeSession::stop() { impl_->loop->stop(); }
 bool EpisodeSession::finished() const { return impl_->loop->finished(); }
 bool EpisodeSession::stoppedByUser() const { return impl_->loop->stoppedByUser(); }
-const sim::Scene& EpisodeSession::scene() const { return impl_->scene; }
 const core::Aabb& EpisodeSession::roughTarget() const { return impl_->rough_W; }
 
 EpisodeResult EpisodeSession::result() const {
@@ -121,7 +119,6 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
     const std::optional<core::Aabb>& rough_target_W) const {
   const auto t_setup = Clock::now();
   auto s = std::make_unique<EpisodeSession::Impl>();
-  s->scene = scene;
   s->spec = spec;
   s->rough_W = rough_target_W.value_or(scene.target_rough_box);
   if (!s->rough_W.min_m.allFinite() || !s->rough_W.max_m.allFinite() ||

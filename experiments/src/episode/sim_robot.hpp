@@ -43,9 +43,6 @@ class SimRobot final : public core::RobotPort {
   void stop() override { stopped_.store(true); }
   [[nodiscard]] bool stopped() const override { return stopped_.load(); }
 
-  [[nodiscard]] const SimRobotConfig& config() const { return config_; }
-  [[nodiscard]] const sim::Scene& scene() const { return scene_; }
-
  private:
   std::shared_ptr<const robot::TiagoModel> model_;
   std::shared_ptr<const robot::ReachabilityMap> reachability_;

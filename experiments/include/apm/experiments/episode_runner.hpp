@@ -60,7 +60,6 @@ class EpisodeSession {
   // The episode so far (final once finished()): spec, outcome, metrics, attempts, the full
   // configuration and the commit; wall_s counts setup and steps, not time between steps.
   [[nodiscard]] EpisodeResult result() const;
-  [[nodiscard]] const sim::Scene& scene() const;
   // The rough target the policy was given.
   [[nodiscard]] const core::Aabb& roughTarget() const;
 
