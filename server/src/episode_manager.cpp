@@ -27,7 +27,7 @@ struct EpisodeManager::Episode {
   nlohmann::json last_snapshot;
   // Serialised once: compact text is ~5x smaller than the parsed tree, and it is what a reader
   // is sent anyway.
-  std::vector<std::string> snapshots;
+  std::vector<std::shared_ptr<const std::string>> snapshots;
 
   std::string currentStatus() const {
     std::lock_guard lock(view_mutex);
@@ -41,27 +41,38 @@ struct EpisodeManager::Episode {
     if (with_snapshot) v["last_snapshot"] = last_snapshot;
     return v;
   }
-  // After a step (or a stop): copies what the handle holds and sets the status.
-  void publish(bool stepped) {
+  // After a step (or a stop): copies what the handle holds and sets the status. Returns the
+  // new snapshot's text (null when none was taken).
+  std::shared_ptr<const std::string> publish(bool stepped) {
     nlohmann::json r = handle->result();
     nlohmann::json snap = stepped ? handle->lastSnapshot() : nlohmann::json();
+    auto text = stepped ? std::make_shared<const std::string>(snap.dump()) : nullptr;
     std::lock_guard lock(view_mutex);
     result = std::move(r);
     if (stepped) {
-      snapshots.push_back(snap.dump());
+      snapshots.push_back(text);
       last_snapshot = std::move(snap);
     }
     if (handle->finished())
       status = handle->stoppedByUser() ? "stopped" : "finished";
     else
       status = manual ? "paused" : "running";
+    return text;
   }
   void fail(const std::string& message) {
     std::lock_guard lock(view_mutex);
     status = "error";
     error = message;
   }
+  std::size_t stepCount() const {
+    std::lock_guard lock(view_mutex);
+    return snapshots.size();
+  }
 };
+
+void EpisodeManager::notify(const EpisodeEvent& event) const {
+  for (const auto& listener : config_.listeners) listener->onEpisodeEvent(event);
+}
 
 EpisodeManager::EpisodeManager(std::shared_ptr<const EpisodeBackend> backend,
                                EpisodeManagerConfig config)
@@ -89,6 +100,7 @@ nlohmann::json EpisodeManager::create(const EpisodeRequest& request, const nlohm
   e->handle = backend_->open(request);  // may be slow: outside the lock
   e->status = manual ? "paused" : "queued";
   e->result = e->handle->result();
+  nlohmann::json view;
   {
     std::lock_guard lock(mutex_);
     std::size_t active = 0;
@@ -100,6 +112,9 @@ nlohmann::json EpisodeManager::create(const EpisodeRequest& request, const nlohm
     e->id = "episode-" + std::to_string(next_id_++);
     episodes_[e->id] = e;
     order_.push_back(e->id);
+    view = e->view(false);
+    // Told before a worker can take a step, so every listener hears Created first.
+    notify({EpisodeEvent::Kind::Created, e->id, view, toJson(request), nullptr, 0});
     if (!manual) queue_.push_back(e);
     forgetOldest();
   }
@@ -120,13 +135,13 @@ std::string EpisodeManager::steps(const std::string& id) const {
   const auto e = find(id);
   std::lock_guard lock(e->view_mutex);
   std::size_t size = 2;
-  for (const std::string& s : e->snapshots) size += s.size() + 1;
+  for (const auto& s : e->snapshots) size += s->size() + 1;
   std::string out;
   out.reserve(size);
   out += '[';
   for (std::size_t i = 0; i < e->snapshots.size(); ++i) {
     if (i > 0) out += ',';
-    out += e->snapshots[i];
+    out += *e->snapshots[i];
   }
   out += ']';
   return out;
@@ -148,13 +163,20 @@ nlohmann::json EpisodeManager::list(const std::string& status, std::size_t offse
   return {{"total", matching.size()}, {"offset", offset}, {"episodes", page}};
 }
 
+// Caller holds e.step_mutex, so the events of one episode leave in order.
 void EpisodeManager::runStep(Episode& e) {
+  std::shared_ptr<const std::string> snapshot;
   try {
     const bool stepped = e.handle->step();
-    e.publish(stepped);
+    snapshot = e.publish(stepped);
   } catch (const std::exception& ex) {
     e.fail(ex.what());
   }
+  const nlohmann::json view = e.view(false);
+  if (snapshot)
+    notify({EpisodeEvent::Kind::Stepped, e.id, view, nullptr, snapshot, e.stepCount() - 1});
+  if (!isActive(view.at("status").get<std::string>()))
+    notify({EpisodeEvent::Kind::Ended, e.id, view, nullptr, nullptr, 0});
 }
 
 nlohmann::json EpisodeManager::step(const std::string& id) {
@@ -192,9 +214,12 @@ void EpisodeManager::remove(const std::string& id) {
   const auto e = find(id);
   if (isActive(e->currentStatus()))
     throw ApiError(409, "conflict", "episode '" + id + "' is " + e->currentStatus() + "; stop it first");
-  std::lock_guard lock(mutex_);
-  episodes_.erase(id);
-  std::erase(order_, id);
+  {
+    std::lock_guard lock(mutex_);
+    episodes_.erase(id);
+    std::erase(order_, id);
+  }
+  notify({EpisodeEvent::Kind::Removed, id, nullptr, nullptr, nullptr, 0});
 }
 
 std::size_t EpisodeManager::stopAll() {

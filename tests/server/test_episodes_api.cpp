@@ -82,7 +82,7 @@ TEST(EpisodesApi, AManualEpisodeWaitsForEachStep) {
 }
 
 TEST(EpisodesApi, StopHaltsOneAndStopAllHaltsEvery) {
-  EpisodesServer s(/*steps=*/100000, /*step_ms=*/2, {/*workers=*/2, 8, 1000});
+  EpisodesServer s(/*steps=*/100000, /*step_ms=*/2, {/*workers=*/2, 8, 1000, {}});
   const std::string a = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})"));
   const std::string b = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 2}})"));
   const std::string m = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 3}, "manual": true})"));
@@ -98,7 +98,7 @@ TEST(EpisodesApi, StopHaltsOneAndStopAllHaltsEvery) {
 }
 
 TEST(EpisodesApi, TooManyActiveEpisodesIs429) {
-  EpisodesServer s(100000, 1, {1, 2, 1000});
+  EpisodesServer s(100000, 1, {1, 2, 1000, {}});
   for (int i = 0; i < 2; ++i)
     EXPECT_EQ(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})").status, 201);
   const auto r = s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})");
@@ -133,7 +133,7 @@ TEST(EpisodesApi, DeleteForgetsOnlyEndedEpisodes) {
 }
 
 TEST(EpisodesApi, OnlyTheNewestEndedEpisodesAreKept) {
-  EpisodesServer s(3, 1, {1, 8, 2});
+  EpisodesServer s(3, 1, {1, 8, 2, {}});
   std::vector<std::string> ids;
   for (int i = 0; i < 3; ++i) {
     ids.push_back(idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})")));

@@ -41,6 +41,9 @@ struct EpisodeRequest {
   std::uint64_t seed = 0;         // drives the policy's and the grasp's random streams
 };
 
+// The request as stored and replayed: {scene, target?, policy, criterion, seed}.
+[[nodiscard]] nlohmann::json toJson(const EpisodeRequest& request);
+
 class EpisodeBackend {
  public:
   virtual ~EpisodeBackend() = default;

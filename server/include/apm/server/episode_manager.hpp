@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apm/server/episode_backend.hpp"
+#include "apm/server/episode_listener.hpp"
 
 namespace apm::server {
 
@@ -25,6 +26,8 @@ struct EpisodeManagerConfig {
   // Ended episodes kept in memory, the oldest forgotten first: a 30-step episode's snapshots are
   // about 1.6 MB of JSON.
   std::size_t max_kept = 200;
+  // Told of every creation, step, end and removal (the database, the WebSocket hub).
+  std::vector<std::shared_ptr<EpisodeListener>> listeners;
 };
 
 class EpisodeManager {
@@ -61,6 +64,7 @@ class EpisodeManager {
   void workerLoop();
   void runStep(Episode& e);
   void forgetOldest();
+  void notify(const EpisodeEvent& event) const;
 
   std::shared_ptr<const EpisodeBackend> backend_;
   EpisodeManagerConfig config_;

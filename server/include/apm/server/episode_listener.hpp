@@ -1,0 +1,35 @@
+#pragma once
+// Told of every change to an episode: the server's database and its WebSocket hub listen.
+// Called on the thread that made the change (an episode worker or a request's I/O thread), in
+// order per episode (a step's event follows the previous step's), so it must be short and must
+// not throw. A step's snapshot text is built once and shared by every listener.
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace apm::server {
+
+struct EpisodeEvent {
+  enum class Kind {
+    Created,  // queued or paused; `request` holds what it runs (scene, target, policy, ...)
+    Stepped,  // one more snapshot; `snapshot` is its JSON text, `step_index` its place
+    Ended,    // finished, stopped or error: the view is final
+    Removed,  // DELETE: forget it
+  };
+  Kind kind = Kind::Created;
+  std::string id;
+  nlohmann::json view;     // {id, status, manual, labels, steps, result, error?}; null for Removed
+  nlohmann::json request;  // Created only
+  std::shared_ptr<const std::string> snapshot;  // Stepped only
+  std::size_t step_index = 0;                   // Stepped only
+};
+
+class EpisodeListener {
+ public:
+  virtual ~EpisodeListener() = default;
+  virtual void onEpisodeEvent(const EpisodeEvent& event) noexcept = 0;
+};
+
+}  // namespace apm::server
