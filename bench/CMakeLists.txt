@@ -26,3 +26,13 @@ if(APM_BENCH_PLANNER_SOURCES)
     target_compile_definitions(bench_planner PRIVATE APM_BENCH_WITH_ROBOT)
   endif()
 endif()
+# bench_server: REST latency under load and WebSocket step delivery to many subscribers (loopback).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_server.cpp AND TARGET apm_server)
+  add_executable(bench_server bench_server.cpp)
+  target_link_libraries(bench_server PRIVATE apm_server benchmark::benchmark apm_warnings)
+endif()
+# bench_render: the server's offscreen renders of an episode step (OSMesa), per view.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_render.cpp AND TARGET apm_app)
+  add_executable(bench_render bench_render.cpp)
+  target_link_libraries(bench_render PRIVATE apm_app benchmark::benchmark apm_warnings)
+endif()

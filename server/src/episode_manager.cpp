@@ -17,6 +17,7 @@ struct EpisodeManager::Episode {
   std::string id;
   bool manual = false;
   nlohmann::json labels;
+  nlohmann::json request;  // toJson(EpisodeRequest)
   std::unique_ptr<EpisodeHandle> handle;
   std::mutex step_mutex;  // one stepper at a time
   // Published after every step, so readers never wait for one.
@@ -97,6 +98,7 @@ nlohmann::json EpisodeManager::create(const EpisodeRequest& request, const nlohm
   auto e = std::make_shared<Episode>();
   e->manual = manual;
   e->labels = labels;
+  e->request = toJson(request);
   e->handle = backend_->open(request);  // may be slow: outside the lock
   e->status = manual ? "paused" : "queued";
   e->result = e->handle->result();
@@ -114,7 +116,7 @@ nlohmann::json EpisodeManager::create(const EpisodeRequest& request, const nlohm
     order_.push_back(e->id);
     view = e->view(false);
     // Told before a worker can take a step, so every listener hears Created first.
-    notify({EpisodeEvent::Kind::Created, e->id, view, toJson(request), nullptr, 0});
+    notify({EpisodeEvent::Kind::Created, e->id, view, e->request, nullptr, 0});
     if (!manual) queue_.push_back(e);
     forgetOldest();
   }
@@ -145,6 +147,12 @@ std::string EpisodeManager::steps(const std::string& id) const {
   }
   out += ']';
   return out;
+}
+
+EpisodeLog EpisodeManager::log(const std::string& id) const {
+  const auto e = find(id);
+  std::lock_guard lock(e->view_mutex);
+  return {e->request, e->snapshots};
 }
 
 nlohmann::json EpisodeManager::list(const std::string& status, std::size_t offset,

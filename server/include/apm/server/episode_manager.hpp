@@ -30,6 +30,12 @@ struct EpisodeManagerConfig {
   std::vector<std::shared_ptr<EpisodeListener>> listeners;
 };
 
+// What an episode ran and what it saw so far: enough to draw any of its steps again.
+struct EpisodeLog {
+  nlohmann::json request;  // toJson(EpisodeRequest): scene, target, policy, criterion, seed
+  std::vector<std::shared_ptr<const std::string>> snapshots;  // JSON texts, in step order
+};
+
 class EpisodeManager {
  public:
   EpisodeManager(std::shared_ptr<const EpisodeBackend> backend, EpisodeManagerConfig config = {});
@@ -44,6 +50,8 @@ class EpisodeManager {
   [[nodiscard]] nlohmann::json get(const std::string& id) const;
   // Every step's snapshot so far, as a JSON array's text.
   [[nodiscard]] std::string steps(const std::string& id) const;
+  // The request and the snapshots so far; 404 for an unknown id.
+  [[nodiscard]] EpisodeLog log(const std::string& id) const;
   // Newest first, without snapshots; status "" = any.
   [[nodiscard]] nlohmann::json list(const std::string& status, std::size_t offset,
                                     std::size_t limit) const;
