@@ -7,6 +7,7 @@
 #include "apm/server/request_json.hpp"
 #include "api_shared.hpp"
 #include "episode_routes.hpp"
+#include "sweep_routes.hpp"
 
 namespace apm::server {
 namespace {
@@ -76,6 +77,7 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
        {{"200", jsonResponseDoc("the scene", "#/components/schemas/Scene")},
         {"404", errorResponseDoc("no scene with that id")}}}};
   documentEpisodeRoutes(paths);
+  documentSweepRoutes(paths);
   return {{"openapi", "3.0.3"},
           {"info",
            {{"title", "actpermoma planning server"},
@@ -94,7 +96,13 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
                  {{"status", {{"type", "string"}, {"enum", {"ok"}}}},
                   {"version", {{"type", "string"}}},
                   {"commit", {{"type", "string"}}},
-                  {"uptime_s", {{"type", "number"}}}}}}}}},
+                  {"uptime_s", {{"type", "number"}}},
+                  {"database",
+                   {{"type", "object"},
+                    {"description", "the server's database file and how many writes failed"},
+                    {"properties",
+                     {{"path", {{"type", "string"}}},
+                      {"write_errors", {{"type", "integer"}}}}}}}}}}}}},
             {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
 }
 
@@ -104,15 +112,15 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
   const ApiInfo& info = context.info;
   auto router = std::make_shared<Router>();
   const auto started = std::chrono::steady_clock::now();
-  router->add("GET", "/api/health", [info, started](const Request&) {
+  const std::shared_ptr<ServerStore> store = context.store;
+  router->add("GET", "/api/health", [info, started, store](const Request&) {
     const double uptime_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return Response{200, "application/json",
-                    nlohmann::json{{"status", "ok"},
-                                   {"version", info.version},
-                                   {"commit", info.commit},
-                                   {"uptime_s", uptime_s}}
-                        .dump()};
+    nlohmann::json health{
+        {"status", "ok"}, {"version", info.version}, {"commit", info.commit}, {"uptime_s", uptime_s}};
+    if (store)
+      health["database"] = {{"path", store->path().string()}, {"write_errors", store->writeErrors()}};
+    return jsonReply(200, health);
   });
   const std::string document = openApiDocument(info).dump(1);
   router->add("GET", "/api/openapi.json", [document](const Request&) {
@@ -134,6 +142,7 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
     return jsonReply(200, record->toJson());
   });
   addEpisodeRoutes(*router, context);
+  addSweepRoutes(*router, context.sweeps);
   return router;
 }
 

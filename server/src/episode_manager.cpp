@@ -80,6 +80,12 @@ EpisodeManager::EpisodeManager(std::shared_ptr<const EpisodeBackend> backend,
     : backend_(std::move(backend)), config_(config) {
   if (!backend_) throw std::invalid_argument("EpisodeManager: no backend");
   if (config_.workers < 1) throw std::invalid_argument("EpisodeManager: workers must be >= 1");
+  if (config_.store) {
+    config_.store->endInterruptedEpisodes();
+    next_id_ = config_.store->lastEpisodeNumber() + 1;
+    // The database hears of a change before anyone who might ask it about that change.
+    config_.listeners.insert(config_.listeners.begin(), config_.store);
+  }
   for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { workerLoop(); });
 }
 
@@ -124,17 +130,40 @@ nlohmann::json EpisodeManager::create(const EpisodeRequest& request, const nlohm
   return e->view(true);
 }
 
-std::shared_ptr<EpisodeManager::Episode> EpisodeManager::find(const std::string& id) const {
+std::shared_ptr<EpisodeManager::Episode> EpisodeManager::findInMemory(const std::string& id) const {
   std::lock_guard lock(mutex_);
   const auto it = episodes_.find(id);
-  if (it == episodes_.end()) throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
-  return it->second;
+  return it == episodes_.end() ? nullptr : it->second;
 }
 
-nlohmann::json EpisodeManager::get(const std::string& id) const { return find(id)->view(true); }
+std::shared_ptr<EpisodeManager::Episode> EpisodeManager::find(const std::string& id) const {
+  auto e = findInMemory(id);
+  if (!e) endedConflict(id);
+  return e;
+}
+
+void EpisodeManager::endedConflict(const std::string& id) const {
+  if (config_.store)
+    if (const auto view = config_.store->episodeView(id, false))
+      throw ApiError(409, "conflict",
+                     "episode '" + id + "' has ended (" + view->value("status", "") + ")");
+  throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
+}
+
+nlohmann::json EpisodeManager::get(const std::string& id) const {
+  if (const auto e = findInMemory(id)) return e->view(true);
+  if (config_.store)
+    if (auto view = config_.store->episodeView(id, true)) return std::move(*view);
+  throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
+}
 
 std::string EpisodeManager::steps(const std::string& id) const {
-  const auto e = find(id);
+  const auto e = findInMemory(id);
+  if (!e) {
+    if (config_.store)
+      if (auto text = config_.store->episodeSteps(id)) return std::move(*text);
+    throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
+  }
   std::lock_guard lock(e->view_mutex);
   std::size_t size = 2;
   for (const auto& s : e->snapshots) size += s->size() + 1;
@@ -150,13 +179,20 @@ std::string EpisodeManager::steps(const std::string& id) const {
 }
 
 EpisodeLog EpisodeManager::log(const std::string& id) const {
-  const auto e = find(id);
+  const auto e = findInMemory(id);
+  if (!e) {
+    if (config_.store)
+      if (auto stored = config_.store->episodeLog(id)) return std::move(*stored);
+    throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
+  }
   std::lock_guard lock(e->view_mutex);
   return {e->request, e->snapshots};
 }
 
 nlohmann::json EpisodeManager::list(const std::string& status, std::size_t offset,
                                     std::size_t limit) const {
+  // The database holds every episode (the active ones up to their last step).
+  if (config_.store) return config_.store->listEpisodes(status, offset, limit);
   std::vector<std::shared_ptr<Episode>> matching;
   {
     std::lock_guard lock(mutex_);
@@ -219,7 +255,11 @@ nlohmann::json EpisodeManager::stop(const std::string& id) {
 }
 
 void EpisodeManager::remove(const std::string& id) {
-  const auto e = find(id);
+  const auto e = findInMemory(id);
+  if (!e) {
+    if (config_.store && config_.store->removeEpisode(id)) return;
+    throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
+  }
   if (isActive(e->currentStatus()))
     throw ApiError(409, "conflict", "episode '" + id + "' is " + e->currentStatus() + "; stop it first");
   {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "apm/server/api_error.hpp"
+#include "apm/server/server_store.hpp"
 
 namespace apm::server {
 
@@ -11,9 +12,11 @@ nlohmann::json SceneRecord::toJson() const {
   return {{"id", id}, {"kind", kind}, {"seed", seed}, {"scene", scene}};
 }
 
-SceneRegistry::SceneRegistry(std::shared_ptr<const SceneSource> source, std::size_t max_scenes)
-    : source_(std::move(source)), max_scenes_(max_scenes) {
+SceneRegistry::SceneRegistry(std::shared_ptr<const SceneSource> source, std::size_t max_scenes,
+                             std::shared_ptr<ServerStore> store)
+    : source_(std::move(source)), max_scenes_(max_scenes), store_(std::move(store)) {
   if (!source_) throw std::invalid_argument("SceneRegistry: no scene source");
+  if (store_) next_id_ = store_->lastSceneNumber() + 1;
 }
 
 SceneRecord SceneRegistry::create(const std::string& kind, std::uint64_t seed) {
@@ -26,6 +29,11 @@ SceneRecord SceneRegistry::create(const std::string& kind, std::uint64_t seed) {
   }
   SceneRecord record{"", kind, seed, source_->generate(kind, seed)};
   std::lock_guard lock(mutex_);
+  if (store_) {
+    record.id = "scene-" + std::to_string(next_id_++);
+    store_->putScene(record);
+    return record;
+  }
   if (scenes_.size() >= max_scenes_)
     throw ApiError(429, "too_many_scenes",
                    "the server holds " + std::to_string(max_scenes_) + " scenes already");
@@ -35,6 +43,7 @@ SceneRecord SceneRegistry::create(const std::string& kind, std::uint64_t seed) {
 }
 
 std::optional<SceneRecord> SceneRegistry::find(const std::string& id) const {
+  if (store_) return store_->scene(id);
   std::lock_guard lock(mutex_);
   const auto it = scenes_.find(id);
   if (it == scenes_.end()) return std::nullopt;

@@ -8,6 +8,8 @@
 #include "apm/server/episode_manager.hpp"
 #include "apm/server/router.hpp"
 #include "apm/server/scene_registry.hpp"
+#include "apm/server/server_store.hpp"
+#include "apm/server/sweep_manager.hpp"
 
 namespace apm::server {
 
@@ -20,10 +22,12 @@ struct ApiContext {
   ApiInfo info;
   std::shared_ptr<SceneRegistry> scenes;      // required
   std::shared_ptr<EpisodeManager> episodes;   // required
+  std::shared_ptr<SweepManager> sweeps;       // optional: without it the sweep routes are 501
+  std::shared_ptr<ServerStore> store;         // optional: named (with its write errors) in health
 };
 
-// GET /api/health, GET /api/openapi.json, scenes, episodes and POST /api/stop; sweeps come
-// next. Throws std::invalid_argument without a scene registry or an episode manager.
+// GET /api/health, GET /api/openapi.json, scenes, episodes, sweeps and POST /api/stop.
+// Throws std::invalid_argument without a scene registry or an episode manager.
 [[nodiscard]] std::shared_ptr<Router> makeApiRouter(const ApiContext& context);
 
 [[nodiscard]] nlohmann::json openApiDocument(const ApiInfo& info);

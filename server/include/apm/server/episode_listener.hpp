@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,12 @@ struct EpisodeEvent {
   nlohmann::json request;  // Created only
   std::shared_ptr<const std::string> snapshot;  // Stepped only
   std::size_t step_index = 0;                   // Stepped only
+};
+
+// What an episode ran and what it saw so far: enough to draw any of its steps again.
+struct EpisodeLog {
+  nlohmann::json request;  // toJson(EpisodeRequest): scene, target, policy, criterion, seed
+  std::vector<std::shared_ptr<const std::string>> snapshots;  // JSON texts, in step order
 };
 
 class EpisodeListener {

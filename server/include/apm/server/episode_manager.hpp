@@ -17,6 +17,7 @@
 
 #include "apm/server/episode_backend.hpp"
 #include "apm/server/episode_listener.hpp"
+#include "apm/server/server_store.hpp"
 
 namespace apm::server {
 
@@ -26,14 +27,11 @@ struct EpisodeManagerConfig {
   // Ended episodes kept in memory, the oldest forgotten first: a 30-step episode's snapshots are
   // about 1.6 MB of JSON.
   std::size_t max_kept = 200;
-  // Told of every creation, step, end and removal (the database, the WebSocket hub).
+  // Told of every creation, step, end and removal (the WebSocket hub), after the store.
   std::vector<std::shared_ptr<EpisodeListener>> listeners;
-};
-
-// What an episode ran and what it saw so far: enough to draw any of its steps again.
-struct EpisodeLog {
-  nlohmann::json request;  // toJson(EpisodeRequest): scene, target, policy, criterion, seed
-  std::vector<std::shared_ptr<const std::string>> snapshots;  // JSON texts, in step order
+  // Optional database: every episode is written through it, ids continue after a restart, and
+  // episodes no longer in memory (forgotten, or from an earlier run) are read back from it.
+  std::shared_ptr<ServerStore> store;
 };
 
 class EpisodeManager {
@@ -68,7 +66,10 @@ class EpisodeManager {
 
  private:
   struct Episode;
-  std::shared_ptr<Episode> find(const std::string& id) const;
+  std::shared_ptr<Episode> find(const std::string& id) const;  // 404 unless in memory
+  std::shared_ptr<Episode> findInMemory(const std::string& id) const;
+  // In memory or stored: the ended episode's status for a 409; throws 404 when unknown.
+  [[noreturn]] void endedConflict(const std::string& id) const;
   void workerLoop();
   void runStep(Episode& e);
   void forgetOldest();
