@@ -19,6 +19,9 @@ add_library(apm_warnings INTERFACE)
 target_compile_options(apm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion)
 
+# Install layout (bin/, share/actpermoma/) used by the install() rules and the data resolver.
+include(GNUInstallDirs)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
@@ -33,6 +36,10 @@ add_subdirectory(apps)
 if(APM_BUILD_TESTS OR APM_BUILD_BENCH)
   add_subdirectory(tests/reference)
 endif()
+
+# The browser UI's files, once web/ exists (until then the server serves a built-in index page).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/actpermoma/web OPTIONAL)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(APM_BUILD_TESTS)
   enable_testing()

@@ -5,6 +5,14 @@ if(APM_APP_SOURCES)
   target_include_directories(apm_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(apm_app PUBLIC apm_episode apm_results apm_robot apm_sim apm_io apm_core apm_server
     PRIVATE apm_warnings)
+  # The resolver's fallbacks: an installed tree's data relative to bin/, and, for executables in
+  # the build tree, the source tree (apm/app/data_paths.hpp).
+  file(RELATIVE_PATH APM_SHARE_FROM_BIN "/p/${CMAKE_INSTALL_BINDIR}" "/p/${CMAKE_INSTALL_DATADIR}/actpermoma")
+  set_property(SOURCE src/data_paths.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+    APM_SHARE_FROM_BIN="${APM_SHARE_FROM_BIN}"
+    APM_SOURCE_TREE_DIR="${PROJECT_SOURCE_DIR}"
+    APM_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}"
+    APM_ROBOT_DATA_DIR="${PROJECT_SOURCE_DIR}/robot/data")
   add_executable(actpermoma actpermoma_main.cpp)
   target_link_libraries(actpermoma PRIVATE apm_app apm_warnings)
   # Builds (or checks) the TIAGo++ reachability map cache.
@@ -26,3 +34,11 @@ if(TARGET apm_app)
   add_executable(actpermoma-server actpermoma_server_main.cpp)
   target_link_libraries(actpermoma-server PRIVATE apm_app apm_warnings)
 endif()
+
+# cmake --install: the commands to bin/ (their data go to share/actpermoma from robot/ and the
+# root CMakeLists; the reachability map is generated, never installed).
+foreach(command actpermoma actpermoma-server actpermoma-sweep actpermoma-ig apm_reachability_build)
+  if(TARGET ${command})
+    install(TARGETS ${command} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "apm/app/command_line.hpp"
+#include "apm/app/data_paths.hpp"
 #include "apm/app/episode_command.hpp"
 #include "apm/app/mapping_demo.hpp"
 #include "apm/io/config_json.hpp"
@@ -38,11 +39,26 @@ commands:
                                                 whether a failed grasp is retried); both are
                                                 reported (default reference)
           --noise                               enable the depth-noise model
-          --reachability FILE                   reachability map cache (default
-                                                cache/reachability_tiago_dual.bin; built if missing)
+          --reachability FILE                   reachability map (default: found as below;
+                                                built into the cache if missing, about 4 min)
           --out DIR                             write DIR/episode.json (result + every step)
   help    this text
+
+environment: APM_DATA_DIR=DIR  a folder holding robot/, web/ and reachability_tiago_dual.bin
+             APM_CACHE_DIR=DIR where a missing map is built (default ~/.cache/actpermoma)
 )";
+
+// The usage, then where the data come from on this machine (or why they cannot be found).
+std::string usageWithDataPaths(const apm::app::CommandLine& cl) {
+  try {
+    apm::app::DataPathFlags flags;
+    if (const auto map = apm::app::stringFlag(cl, "reachability")) flags.map_file = *map;
+    return std::string(kUsage).append("\n").append(
+        apm::app::describeDataPaths(apm::app::resolveDataPaths(flags)));
+  } catch (const std::exception& e) {
+    return std::string(kUsage).append("\ndata: ").append(e.what()).append("\n");
+  }
+}
 
 int runDemo(const apm::app::CommandLine& cl) {
   using namespace apm;
@@ -55,6 +71,7 @@ int runDemo(const apm::app::CommandLine& cl) {
   if (const auto arc = app::doubleFlag(cl, "arc-deg", 0.0, 360.0)) config.arc_span_rad = *arc * 3.14159265358979323846 / 180.0;
   if (app::hasSwitch(cl, "noise")) config.noise.enabled = true;
   const std::string out = app::stringFlag(cl, "out").value_or("out/demo");
+  std::cerr << app::dataPathsLine(app::resolveDataPaths()) << "\n";
   const auto result = app::runMappingDemo(config, out);
   std::cout << app::formatSummary(result, out);
   return 0;
@@ -72,7 +89,7 @@ int main(int argc, char** argv) {
         {"help", {}}};
     const auto cl = apm::app::parseCommandLine(args, commands);
     if (cl.command.empty() || cl.command == "help" || apm::app::hasSwitch(cl, "help")) {
-      std::cout << kUsage;
+      std::cout << usageWithDataPaths(cl);
       return cl.command.empty() && !apm::app::hasSwitch(cl, "help") ? 2 : 0;
     }
     if (cl.command == "demo") return runDemo(cl);

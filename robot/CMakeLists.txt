@@ -15,3 +15,5 @@ if(APM_ROBOT_SOURCES)
   # The shipped URDF is found without installation (TiagoModel::defaultUrdfPath).
   target_compile_definitions(apm_robot PRIVATE APM_ROBOT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endif()
+# The robot description (URDF and whatever it refers to) for an installed tree.
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/actpermoma/robot)

@@ -5,26 +5,12 @@
 #include <iomanip>
 #include <stdexcept>
 
+#include "apm/app/robot_data.hpp"
 #include "apm/experiments/episode_json.hpp"
 #include "apm/io/config_json.hpp"
 #include "apm/io/snapshot_json.hpp"
-#include "apm/robot/reachability_cache.hpp"
-#include "apm/robot/tiago_model.hpp"
 
 namespace apm::app {
-
-std::shared_ptr<const experiments::EpisodeRunner> makeEpisodeRunner(
-    const std::string& reachability_path, std::ostream& log, experiments::EpisodeRunnerConfig config) {
-  const auto loaded = robot::TiagoModel::load();
-  if (!loaded.ok()) throw std::runtime_error("robot model: " + loaded.error);
-  if (!std::filesystem::exists(reachability_path))
-    log << "reachability map " << reachability_path << " missing: building it (about 4 min)\n";
-  auto cached = robot::loadOrBuildReachabilityMap(reachability_path, *loaded.model);
-  if (!cached.ok()) throw std::runtime_error("reachability map: " + cached.error);
-  if (cached.rebuilt) log << "reachability map rebuilt (" << cached.rebuild_reason << ")\n";
-  auto map = std::make_shared<const robot::ReachabilityMap>(std::move(cached.map));
-  return std::make_shared<const experiments::EpisodeRunner>(loaded.model, std::move(map), config);
-}
 
 int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& log) {
   experiments::EpisodeSpec spec;
@@ -38,8 +24,11 @@ int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& lo
   experiments::EpisodeRunnerConfig config;
   if (const auto views = intFlag(cl, "views", 1, 1000)) config.max_views = static_cast<int>(*views);
   config.depth_noise.enabled = hasSwitch(cl, "noise");
-  const auto runner = makeEpisodeRunner(
-      stringFlag(cl, "reachability").value_or(kDefaultReachabilityPath), log, config);
+  DataPathFlags flags;
+  if (const auto map = stringFlag(cl, "reachability")) flags.map_file = *map;
+  const DataPaths paths = resolveDataPaths(flags);
+  log << dataPathsLine(paths) << "\n";
+  const auto runner = makeEpisodeRunner(paths, log, "--reachability FILE", config);
 
   experiments::EpisodeLog episode_log;
   const experiments::EpisodeResult result = runner->run(spec, &episode_log);

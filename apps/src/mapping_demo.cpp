@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "apm/app/robot_data.hpp"
 #include "apm/core/mesh_distance.hpp"
 #include "apm/core/random.hpp"
 #include "apm/core/surface_extraction.hpp"
@@ -204,9 +205,8 @@ MappingDemoResult runMappingDemo(const MappingDemoConfig& config,
   sim::DepthRenderer renderer(config.camera);
   renderer.setScene(world);
   // The camera follows from the TIAGo++ model (URDF): base + torso + head pointed at the target.
-  const auto loaded = robot::TiagoModel::load();
-  if (!loaded.ok()) throw std::runtime_error("robot model: " + loaded.error);
-  const robot::TiagoModel& model = *loaded.model;
+  const auto loaded = loadRobotModel(resolveDataPaths());
+  const robot::TiagoModel& model = *loaded;
   robot::HeadPointingConfig pointing;
   pointing.intrinsics = config.camera.intrinsics;
   core::Rng noise_rng(config.scene.seed ^ 0x6e6f697365ULL);  // "noise": its own stream

@@ -42,7 +42,9 @@ constexpr const char* kUsage =
     "         takes a list and may be repeated; episodes already\n"
     "         in the database are skipped, so rerunning a command resumes it\n"
     "  report --db PATH --out DIR   writes episodes.csv, summary.csv, results.md, configs.json, rates.svg\n"
-    "  status --db PATH             episodes per scene kind and cell\n";
+    "  status --db PATH             episodes per scene kind and cell\n"
+    "  run finds the robot description and the reachability map in $APM_DATA_DIR, the install\n"
+    "  prefix or the cache ($APM_CACHE_DIR, else ~/.cache/actpermoma); --help lists them\n";
 
 // A bad command line: exit code 2.
 struct UsageError : std::invalid_argument {
