@@ -24,10 +24,12 @@ endif()
 if(TARGET apm_app)
   apm_test_suite(apps apps apm_app)
   if(TARGET apm_tests_apps AND TARGET actpermoma-server)
-    add_dependencies(apm_tests_apps actpermoma-server)
+    add_dependencies(apm_tests_apps actpermoma-server apm_reachability_build)
     target_compile_definitions(apm_tests_apps PRIVATE
-      APM_SERVER_BINARY="$<TARGET_FILE:actpermoma-server>")
+      APM_SERVER_BINARY="$<TARGET_FILE:actpermoma-server>"
+      APM_REACHABILITY_BUILD_BINARY="$<TARGET_FILE:apm_reachability_build>")
   endif()
+  add_subdirectory(install)  # cmake --install into a temporary prefix, run from elsewhere
 endif()
 if(TARGET apm_sim_physics)
   apm_test_suite(sim_physics sim/physics apm_sim_physics apm_sim apm_core)

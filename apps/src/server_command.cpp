@@ -1,33 +1,97 @@
 #include "apm/app/server_command.hpp"
 
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <future>
 #include <ostream>
 #include <stdexcept>
 
 #include "apm/app/command_line.hpp"
-#include "apm/app/episode_command.hpp"
+#include "apm/app/data_paths.hpp"
+#include "apm/app/robot_data.hpp"
 #include "apm/app/sim_episode_backend.hpp"
 #include "apm/app/sim_scene_source.hpp"
+#include "apm/app/sim_sweep_backend.hpp"
 #include "apm/experiments/build_commit.hpp"
 #include "apm/server/api.hpp"
+#include "apm/server/api_error.hpp"
 #include "apm/server/http_server.hpp"
 
 namespace apm::app {
+namespace {
+
+using RunnerPtr = std::shared_ptr<const experiments::EpisodeRunner>;
+
+// The runner (robot model + reachability map, ~1 s to load, minutes to build) is made on a
+// thread of its own from the start, so no request's I/O thread waits for it: until it is ready,
+// an episode is refused with 503 saying why. A sweep (on its own thread) waits for it.
+struct BackgroundRunner {
+  std::shared_future<RunnerPtr> future;
+  BackgroundRunner(const DataPaths& paths, std::ostream& log)
+      : future(std::async(std::launch::async, [paths, &log] {
+                 return makeEpisodeRunner(paths, log, "--reachability FILE");
+               }).share()) {}
+  [[nodiscard]] std::function<RunnerPtr()> forRequests() const { return make(std::chrono::seconds(2)); }
+  [[nodiscard]] std::function<RunnerPtr()> waiting() const { return make(std::chrono::hours(24)); }
+
+ private:
+  [[nodiscard]] std::function<RunnerPtr()> make(std::chrono::seconds patience) const;
+};
+
+std::function<RunnerPtr()> BackgroundRunner::make(std::chrono::seconds patience) const {
+  return [future = future, patience]() -> RunnerPtr {
+    if (future.wait_for(patience) != std::future_status::ready)
+      throw server::ApiError(503, "unavailable",
+                             "the robot's reachability map is still loading (see the server's log); "
+                             "retry in a moment");
+    try {
+      return future.get();
+    } catch (const std::exception& e) {
+      throw server::ApiError(503, "unavailable", std::string("the simulator cannot run: ") + e.what());
+    }
+  };
+}
+
+// Where data comes from; a bad APM_DATA_DIR is said here rather than thrown from the usage text.
+std::string dataPathsHelp() {
+  try {
+    return describeDataPaths(resolveDataPaths());
+  } catch (const std::invalid_argument& e) {
+    return std::string("data paths: ") + e.what() + "\n";
+  }
+}
+
+}  // namespace
+
+std::filesystem::path ServerCommand::resultsDb() const {
+  std::filesystem::path p = db;
+  p.replace_filename(db.stem().string() + "-results" + db.extension().string());
+  return p;
+}
 
 std::string serverUsage() {
-  return "usage: actpermoma-server [--host ADDR] [--port N] [--threads N] [--web DIR] [--token T]\n"
-         "  --host ADDR   address to listen on (default 127.0.0.1: this machine only)\n"
-         "  --port N      TCP port, 0 = any free port (default 8080)\n"
-         "  --threads N   I/O threads, and workers running episodes, 1..64 (default 2)\n"
-         "  --web DIR     folder of the browser UI's files (default: a built-in index page)\n"
-         "  --token T     require 'Authorization: Bearer T' on mutating endpoints\n"
-         "                (default: $APM_TOKEN if set, else none)\n"
-         "Serves until SIGINT or SIGTERM.\n";
+  return "usage: actpermoma-server [--host ADDR] [--port N] [--threads N] [--db FILE] [--web DIR]\n"
+         "                         [--token T] [--reachability FILE] [--sweep-threads N]\n"
+         "  --host ADDR          address to listen on (default 127.0.0.1: this machine only)\n"
+         "  --port N             TCP port, 0 = any free port (default 8080)\n"
+         "  --threads N          I/O threads, and workers running episodes, 1..64 (default 2)\n"
+         "  --db FILE            the server's database: scenes, episodes with their steps, sweeps\n"
+         "                       (default " + std::string(kDefaultServerDb) + " under the working folder;\n"
+         "                       sweep results go beside it in FILE-results.sqlite)\n"
+         "  --web DIR            folder of the browser UI's files (default: found as below, else a\n"
+         "                       built-in index page)\n"
+         "  --token T            require 'Authorization: Bearer T' on mutating endpoints and /ws\n"
+         "                       (default: $APM_TOKEN if set, else none)\n"
+         "  --reachability FILE  the TIAGo++ reachability map (default: found as below)\n"
+         "  --sweep-threads N    threads a sweep runs episodes on, 1..256 (default: every core)\n"
+         "Serves until SIGINT or SIGTERM.\n\n" +
+         dataPathsHelp();
 }
 
 ServerCommand parseServerCommand(const std::vector<std::string>& args, const char* env_token) {
-  const CommandLine cl = parseCommandLine(args, {"host", "port", "threads", "web", "token"}, {"help"});
+  const CommandLine cl = parseCommandLine(
+      args, {"host", "port", "threads", "web", "token", "db", "reachability", "sweep-threads"}, {"help"});
   if (!cl.command.empty())
     throw std::invalid_argument("unexpected argument '" + cl.command + "' (see --help)");
   ServerCommand c;
@@ -35,7 +99,16 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args, const cha
   if (const auto v = stringFlag(cl, "host")) c.config.host = *v;
   if (const auto v = intFlag(cl, "port", 0, 65535)) c.config.port = static_cast<int>(*v);
   if (const auto v = intFlag(cl, "threads", 1, 64)) c.config.threads = static_cast<int>(*v);
-  if (const auto v = stringFlag(cl, "web")) c.config.web_dir = *v;
+  if (const auto v = stringFlag(cl, "web")) {
+    c.config.web_dir = *v;
+    c.web_given = true;
+  }
+  if (const auto v = stringFlag(cl, "db")) {
+    if (v->empty()) throw std::invalid_argument("--db: empty path");
+    c.db = *v;
+  }
+  if (const auto v = stringFlag(cl, "reachability")) c.reachability = *v;
+  if (const auto v = intFlag(cl, "sweep-threads", 1, 256)) c.sweep_threads = static_cast<unsigned>(*v);
   if (const auto v = stringFlag(cl, "token"))
     c.config.token = *v;
   else if (env_token)
@@ -46,8 +119,10 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args, const cha
 
 int runServerCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   ServerCommand command;
+  DataPaths paths;
   try {
     command = parseServerCommand(args, std::getenv("APM_TOKEN"));
+    if (!command.help) paths = resolveDataPaths({command.reachability, command.config.web_dir});
   } catch (const std::invalid_argument& e) {
     err << "actpermoma-server: " << e.what() << "\n" << serverUsage();
     return 2;
@@ -56,8 +131,9 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
     out << serverUsage();
     return 0;
   }
-  // Signals are waited for here, not handled asynchronously: block them before the server's
-  // threads start (they inherit the mask), then sigwait.
+  if (!command.web_given && paths.web_dir.found()) command.config.web_dir = paths.web_dir.path.string();
+  // Signals are waited for here, not handled asynchronously: block them before any thread
+  // starts (threads inherit the mask), then sigwait.
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
@@ -66,28 +142,40 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
 
   server::ApiContext api;
   api.info = {"0.1.0", experiments::buildCommit()};
-  api.scenes = std::make_shared<server::SceneRegistry>(std::make_shared<SimSceneSource>());
-  // The reachability map is loaded with the first episode ($APM_REACHABILITY or the cache).
-  const char* map_env = std::getenv("APM_REACHABILITY");
-  const std::string map_path = map_env ? map_env : kDefaultReachabilityPath;
-  api.episodes = std::make_shared<server::EpisodeManager>(
-      std::make_shared<SimEpisodeBackend>([map_path, &err] { return makeEpisodeRunner(map_path, err); }),
-      server::EpisodeManagerConfig{command.config.threads, 8, 200});
-  server::HttpServer http(command.config, server::makeApiRouter(api));
+  std::shared_ptr<server::SweepManager> sweeps;
+  std::unique_ptr<server::HttpServer> http;
   try {
-    http.start();
+    api.store = std::make_shared<server::ServerStore>(command.db);
+    api.scenes = std::make_shared<server::SceneRegistry>(std::make_shared<SimSceneSource>(), 10000, api.store);
+    err << dataPathsLine(paths) << std::endl;
+    const BackgroundRunner runner(paths, err);
+    server::EpisodeManagerConfig episodes;
+    episodes.workers = command.config.threads;
+    episodes.store = api.store;
+    api.episodes = std::make_shared<server::EpisodeManager>(std::make_shared<SimEpisodeBackend>(runner.forRequests()), episodes);
+    server::SweepManagerConfig sweep_config;
+    sweep_config.store = api.store;
+    api.sweeps = std::make_shared<server::SweepManager>(
+        std::make_shared<SimSweepBackend>(command.resultsDb(), runner.waiting(),
+                                          command.sweep_threads > 0 ? command.sweep_threads
+                                                                    : experiments::defaultSweepThreads()),
+        sweep_config);
+    http = std::make_unique<server::HttpServer>(command.config, server::makeApiRouter(api));
+    http->start();
   } catch (const std::runtime_error& e) {
     err << "actpermoma-server: " << e.what() << "\n";
     return 1;
   }
-  out << "actpermoma-server: listening; open http://" << command.config.host << ":" << http.port()
+  out << "actpermoma-server: listening; open http://" << command.config.host << ":" << http->port()
       << (command.config.token.empty() ? "" : "  (mutating endpoints need the bearer token)")
       << std::endl;
+  out << "actpermoma-server: database " << command.db.string() << ", sweep results "
+      << command.resultsDb().string() << std::endl;
   int received = 0;
   sigwait(&signals, &received);
   out << "actpermoma-server: " << (received == SIGINT ? "SIGINT" : "SIGTERM")
       << ", shutting down" << std::endl;
-  http.stop();
+  http->stop();
   return 0;
 }
 

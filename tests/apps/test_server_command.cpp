@@ -8,8 +8,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+
+#include "../experiments/temp_dir.hpp"
 #include "../server/http_client.hpp"
 #include "apm/app/server_command.hpp"
+#include "server_process.hpp"
 
 namespace apm::app {
 namespace {
@@ -26,40 +31,42 @@ TEST(ServerCommand, FlagsEnvironmentTokenAndErrors) {
   EXPECT_TRUE(parseServerCommand({"--help"}, nullptr).help);
   EXPECT_THROW((void)parseServerCommand({"--port", "70000"}, nullptr), std::invalid_argument);
   EXPECT_THROW((void)parseServerCommand({"--threads", "0"}, nullptr), std::invalid_argument);
-  EXPECT_THROW((void)parseServerCommand({"--db", "x"}, nullptr), std::invalid_argument);
+  EXPECT_THROW((void)parseServerCommand({"--database", "x"}, nullptr), std::invalid_argument);
+  EXPECT_THROW((void)parseServerCommand({"--db", ""}, nullptr), std::invalid_argument);
+  EXPECT_THROW((void)parseServerCommand({"--sweep-threads", "0"}, nullptr), std::invalid_argument);
+  const ServerCommand d = parseServerCommand({"--db", "data/x.sqlite", "--sweep-threads", "3"}, nullptr);
+  EXPECT_EQ(d.db, "data/x.sqlite");
+  EXPECT_EQ(d.resultsDb(), "data/x-results.sqlite");
+  EXPECT_EQ(d.sweep_threads, 3U);
+  EXPECT_EQ(parseServerCommand({}, nullptr).db, kDefaultServerDb);
   EXPECT_THROW((void)parseServerCommand({"serve"}, nullptr), std::invalid_argument);
 }
 
 TEST(ServerExecutable, PrintsTheUrlAnswersAndStopsOnSigterm) {
-  int out[2];
-  ASSERT_EQ(pipe(out), 0);
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    dup2(out[1], STDOUT_FILENO);
-    close(out[0]);
-    execl(APM_SERVER_BINARY, APM_SERVER_BINARY, "--port", "0", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  close(out[1]);
-  FILE* from_server = fdopen(out[0], "r");
-  char line[512] = {};
-  ASSERT_NE(fgets(line, sizeof line, from_server), nullptr);
-  const std::string first(line);
-  const auto at = first.find("http://127.0.0.1:");
-  ASSERT_NE(at, std::string::npos) << first;
-  const int port = std::stoi(first.substr(at + 17));
-  const auto health = server::test::request(static_cast<std::uint16_t>(port), "GET", "/api/health");
+  apm::test::TempDir dir;
+  test::ServerProcess server({"--port", "0", "--db", (dir / "server.sqlite").string()});
+  ASSERT_NE(server.port(), 0);
+  EXPECT_NE(server.line().find("database " + (dir / "server.sqlite").string()), std::string::npos);
+  const auto health = server::test::request(server.port(), "GET", "/api/health");
   EXPECT_EQ(health.status, 200);
   EXPECT_NE(health.body.find("\"status\":\"ok\""), std::string::npos);
-  kill(child, SIGTERM);
-  int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
+  EXPECT_NE(health.body.find("server.sqlite"), std::string::npos);
+  const int status = server.signalAndWait(SIGTERM);
   EXPECT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
-  ASSERT_NE(fgets(line, sizeof line, from_server), nullptr);
-  EXPECT_NE(std::string(line).find("SIGTERM, shutting down"), std::string::npos);
-  fclose(from_server);
+  EXPECT_NE(server.line().find("SIGTERM, shutting down"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "server-results.sqlite"));
+}
+
+TEST(ServerExecutable, ARefusedDatabaseIsAnErrorNamingIt) {
+  apm::test::TempDir dir;
+  const auto notes = dir / "notes.txt";
+  std::ofstream(notes) << "my notes\n";
+  test::ServerProcess server({"--port", "0", "--db", notes.string()});
+  EXPECT_EQ(server.port(), 0);
+  const int status = server.signalAndWait(0);
+  EXPECT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
 }
 
 }  // namespace
