@@ -6,6 +6,7 @@
 #include "apm/server/api_error.hpp"
 #include "apm/server/request_json.hpp"
 #include "api_shared.hpp"
+#include "defaults_routes.hpp"
 #include "episode_routes.hpp"
 #include "sweep_routes.hpp"
 
@@ -76,8 +77,15 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
       {"responses",
        {{"200", jsonResponseDoc("the scene", "#/components/schemas/Scene")},
         {"404", errorResponseDoc("no scene with that id")}}}};
+  documentDefaultsRoutes(paths);
   documentEpisodeRoutes(paths);
   documentSweepRoutes(paths);
+  paths["/api/stop"]["post"] = {
+      {"summary", "Halt every active episode and every queued or running sweep at once"},
+      {"security", nlohmann::json::array({{{"bearer", nlohmann::json::array()}}})},
+      {"responses",
+       {{"200", {{"description", "{stopped: episodes halted, sweeps_stopped: sweeps halted}"}}},
+        {"401", errorResponseDoc("a token is set and the request lacks it")}}}};
   return {{"openapi", "3.0.3"},
           {"info",
            {{"title", "actpermoma planning server"},
@@ -141,8 +149,18 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
     if (!record) throw ApiError(404, "not_found", "no scene '" + r.params.at("id") + "'", "id");
     return jsonReply(200, record->toJson());
   });
+  addDefaultsRoutes(*router, context);
   addEpisodeRoutes(*router, context);
   addSweepRoutes(*router, context.sweeps);
+  const auto episodes = context.episodes;
+  const auto sweeps = context.sweeps;
+  router->add(
+      "POST", "/api/stop",
+      [episodes, sweeps](const Request&) {
+        const std::size_t sweeps_stopped = sweeps ? sweeps->stopAll() : 0;
+        return jsonReply(200, {{"stopped", episodes->stopAll()}, {"sweeps_stopped", sweeps_stopped}});
+      },
+      true);
   return router;
 }
 

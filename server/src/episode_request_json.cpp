@@ -1,13 +1,25 @@
 #include "apm/server/episode_backend.hpp"
 
 namespace apm::server {
+namespace {
+
+nlohmann::json targetJson(const UserTarget& target) {
+  if (const auto* box = std::get_if<TargetBox>(&target))
+    return {{"min_m", box->min_m}, {"max_m", box->max_m}};
+  return {{"point_m", std::get<TargetPoint>(target).point_m}};
+}
+
+}  // namespace
 
 nlohmann::json toJson(const EpisodeRequest& request) {
   nlohmann::json j{{"scene", request.scene},
                    {"policy", request.policy},
                    {"criterion", request.criterion},
                    {"seed", request.seed}};
-  if (request.target) j["target"] = {{"min_m", request.target->min_m}, {"max_m", request.target->max_m}};
+  if (request.target) j["target"] = targetJson(*request.target);
+  // Left out when empty, so a request without overrides is stored as it always was.
+  if (!request.params.empty()) j["params"] = request.params;
+  if (!request.judge.empty()) j["judge"] = request.judge;
   return j;
 }
 

@@ -67,12 +67,7 @@ std::array<double, 3> point3(const nlohmann::json& target, const char* field) {
 }
 
 // {"min_m": [x, y, z], "max_m": [x, y, z]}: at most 1 m on a side, min below max.
-TargetBox targetOf(const nlohmann::json& target) {
-  if (!target.is_object())
-    throw ApiError(400, "bad_request", "target must be an object {min_m, max_m}", "target");
-  for (const auto& [key, value] : target.items())
-    if (key != "min_m" && key != "max_m")
-      throw ApiError(400, "bad_request", "unknown field 'target." + key + "'", "target." + key);
+TargetBox targetBoxOf(const nlohmann::json& target) {
   TargetBox box{point3(target, "min_m"), point3(target, "max_m")};
   for (std::size_t i = 0; i < 3; ++i) {
     const double side = box.max_m[i] - box.min_m[i];
@@ -83,9 +78,33 @@ TargetBox targetOf(const nlohmann::json& target) {
   return box;
 }
 
+// A box {min_m, max_m}, or a point {point_m}: the backend picks the object either covers.
+UserTarget targetOf(const nlohmann::json& target) {
+  if (!target.is_object())
+    throw ApiError(400, "bad_request", "target must be an object {min_m, max_m} or {point_m}",
+                   "target");
+  for (const auto& [key, value] : target.items())
+    if (key != "min_m" && key != "max_m" && key != "point_m")
+      throw ApiError(400, "bad_request", "unknown field 'target." + key + "'", "target." + key);
+  if (!target.contains("point_m")) return targetBoxOf(target);
+  if (target.contains("min_m") || target.contains("max_m"))
+    throw ApiError(400, "bad_request", "give target as {min_m, max_m} or {point_m}, not both",
+                   "target.point_m");
+  return TargetPoint{point3(target, "point_m")};
+}
+
+// params and judge: objects the backend reads against its parameters (defaults()).
+nlohmann::json overridesOf(const nlohmann::json& body, const char* field) {
+  const auto it = body.find(field);
+  if (it == body.end()) return nlohmann::json::object();
+  if (!it->is_object())
+    throw ApiError(400, "bad_request", std::string(field) + " must be an object", field);
+  return *it;
+}
+
 Response createEpisode(const Request& r, const ApiContext& c) {
   const nlohmann::json body = parseBodyObject(
-      r.body, {"scene_id", "scene", "policy", "criterion", "seed", "manual", "target"});
+      r.body, {"scene_id", "scene", "policy", "criterion", "seed", "manual", "target", "params", "judge"});
   const SceneRecord scene = sceneOf(body, *c.scenes);
   EpisodeRequest request;
   request.scene = scene.scene;
@@ -100,6 +119,8 @@ Response createEpisode(const Request& r, const ApiContext& c) {
   if (body.contains("seed"))
     request.seed = static_cast<std::uint64_t>(requiredInteger(body, "seed", 0, kMaxSeed));
   if (body.contains("target")) request.target = targetOf(body["target"]);
+  request.params = overridesOf(body, "params");
+  request.judge = overridesOf(body, "judge");
   bool manual = false;
   if (const auto it = body.find("manual"); it != body.end()) {
     if (!it->is_boolean()) throw ApiError(400, "bad_request", "manual must be a boolean", "manual");
@@ -137,9 +158,44 @@ void addEpisodeRoutes(Router& router, const ApiContext& context) {
         return Response{204, "application/json", ""};
       },
       true);
-  router.add("POST", "/api/stop",
-             [m](const Request&) { return jsonReply(200, {{"stopped", m->stopAll()}}); }, true);
 }
+
+namespace {
+
+nlohmann::json point3Doc() {
+  return {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}};
+}
+
+nlohmann::json targetDoc() {
+  nlohmann::json t{{"type", "object"}, {"additionalProperties", false}};
+  t["description"] =
+      "the user's pick (world, metres) instead of the scene's rough target: a box {min_m, max_m}, "
+      "whose covered object becomes the target, or a point {point_m}: the object whose bounds "
+      "hold it (or the nearest within 0.3 m) becomes the target, with a rough box around it";
+  t["properties"] = {{"min_m", point3Doc()}, {"max_m", point3Doc()}, {"point_m", point3Doc()}};
+  return t;
+}
+
+nlohmann::json createEpisodeBodyDoc() {
+  nlohmann::json p;
+  p["scene_id"] = {{"type", "string"}};
+  p["scene"] = {{"type", "object"},
+                {"properties", {{"kind", {{"type", "string"}}}, {"seed", {{"type", "integer"}}}}}};
+  p["policy"] = {{"type", "string"}, {"default", "actpermoma"}};
+  p["criterion"] = {{"type", "string"}, {"enum", {"reference", "physical"}}};
+  p["seed"] = {{"type", "integer"}, {"minimum", 0}};
+  p["manual"] = {{"type", "boolean"}, {"default", false}};
+  p["params"] = {{"type", "object"},
+                 {"description", "overrides of the policy's parameters, nested as in its config "
+                                 "JSON; GET /api/defaults lists each with its default and range"}};
+  p["judge"] = {{"type", "object"},
+                {"description", "overrides of the success judge's parameters, as GET "
+                                "/api/defaults lists them"}};
+  p["target"] = targetDoc();
+  return {{"type", "object"}, {"additionalProperties", false}, {"properties", p}};
+}
+
+}  // namespace
 
 void documentEpisodeRoutes(nlohmann::json& paths) {
   const nlohmann::json episode{{"description", "the episode: id, status (queued, running, paused, "
@@ -153,31 +209,15 @@ void documentEpisodeRoutes(nlohmann::json& paths) {
       {"security", bearer},
       {"requestBody",
        {{"required", true},
-        {"content",
-         {{"application/json",
-           {{"schema",
-             {{"type", "object"},
-              {"additionalProperties", false},
-              {"properties",
-               {{"scene_id", {{"type", "string"}}},
-                {"scene", {{"type", "object"}, {"properties", {{"kind", {{"type", "string"}}}, {"seed", {{"type", "integer"}}}}}}},
-                {"policy", {{"type", "string"}, {"default", "actpermoma"}}},
-                {"criterion", {{"type", "string"}, {"enum", {"reference", "physical"}}}},
-                {"seed", {{"type", "integer"}, {"minimum", 0}}},
-                {"manual", {{"type", "boolean"}, {"default", false}}},
-                {"target",
-                 {{"type", "object"},
-                  {"description", "a rough target box (world, metres) instead of the scene's; the "
-                                  "object it covers becomes the target"},
-                  {"properties",
-                   {{"min_m", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}}},
-                    {"max_m", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}}}}}}}}}}}}}}}}},
+        {"content", {{"application/json", {{"schema", createEpisodeBodyDoc()}}}}}}},
       {"responses",
        {{"201", episode},
-        {"400", errorResponseDoc("malformed body, unknown field or wrong type")},
+        {"400", errorResponseDoc("malformed body, unknown field (params and judge included) or wrong "
+                                 "type")},
         {"401", errorResponseDoc("a token is set and the request lacks it")},
         {"404", errorResponseDoc("no such scene_id")},
-        {"422", errorResponseDoc("unknown policy or criterion, seed or target out of range, no object at the target")},
+        {"422", errorResponseDoc("unknown policy or criterion; seed, target, params or judge out of "
+                                 "range; no object at the target")},
         {"429", errorResponseDoc("too many active episodes")}}}};
   paths["/api/episodes"]["get"] = {
       {"summary", "Episodes, newest first (?status=&offset=&limit=)"},
@@ -205,10 +245,6 @@ void documentEpisodeRoutes(nlohmann::json& paths) {
       {"security", bearer},
       {"parameters", id_param},
       {"responses", {{"200", episode}, {"404", errorResponseDoc("no such episode")}, {"409", errorResponseDoc("already ended")}}}};
-  paths["/api/stop"]["post"] = {
-      {"summary", "Halt every active episode at once"},
-      {"security", bearer},
-      {"responses", {{"200", {{"description", "{stopped: count}"}}}}}};
 }
 
 }  // namespace apm::server

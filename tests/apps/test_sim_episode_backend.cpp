@@ -28,6 +28,10 @@ struct SimServer {
     return c;
   }
   static server::ApiContext context() {
+    server::EpisodeManagerConfig episodes;
+    episodes.workers = 1;
+    episodes.max_active = 4;
+    episodes.max_kept = 100;
     server::ApiContext c;
     c.info = {"t", "t"};
     c.scenes = std::make_shared<server::SceneRegistry>(
@@ -37,7 +41,7 @@ struct SimServer {
           return std::shared_ptr<const experiments::EpisodeRunner>(
               &experiments::test::runner(), [](const experiments::EpisodeRunner*) {});
         }),
-        server::EpisodeManagerConfig{1, 4, 100});
+        episodes);
     return c;
   }
   nlohmann::json post(const std::string& target, const std::string& body) {
@@ -73,6 +77,53 @@ TEST(SimEpisodeBackend, ARestEpisodeIsTheEpisodeRunGives) {
   EXPECT_TRUE(e["last_snapshot"].contains("decision")) << e["last_snapshot"].dump().substr(0, 200);
   const auto steps = s.get("/api/episodes/" + created["id"].get<std::string>() + "/steps");
   EXPECT_EQ(steps.size(), static_cast<std::size_t>(expected.steps));
+}
+
+// Polls until the episode has ended.
+nlohmann::json ended(SimServer& s, const std::string& id) {
+  nlohmann::json e;
+  for (int i = 0; i < 6000; ++i) {
+    e = s.get("/api/episodes/" + id);
+    if (e["status"] != "queued" && e["status"] != "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return e;
+}
+
+// A quality threshold of 0.99 reaches the episode: its spec and the configuration it ran with
+// carry it, it is the episode run() gives with that override, and on this seed it changes what
+// the robot does (the default episode's grasp is below 0.99, so this one grasps another).
+TEST(SimEpisodeBackend, AParamsOverrideReachesTheEpisode) {
+  SimServer s;
+  const auto created = s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 7},
+      "policy": "actpermoma",
+      "params": {"perception": {"stability": {"quality_threshold": 0.99}}}})");
+  ASSERT_TRUE(created.contains("id")) << created.dump();
+  const auto e = ended(s, created["id"]);
+  ASSERT_EQ(e["status"], "finished") << e.dump().substr(0, 300);
+  const auto& result = e["result"];
+  EXPECT_EQ(result["spec"]["overrides"]["quality_threshold"], 0.99) << result["spec"].dump();
+  const auto config = nlohmann::json::parse(result["config_json"].get<std::string>());
+  EXPECT_EQ(config["policy"]["perception"]["stability"]["quality_threshold"], 0.99);
+  EXPECT_EQ(config["policy"]["grasp_detector"]["quality_threshold"], 0.99);
+
+  experiments::EpisodeSpec spec;
+  spec.policy = "actpermoma";
+  spec.scene_kind = sim::SceneKind::Simple;
+  spec.seed = 7;
+  const experiments::EpisodeResult plain = experiments::test::runner().run(spec);
+  spec.overrides.quality_threshold = 0.99;
+  const experiments::EpisodeResult strict = experiments::test::runner().run(spec);
+  EXPECT_EQ(result["outcome"], experiments::toString(strict.outcome));
+  EXPECT_EQ(result["steps"], strict.steps);
+  EXPECT_EQ(result["base_distance_m"].get<double>(), strict.base_distance_m);
+  // The default episode grasps at quality 0.988; with q_th 0.99 the robot grasps another grasp.
+  ASSERT_FALSE(plain.attempts.empty());
+  ASSERT_FALSE(strict.attempts.empty());
+  EXPECT_LT(plain.lastGraspQuality(), 0.99);
+  EXPECT_GE(strict.lastGraspQuality(), 0.99);
+  ASSERT_FALSE(result["attempts"].empty());
+  EXPECT_EQ(result["attempts"].back()["quality"].get<double>(), strict.lastGraspQuality());
 }
 
 TEST(SimEpisodeBackend, AManualEpisodeStepsAndStops) {

@@ -49,6 +49,13 @@ struct FakeEpisodeBackend final : EpisodeBackend {
   int steps = 3;
   int step_ms = 1;
   std::vector<std::string> policies() const override { return {"actpermoma", "naive"}; }
+  nlohmann::json defaults() const override {
+    const nlohmann::json q{{"path", "q"}, {"type", "number"}, {"default", 0.5}, {"min", 0},
+                           {"max", 1}, {"unit", ""}, {"description", "a quality"}};
+    return {{"policies", {{"actpermoma", {{"params", {q}}}}, {"naive", {{"params", nlohmann::json::array()}}}}},
+            {"criteria", {{{"name", "reference"}, {"description", "the fake's"}}}},
+            {"judge", {{"params", nlohmann::json::array()}}}};
+  }
   std::unique_ptr<EpisodeHandle> open(const EpisodeRequest& r) const override {
     return std::make_unique<FakeEpisodeHandle>(r, steps, step_ms);
   }

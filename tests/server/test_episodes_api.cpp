@@ -45,6 +45,14 @@ struct EpisodesServer {
   HttpServer http;
 };
 
+EpisodeManagerConfig managerConfig(int workers, std::size_t max_active, std::size_t max_kept) {
+  EpisodeManagerConfig c;
+  c.workers = workers;
+  c.max_active = max_active;
+  c.max_kept = max_kept;
+  return c;
+}
+
 std::string idOf(const test::ClientResponse& r) {
   return nlohmann::json::parse(r.body)["id"].get<std::string>();
 }
@@ -82,7 +90,7 @@ TEST(EpisodesApi, AManualEpisodeWaitsForEachStep) {
 }
 
 TEST(EpisodesApi, StopHaltsOneAndStopAllHaltsEvery) {
-  EpisodesServer s(/*steps=*/100000, /*step_ms=*/2, {/*workers=*/2, 8, 1000, {}});
+  EpisodesServer s(/*steps=*/100000, /*step_ms=*/2, managerConfig(/*workers=*/2, 8, 1000));
   const std::string a = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})"));
   const std::string b = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 2}})"));
   const std::string m = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 3}, "manual": true})"));
@@ -98,7 +106,7 @@ TEST(EpisodesApi, StopHaltsOneAndStopAllHaltsEvery) {
 }
 
 TEST(EpisodesApi, TooManyActiveEpisodesIs429) {
-  EpisodesServer s(100000, 1, {1, 2, 1000, {}});
+  EpisodesServer s(100000, 1, managerConfig(1, 2, 1000));
   for (int i = 0; i < 2; ++i)
     EXPECT_EQ(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})").status, 201);
   const auto r = s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})");
@@ -133,7 +141,7 @@ TEST(EpisodesApi, DeleteForgetsOnlyEndedEpisodes) {
 }
 
 TEST(EpisodesApi, OnlyTheNewestEndedEpisodesAreKept) {
-  EpisodesServer s(3, 1, {1, 8, 2, {}});
+  EpisodesServer s(3, 1, managerConfig(1, 8, 2));
   std::vector<std::string> ids;
   for (int i = 0; i < 3; ++i) {
     ids.push_back(idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})")));
@@ -167,7 +175,14 @@ TEST(EpisodesApi, BadRequestsAreJsonErrorsNamingTheField) {
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0], "max_m": [1, 1, 1]}})", 400, "target.min_m"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0], "max_m": [2, 1, 1]}})", 422, "target.max_m"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0], "max_m": [1e300, 1, 1]}})", 422, "target.max_m"},
-                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1], "colour": 1}})", 400, "target.colour"}}) {
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1], "colour": 1}})", 400, "target.colour"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"point_m": [0, 0]}})", 400, "target.point_m"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"point_m": [0, "x", 0]}})", 400, "target.point_m"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"point_m": [0, 0, 1e300]}})", 422, "target.point_m"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"point_m": [0, 0, 0], "min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]}})", 400, "target.point_m"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "params": 0.9})", 400, "params"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "params": [1]})", 400, "params"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "judge": "strict"})", 400, "judge"}}) {
     const auto r = s.post("/api/episodes", c.body);
     EXPECT_EQ(r.status, c.status) << c.body;
     const auto j = nlohmann::json::parse(r.body);
@@ -177,6 +192,48 @@ TEST(EpisodesApi, BadRequestsAreJsonErrorsNamingTheField) {
   EXPECT_EQ(s.post("/api/episodes/episode-77/step").status, 404);
   const std::string automatic = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}})"));
   EXPECT_EQ(s.post("/api/episodes/" + automatic + "/step").status, 409);  // not manual
+}
+
+// The request a backend is handed (and the stored one) carries the overrides and the point target.
+TEST(EpisodesApi, OverridesAndAPointTargetReachTheBackendAndAreStored) {
+  auto context = test::testContext();
+  HttpServer http(EpisodesServer::config(), makeApiRouter(context));
+  http.start();
+  const auto created = request(http.port(), "POST", "/api/episodes", R"({
+      "scene": {"kind": "simple", "seed": 1}, "manual": true,
+      "params": {"perception": {"stability": {"quality_threshold": 0.9}}},
+      "judge": {"lift_m": 0.1}, "target": {"point_m": [1.5, -0.25, 0.55]}})");
+  ASSERT_EQ(created.status, 201) << created.body;
+  const auto stored = context.episodes->log(idOf(created)).request;
+  EXPECT_EQ(stored["params"], nlohmann::json::parse(R"({"perception": {"stability": {"quality_threshold": 0.9}}})"));
+  EXPECT_EQ(stored["judge"], nlohmann::json::parse(R"({"lift_m": 0.1})"));
+  EXPECT_EQ(stored["target"], nlohmann::json::parse(R"({"point_m": [1.5, -0.25, 0.55]})"));
+
+  // Without overrides the stored request has no params or judge: it reads as it always did.
+  const auto plain = request(http.port(), "POST", "/api/episodes",
+                             R"({"scene": {"kind": "simple", "seed": 1}, "manual": true,
+                                 "target": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]}})");
+  ASSERT_EQ(plain.status, 201) << plain.body;
+  const auto plain_stored = context.episodes->log(idOf(plain)).request;
+  EXPECT_FALSE(plain_stored.contains("params"));
+  EXPECT_FALSE(plain_stored.contains("judge"));
+  EXPECT_EQ(plain_stored["target"], nlohmann::json::parse(R"({"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]})"));
+}
+
+TEST(EpisodeRequestJson, WritesEveryFieldOfARequest) {
+  EpisodeRequest r;
+  r.scene = {{"kind", "simple"}};
+  r.policy = "naive";
+  r.criterion = "physical";
+  r.seed = 5;
+  r.params = {{"ig_weight", 1.5}};
+  r.judge = {{"lift_m", 0.1}};
+  r.target = TargetBox{{0, 0, 0}, {0.1, 0.2, 0.3}};
+  EXPECT_EQ(toJson(r), nlohmann::json::parse(R"({"scene": {"kind": "simple"}, "policy": "naive",
+      "criterion": "physical", "seed": 5, "params": {"ig_weight": 1.5}, "judge": {"lift_m": 0.1},
+      "target": {"min_m": [0, 0, 0], "max_m": [0.1, 0.2, 0.3]}})"));
+  r.target = TargetPoint{{1, 2, 3}};
+  EXPECT_EQ(toJson(r)["target"], nlohmann::json::parse(R"({"point_m": [1, 2, 3]})"));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <memory>
 #include <mutex>
 
+#include "apm/core/aabb.hpp"
 #include "apm/experiments/episode_runner.hpp"
 #include "apm/server/episode_backend.hpp"
 
@@ -18,11 +19,17 @@ class SimEpisodeBackend final : public server::EpisodeBackend {
   explicit SimEpisodeBackend(RunnerFactory make_runner);
 
   [[nodiscard]] std::vector<std::string> policies() const override;
-  // 422 naming "scene" for a scene that does not parse, "policy" / "criterion" for unknown ones.
+  // Every policy's settable parameters, the criteria and the judge (sim_parameters.hpp); needs
+  // no runner.
+  [[nodiscard]] nlohmann::json defaults() const override;
+  // 422 naming "scene" for a scene that does not parse, "policy" / "criterion" for unknown ones,
+  // "params.<path>" / "judge.<path>" for an override out of range (400 for an unknown one),
+  // "target" / "target.point_m" for a pick on no object.
   [[nodiscard]] std::unique_ptr<server::EpisodeHandle> open(
       const server::EpisodeRequest& request) const override;
 
  private:
+  core::Aabb userRoughTarget(const server::UserTarget& target, sim::Scene& scene) const;
   std::shared_ptr<const experiments::EpisodeRunner> runner() const;
   RunnerFactory make_runner_;
   mutable std::once_flag once_;

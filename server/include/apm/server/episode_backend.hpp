@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -33,22 +34,42 @@ struct TargetBox {
   std::array<double, 3> max_m{};
 };
 
-struct EpisodeRequest {
-  nlohmann::json scene;           // the scene file format
-  std::optional<TargetBox> target;  // replaces the scene's rough target (and picks the object)
-  std::string policy = "actpermoma";
-  std::string criterion = "reference";
-  std::uint64_t seed = 0;         // drives the policy's and the grasp's random streams
+// A point a user clicked in the world frame (metres): the object under it becomes the target.
+struct TargetPoint {
+  std::array<double, 3> point_m{};
 };
 
-// The request as stored and replayed: {scene, target?, policy, criterion, seed}.
+using UserTarget = std::variant<TargetBox, TargetPoint>;
+
+struct EpisodeRequest {
+  nlohmann::json scene;              // the scene file format
+  std::optional<UserTarget> target;  // replaces the scene's rough target (and picks the object)
+  std::string policy = "actpermoma";
+  std::string criterion = "reference";
+  std::uint64_t seed = 0;            // drives the policy's and the grasp's random streams
+  // Overrides of the policy's parameters, nested as in its config JSON (see defaults()); the
+  // backend checks them, naming "params.<path>". Empty: the policy's defaults.
+  nlohmann::json params = nlohmann::json::object();
+  // Overrides of the success judge's parameters, the same way ("judge.<path>").
+  nlohmann::json judge = nlohmann::json::object();
+};
+
+// The request as stored and replayed: {scene, target?, policy, criterion, seed, params?, judge?}
+// (target as {min_m, max_m} or {point_m}; params and judge only when they override something).
 [[nodiscard]] nlohmann::json toJson(const EpisodeRequest& request);
 
 class EpisodeBackend {
  public:
   virtual ~EpisodeBackend() = default;
   [[nodiscard]] virtual std::vector<std::string> policies() const = 0;
-  // Throws ApiError (422 naming the field) for a request it cannot run.
+  // What a request may set, for GET /api/defaults: {"policies": {name: {"params": [parameter]}},
+  // "criteria": [{name, description}], "judge": {"params": [parameter], ...}}, where a parameter
+  // is {path, type ("number" | "integer" | "boolean" | "string"), default, min?, max?,
+  // min_exclusive?, max_exclusive?, values?, unit, description}; path is dotted, as nested in
+  // params or judge. The default: every policy, nothing settable.
+  [[nodiscard]] virtual nlohmann::json defaults() const;
+  // Throws ApiError (400 or 422 naming the field) for a request it cannot run, params and judge
+  // overrides it does not list among them.
   [[nodiscard]] virtual std::unique_ptr<EpisodeHandle> open(const EpisodeRequest& request) const = 0;
 };
 

@@ -1,0 +1,80 @@
+#include "defaults_routes.hpp"
+
+#include <stdexcept>
+
+#include "api_shared.hpp"
+
+namespace apm::server {
+namespace {
+
+// The backend's table (policies with their parameters, criteria, judge) plus what the server
+// itself decides: the request's defaults and the scene kinds.
+nlohmann::json defaultsOf(const ApiContext& c) {
+  nlohmann::json d = c.episodes->backend().defaults();
+  const EpisodeRequest request;
+  d["default_policy"] = request.policy;
+  d["default_criterion"] = request.criterion;
+  d["scene_kinds"] = c.scenes->source().kinds();
+  return d;
+}
+
+nlohmann::json parameterSchema() {
+  nlohmann::json p;
+  p["path"] = {{"type", "string"}, {"description", "dotted, as nested in params or judge"}};
+  p["type"] = {{"type", "string"}, {"enum", {"number", "integer", "boolean", "string"}}};
+  p["default"] = nlohmann::json::object();
+  p["min"] = {{"type", "number"}};
+  p["max"] = {{"type", "number"}};
+  p["min_exclusive"] = {{"type", "boolean"}};
+  p["max_exclusive"] = {{"type", "boolean"}};
+  p["values"] = {{"type", "array"}, {"description", "the allowed values, when listed"}};
+  p["unit"] = {{"type", "string"}};
+  p["description"] = {{"type", "string"}};
+  return {{"type", "object"},
+          {"required", {"path", "type", "default", "unit", "description"}},
+          {"properties", p}};
+}
+
+nlohmann::json defaultsSchema() {
+  const nlohmann::json params{{"type", "array"}, {"items", parameterSchema()}};
+  nlohmann::json p;
+  p["policies"] = {{"type", "object"},
+                   {"description", "by policy name: {params}"},
+                   {"additionalProperties",
+                    {{"type", "object"}, {"properties", {{"params", params}}}}}};
+  const nlohmann::json criterion{
+      {"type", "object"},
+      {"properties", {{"name", {{"type", "string"}}}, {"description", {{"type", "string"}}}}}};
+  p["criteria"] = {{"type", "array"}, {"items", criterion}};
+  p["judge"] = {{"type", "object"}, {"properties", {{"params", params}}}};
+  p["default_policy"] = {{"type", "string"}};
+  p["default_criterion"] = {{"type", "string"}};
+  p["scene_kinds"] = {{"type", "array"}, {"items", {{"type", "string"}}}};
+  return {{"type", "object"},
+          {"required", {"policies", "criteria", "judge", "default_policy", "default_criterion",
+                        "scene_kinds"}},
+          {"properties", p}};
+}
+
+}  // namespace
+
+void addDefaultsRoutes(Router& router, const ApiContext& context) {
+  if (!context.scenes || !context.episodes)
+    throw std::invalid_argument("addDefaultsRoutes: no scene registry or episode manager");
+  // The table is fixed for the server's life: built once, sent as text.
+  const std::string body = defaultsOf(context).dump();
+  router.add("GET", "/api/defaults",
+             [body](const Request&) { return Response{200, "application/json", body}; });
+}
+
+void documentDefaultsRoutes(nlohmann::json& paths) {
+  paths["/api/defaults"]["get"] = {
+      {"summary", "Every parameter a POST /api/episodes may set (params, judge), with its "
+                  "default, range, unit and meaning; the criteria, policies and scene kinds"},
+      {"responses",
+       {{"200",
+         {{"description", "the parameters"},
+          {"content", {{"application/json", {{"schema", defaultsSchema()}}}}}}}}}};
+}
+
+}  // namespace apm::server
