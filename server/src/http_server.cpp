@@ -11,9 +11,11 @@
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
 
 #include "apm/server/api_error.hpp"
 #include "apm/server/static_files.hpp"
+#include "ws_session.hpp"
 
 namespace apm::server {
 namespace {
@@ -45,6 +47,23 @@ Request toRequest(const http::request<http::string_body>& req) {
 
 bool isApi(const std::string& path) { return path == "/api" || path.rfind("/api/", 0) == 0; }
 
+constexpr const char* kWebSocketPath = "/ws";
+
+// The bearer header, or the access_token query parameter (a browser cannot set headers on a
+// WebSocket). Throws ApiError 400 for a malformed query.
+bool upgradeAuthorised(const http::request<http::string_body>& req, const std::string& token) {
+  if (token.empty()) return true;
+  if (const auto it = req.find(http::field::authorization);
+      it != req.end() && it->value() == "Bearer " + token)
+    return true;
+  const std::string target(req.target());
+  const auto q = target.find('?');
+  if (q == std::string::npos) return false;
+  const auto query = parseQuery(target.substr(q + 1));
+  const auto it = query.find("access_token");
+  return it != query.end() && it->second == token;
+}
+
 }  // namespace
 
 struct HttpServer::Impl {
@@ -52,6 +71,10 @@ struct HttpServer::Impl {
   std::atomic<int> sessions{0};
   ServerConfig config;
   std::shared_ptr<const Router> router;
+  std::shared_ptr<WsHub> hub;  // null: no /ws
+  std::atomic<bool> closing{false};  // stop() has begun: no new sessions
+  std::mutex ws_mutex;
+  std::vector<std::weak_ptr<WsSession>> ws_sessions;
   net::io_context ioc;
   std::optional<tcp::acceptor> acceptor;
   std::vector<std::thread> threads;
@@ -64,6 +87,9 @@ struct HttpServer::Impl {
 
   Response handle(const http::request<http::string_body>& raw) const;
   void accept();
+  void track(const std::shared_ptr<WsSession>& session);
+  std::vector<std::shared_ptr<WsSession>> liveWebSockets();
+  void closeWebSockets();
 };
 
 namespace {
@@ -71,10 +97,8 @@ namespace {
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket socket, HttpServer::Impl& server, bool over_capacity)
-      : stream_(std::move(socket)), server_(server), over_capacity_(over_capacity) {
-    ++server_.sessions;
-  }
-  ~Session() { --server_.sessions; }
+      : stream_(std::move(socket)), server_(server), slot_(server.sessions),
+        over_capacity_(over_capacity) {}
 
   void run() {
     net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read(); });
@@ -110,7 +134,34 @@ class Session : public std::enable_shared_from_this<Session> {
                           "the server has " + std::to_string(server_.config.max_sessions) +
                               " open connections; try again"),
                    false);
+    if (beast::websocket::is_upgrade(req)) return upgrade();
     write(server_.handle(req), req.keep_alive());
+  }
+
+  // Hands the connection to a WebSocket session, or refuses it with a JSON error.
+  void upgrade() {
+    const auto& req = parser_->get();
+    const std::string target(req.target());
+    const std::string path = target.substr(0, target.find('?'));
+    if (path != kWebSocketPath || !server_.hub)
+      return write(refuse(404, "not_found", "no WebSocket endpoint at " + path), false);
+    if (server_.closing)
+      return write(refuse(503, "shutting_down", "the server is shutting down"), false);
+    bool authorised = false;
+    try {
+      authorised = upgradeAuthorised(req, server_.config.token);
+    } catch (const ApiError& e) {
+      return write(refuse(e.status(), e.code(), e.what()), false);
+    }
+    if (!authorised)
+      return write(refuse(401, "unauthorized",
+                          "the WebSocket needs 'Authorization: Bearer <token>' or "
+                          "'?access_token=<token>'"),
+                   false);
+    auto session =
+        std::make_shared<WsSession>(stream_.release_socket(), server_.hub, std::move(slot_));
+    server_.track(session);
+    session->run(parser_->release());
   }
 
   void write(const Response& response, bool keep_alive) {
@@ -138,6 +189,7 @@ class Session : public std::enable_shared_from_this<Session> {
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   HttpServer::Impl& server_;
+  SessionSlot slot_;  // handed to the WebSocket on an upgrade
   bool over_capacity_;
 };
 
@@ -151,6 +203,8 @@ Response HttpServer::Impl::handle(const http::request<http::string_body>& raw) c
     return refuse(e.status(), e.code(), e.what());
   }
   if (isApi(request.path)) return router->dispatch(std::move(request), config.token);
+  if (hub && request.path == kWebSocketPath)
+    return refuse(426, "upgrade_required", "/ws is a WebSocket endpoint: send an Upgrade request");
   if (request.method != "GET" && request.method != "HEAD")
     return refuse(405, "method_not_allowed", request.method + " is not allowed on static files");
   if (config.web_dir.empty()) {
@@ -163,7 +217,7 @@ Response HttpServer::Impl::handle(const http::request<http::string_body>& raw) c
 void HttpServer::Impl::accept() {
   acceptor->async_accept(net::make_strand(ioc), [this](beast::error_code ec, tcp::socket socket) {
     if (ec == net::error::operation_aborted || !acceptor->is_open()) return;
-    if (!ec) {
+    if (!ec && !closing) {
       const bool over = sessions.load() >= config.max_sessions;
       std::make_shared<Session>(std::move(socket), *this, over)->run();
     }
@@ -171,13 +225,42 @@ void HttpServer::Impl::accept() {
   });
 }
 
-HttpServer::HttpServer(ServerConfig config, std::shared_ptr<const Router> router)
+void HttpServer::Impl::track(const std::shared_ptr<WsSession>& session) {
+  std::lock_guard lock(ws_mutex);
+  std::erase_if(ws_sessions, [](const std::weak_ptr<WsSession>& w) { return w.expired(); });
+  ws_sessions.push_back(session);
+}
+
+std::vector<std::shared_ptr<WsSession>> HttpServer::Impl::liveWebSockets() {
+  std::lock_guard lock(ws_mutex);
+  std::vector<std::shared_ptr<WsSession>> live;
+  for (const auto& w : ws_sessions)
+    if (auto s = w.lock()) live.push_back(std::move(s));
+  return live;
+}
+
+// Sends every WebSocket its close frame and waits (at most the grace) for the handshakes; a
+// client that stopped reading does not get to hold the shutdown up.
+void HttpServer::Impl::closeWebSockets() {
+  if (!hub) return;
+  for (const auto& s : liveWebSockets()) s->shutdown();
+  bool on_io_thread = false;  // then waiting would only hold up the closes themselves
+  for (const std::thread& t : threads) on_io_thread |= t.get_id() == std::this_thread::get_id();
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(hub->config().close_grace_ms);
+  while (!on_io_thread && std::chrono::steady_clock::now() < deadline && !liveWebSockets().empty())
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+}
+
+HttpServer::HttpServer(ServerConfig config, std::shared_ptr<const Router> router,
+                       std::shared_ptr<WsHub> hub)
     : impl_(std::make_unique<Impl>()) {
   if (const auto err = config.validate(); !err.empty())
     throw std::invalid_argument("server config: " + err);
   if (!router) throw std::invalid_argument("HttpServer: no router");
   impl_->config = std::move(config);
   impl_->router = std::move(router);
+  impl_->hub = std::move(hub);
 }
 
 HttpServer::~HttpServer() { stop(); }
@@ -217,9 +300,15 @@ void HttpServer::stop() {
     if (!s.started || s.stopping) return;
     s.stopping = true;
   }
+  s.closing = true;
+  s.closeWebSockets();
   s.ioc.stop();
   for (std::thread& t : s.threads)
     if (t.joinable() && t.get_id() != std::this_thread::get_id()) t.join();
+  // Sessions left (their clients did not answer the close) stay queued in the stopped
+  // io_context: take them out of the hub, so no episode worker posts to it any more.
+  if (s.hub)
+    for (const auto& session : s.liveWebSockets()) s.hub->detach(*session);
   // The I/O threads are gone: nothing else touches the acceptor. Closing it frees the port even
   // while this object lives on.
   beast::error_code ignored;

@@ -1,0 +1,155 @@
+#include "ws_session.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace apm::server {
+namespace {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+
+constexpr std::size_t kEchoedTopicChars = 128;
+
+}  // namespace
+
+WsSession::WsSession(Socket socket, std::shared_ptr<WsHub> hub, SessionSlot slot)
+    : ws_(std::move(socket)),
+      strand_(ws_.get_executor()),
+      hub_(std::move(hub)),
+      slot_(std::move(slot)),
+      queue_(hub_->config().queue) {
+  // Small messages (replies, status) must not wait for the client's delayed ACK.
+  beast::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().set_option(net::ip::tcp::no_delay(true), ignored);
+}
+
+WsSession::~WsSession() { hub_->detach(*this); }
+
+void WsSession::run(UpgradeRequest upgrade) {
+  net::dispatch(strand_, [self = shared_from_this(), req = std::move(upgrade)] {
+    auto& ws = self->ws_;
+    // The websocket stream keeps its own timeouts: handshake 30 s, then pings when idle and
+    // a close after 300 s without a word from the client.
+    beast::get_lowest_layer(ws).expires_never();
+    ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws.set_option(websocket::stream_base::decorator(
+        [](websocket::response_type& res) { res.set(http::field::server, "actpermoma"); }));
+    ws.read_message_max(self->hub_->config().max_incoming_message_bytes);
+    // One frame per message, one gather write: Beast would otherwise cut a 50 KB snapshot into
+    // 4 KB frames, a write each.
+    ws.auto_fragment(false);
+    ws.async_accept(req, [self](beast::error_code ec) { self->onAccept(ec); });
+  });
+}
+
+void WsSession::onAccept(beast::error_code ec) {
+  if (ec || ended_) return end();
+  accepted_ = true;
+  hub_->attach(*this);
+  read();
+}
+
+void WsSession::read() {
+  ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    self->onRead(ec);
+  });
+}
+
+void WsSession::onRead(beast::error_code ec) {
+  // Closed by the client, timed out, or a message over the size cap (Beast closes with 1009).
+  if (ec) return end();
+  if (ws_.got_text())
+    handleText(beast::buffers_to_string(buffer_.data()));
+  else
+    replyError("binary messages are not accepted; send JSON text");
+  buffer_.consume(buffer_.size());
+  read();
+}
+
+void WsSession::handleText(const std::string& text) {
+  const auto message = nlohmann::json::parse(text, nullptr, false);
+  if (message.is_discarded()) return replyError("malformed JSON");
+  if (!message.is_object()) return replyError("a message must be a JSON object");
+  const auto op = message.find("op");
+  if (op == message.end() || !op->is_string())
+    return replyError("'op' must be a string: subscribe, unsubscribe or ping", "op");
+  if (*op == "ping") return reply(R"({"type":"pong"})");
+  if (*op != "subscribe" && *op != "unsubscribe")
+    return replyError("unknown op '" + op->get<std::string>().substr(0, kEchoedTopicChars) +
+                          "' (expected subscribe, unsubscribe or ping)",
+                      "op");
+  const auto topic_it = message.find("topic");
+  if (topic_it == message.end() || !topic_it->is_string())
+    return replyError("'topic' must be a string", "topic");
+  const std::string topic = topic_it->get<std::string>();
+  const std::string echoed = nlohmann::json(topic.substr(0, kEchoedTopicChars)).dump();
+  if (*op == "unsubscribe") {
+    if (!hub_->unsubscribe(*this, topic)) return replyError("not subscribed to " + echoed, "topic");
+    return reply(R"({"type":"unsubscribed","topic":)" + echoed + "}");
+  }
+  switch (hub_->subscribe(*this, topic)) {
+    case WsHub::SubscribeResult::Ok:
+      return reply(R"({"type":"subscribed","topic":)" + echoed + "}");
+    case WsHub::SubscribeResult::BadTopic:
+      return replyError(WsHub::topicError(topic), "topic");
+    case WsHub::SubscribeResult::TooMany:
+      return replyError("at most " + std::to_string(hub_->config().max_subscriptions) +
+                            " subscriptions per connection",
+                        "topic");
+  }
+}
+
+void WsSession::reply(std::string text) {
+  deliver(WsMessage{std::make_shared<const std::string>(std::move(text)), false, false});
+}
+
+void WsSession::replyError(const std::string& message, const std::string& field) {
+  nlohmann::json e{{"type", "error"}, {"message", message}};
+  if (!field.empty()) e["field"] = field;
+  reply(e.dump());
+}
+
+void WsSession::deliver(const WsMessage& message) noexcept {
+  try {
+    if (!queue_.push(message)) return;  // the writer is running and will get to it
+    // Expired while this session is being destroyed: nothing is written any more.
+    if (auto self = weak_from_this().lock())
+      net::post(strand_, [self = std::move(self)] { self->writeNext(); });
+  } catch (const std::exception&) {
+    // Out of memory: this client misses the message.
+  }
+}
+
+void WsSession::writeNext() {
+  if (ended_) return;
+  auto next = queue_.pop();
+  if (!next) return;
+  ws_.text(!next->binary);
+  ws_.async_write(net::buffer(*next->payload), [self = shared_from_this(), payload = next->payload](
+                                                   beast::error_code ec, std::size_t) {
+    if (ec) return self->end();
+    self->writeNext();
+  });
+}
+
+void WsSession::shutdown() {
+  net::post(strand_, [self = shared_from_this()] {
+    if (self->ended_) return;
+    self->end();
+    if (!self->accepted_) {  // mid-handshake: no close frame to send
+      beast::error_code ignored;
+      beast::get_lowest_layer(self->ws_).socket().close(ignored);
+      return;
+    }
+    self->ws_.async_close(websocket::close_code::going_away, [self](beast::error_code) {});
+  });
+}
+
+void WsSession::end() {
+  ended_ = true;
+  hub_->detach(*this);
+}
+
+}  // namespace apm::server
