@@ -28,11 +28,21 @@ if(APM_BENCH_PLANNER_SOURCES)
 endif()
 # bench_server: REST latency under load and WebSocket step delivery to many subscribers (loopback).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_server.cpp AND TARGET apm_server)
+  find_package(Boost 1.74 REQUIRED COMPONENTS system)  # the load clients use Beast
   add_executable(bench_server bench_server.cpp)
-  target_link_libraries(bench_server PRIVATE apm_server benchmark::benchmark apm_warnings)
+  target_include_directories(bench_server PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)  # ws_client.hpp
+  target_link_libraries(bench_server PRIVATE apm_server Boost::system benchmark::benchmark apm_warnings)
 endif()
 # bench_render: the server's offscreen renders of an episode step (OSMesa), per view.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_render.cpp AND TARGET apm_app)
   add_executable(bench_render bench_render.cpp)
   target_link_libraries(bench_render PRIVATE apm_app benchmark::benchmark apm_warnings)
+endif()
+# bench_server_memory: resident memory of the real server running episodes (a child process).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_server_memory.cpp AND TARGET actpermoma-server)
+  find_package(Boost 1.74 REQUIRED COMPONENTS system)
+  add_executable(bench_server_memory bench_server_memory.cpp)
+  add_dependencies(bench_server_memory actpermoma-server)
+  target_link_libraries(bench_server_memory PRIVATE Boost::system nlohmann_json::nlohmann_json apm_warnings)
+  target_compile_definitions(bench_server_memory PRIVATE APM_SERVER_BINARY="$<TARGET_FILE:actpermoma-server>")
 endif()

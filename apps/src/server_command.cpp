@@ -17,6 +17,7 @@
 #include "apm/server/api.hpp"
 #include "apm/server/api_error.hpp"
 #include "apm/server/http_server.hpp"
+#include "apm/server/ws_hub.hpp"
 
 namespace apm::app {
 namespace {
@@ -149,18 +150,23 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
     api.scenes = std::make_shared<server::SceneRegistry>(std::make_shared<SimSceneSource>(), 10000, api.store);
     err << dataPathsLine(paths) << std::endl;
     const BackgroundRunner runner(paths, err);
+    // Every step reaches WebSocket subscribers after the database has it.
+    auto hub = std::make_shared<server::WsHub>();
     server::EpisodeManagerConfig episodes;
     episodes.workers = command.config.threads;
     episodes.store = api.store;
+    episodes.listeners.push_back(hub);
     api.episodes = std::make_shared<server::EpisodeManager>(std::make_shared<SimEpisodeBackend>(runner.forRequests()), episodes);
     server::SweepManagerConfig sweep_config;
     sweep_config.store = api.store;
+    sweep_config.publish = [hub](const std::string& topic, std::shared_ptr<const std::string> text,
+                                 bool droppable) { hub->publish(topic, std::move(text), droppable); };
     api.sweeps = std::make_shared<server::SweepManager>(
         std::make_shared<SimSweepBackend>(command.resultsDb(), runner.waiting(),
                                           command.sweep_threads > 0 ? command.sweep_threads
                                                                     : experiments::defaultSweepThreads()),
         sweep_config);
-    http = std::make_unique<server::HttpServer>(command.config, server::makeApiRouter(api));
+    http = std::make_unique<server::HttpServer>(command.config, server::makeApiRouter(api), hub);
     http->start();
   } catch (const std::runtime_error& e) {
     err << "actpermoma-server: " << e.what() << "\n";

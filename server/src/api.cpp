@@ -90,8 +90,15 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
           {"info",
            {{"title", "actpermoma planning server"},
             {"version", info.version},
-            {"description", "Active perception for mobile manipulation (ActPerMoMa) over REST. "
-                            "Errors are JSON: {\"error\": {\"code\", \"message\", \"field\"?}}."}}},
+            {"description",
+             "Active perception for mobile manipulation (ActPerMoMa) over REST. Errors are JSON: "
+             "{\"error\": {\"code\", \"message\", \"field\"?}}. Live state over the WebSocket "
+             "/ws (with a token: the Authorization header or ?access_token=): send "
+             "{\"op\": \"subscribe\", \"topic\": \"episode:<id>\" | \"episodes\" | \"sweep:<id>\"}; "
+             "the server pushes {\"type\": \"step\", \"episode\", \"index\", \"snapshot\"} (the "
+             "episode log's schema), {\"type\": \"episode\", \"event\", \"view\"}, {\"type\": "
+             "\"sweep\", \"view\"} and {\"type\": \"dropped\", \"count\"} when a slow client lost "
+             "messages (latest wins)."}}},
           {"paths", paths},
           {"components",
            {{"schemas",

@@ -179,8 +179,9 @@ std::size_t SweepManager::stopAll() {
 void SweepManager::changed(Sweep& s, bool force_store) {
   const nlohmann::json view = s.view();
   if (config_.publish)
-    config_.publish("sweep:" + s.id, std::make_shared<const std::string>(
-                                         nlohmann::json{{"type", "sweep"}, {"view", view}}.dump()));
+    config_.publish("sweep:" + s.id,
+                    std::make_shared<const std::string>(nlohmann::json{{"type", "sweep"}, {"view", view}}.dump()),
+                    /*droppable=*/isActive(view["status"]));
   if (!config_.store) return;
   const auto now = std::chrono::steady_clock::now();
   if (!force_store && now - s.last_stored < std::chrono::duration<double>(config_.store_every_s)) return;

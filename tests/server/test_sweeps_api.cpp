@@ -205,8 +205,10 @@ TEST(SweepsApi, ProgressIsPublishedOnTheSweepsTopic) {
   std::mutex mutex;
   std::vector<nlohmann::json> messages;
   SweepManagerConfig c;
-  c.publish = [&](const std::string& topic, std::shared_ptr<const std::string> text) {
+  c.publish = [&](const std::string& topic, std::shared_ptr<const std::string> text, bool droppable) {
     std::lock_guard lock(mutex);
+    const auto status = nlohmann::json::parse(*text)["view"]["status"];
+    EXPECT_EQ(droppable, status == "queued" || status == "running");
     EXPECT_EQ(topic, "sweep:sweep-1");
     messages.push_back(nlohmann::json::parse(*text));
   };

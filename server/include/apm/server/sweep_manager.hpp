@@ -21,8 +21,10 @@
 
 namespace apm::server {
 
-// Sends a topic's message (the WebSocket hub's publish); text built once.
-using TopicPublisher = std::function<void(const std::string& topic, std::shared_ptr<const std::string> text)>;
+// Sends a topic's message (the WebSocket hub's publish); text built once. A droppable message may
+// be lost to a slow client (a newer one follows); the last one of a sweep is not droppable.
+using TopicPublisher =
+    std::function<void(const std::string& topic, std::shared_ptr<const std::string> text, bool droppable)>;
 
 struct SweepManagerConfig {
   std::size_t max_queued = 16;     // queued + running; more: 429
