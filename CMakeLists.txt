@@ -26,6 +26,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(json)
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(sim)

@@ -16,7 +16,7 @@ if(APM_RESULTS_SOURCES)
   add_library(apm_results ${APM_RESULTS_SOURCES} ${APM_BUILD_COMMIT_CPP})
   add_dependencies(apm_results apm_build_commit)
   target_include_directories(apm_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(apm_results PUBLIC apm_sim nlohmann_json::nlohmann_json Threads::Threads
+  target_link_libraries(apm_results PUBLIC apm_sim apm_json nlohmann_json::nlohmann_json Threads::Threads
     PRIVATE SQLite::SQLite3 apm_warnings)
 endif()
 

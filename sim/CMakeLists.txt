@@ -15,7 +15,7 @@ target_link_libraries(apm_sim_render PUBLIC apm_core PRIVATE PkgConfig::OSMESA a
 file(GLOB APM_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/*.cpp)
 add_library(apm_sim ${APM_SIM_SOURCES})
 target_include_directories(apm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(apm_sim PUBLIC apm_sim_render apm_core nlohmann_json::nlohmann_json
+target_link_libraries(apm_sim PUBLIC apm_sim_render apm_core apm_json nlohmann_json::nlohmann_json
   PRIVATE fcl apm_warnings)
 
 # apm_sim_physics: the Bullet grasp judge (src/physics). Double-precision Bullet, as PyBullet is

@@ -13,6 +13,7 @@ function(apm_test_suite name folder)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
+apm_test_suite(json json apm_json)
 apm_test_suite(core core apm_core)
 apm_test_suite(io io apm_io apm_core)
 apm_test_suite(sim_render sim/render apm_sim_render apm_core)

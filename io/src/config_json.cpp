@@ -1,8 +1,5 @@
 #include "apm/io/config_json.hpp"
 
-#include <fstream>
-#include <stdexcept>
-
 #include "apm/io/json_field_reader.hpp"
 #include "apm/io/npy.hpp"  // readFileBytes, writeFileBytes
 
@@ -99,14 +96,9 @@ void fromJson(const json& j, core::NavigationMap::Config& out) {
   out = c;
 }
 
-json readJsonFile(const std::string& path) {
-  const std::string text = readFileBytes(path);
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + ": invalid JSON: " + e.what());
-  }
-}
+// A file that cannot be read is std::runtime_error (readFileBytes); one that is not JSON is a
+// JsonError naming the path.
+json readJsonFile(const std::string& path) { return apm::json::parse(readFileBytes(path), path); }
 
 void writeJsonFile(const std::string& path, const json& j) { writeFileBytes(path, j.dump(2) + "\n"); }
 

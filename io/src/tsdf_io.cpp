@@ -1,14 +1,51 @@
 #include "apm/io/tsdf_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "apm/io/config_json.hpp"
+#include "apm/io/json_field_reader.hpp"
 #include "apm/io/npy.hpp"
 
 namespace apm::io {
 
 using nlohmann::json;
+using apm::json::ErrorKind;
+
+namespace {
+
+constexpr const char* kLayout = "C order [x][y][z]";
+
+struct Sidecar {
+  core::TsdfVolume::Config config;
+  Eigen::Vector3d origin_m;
+};
+
+// The grid's geometry; every error a JsonError at "<sidecar path>.<field>". Fields it does not
+// know are ignored: the sidecar is exchanged with other tools, which may add their own.
+Sidecar readSidecar(const json& side, const std::string& side_path) {
+  FieldReader r(side, side_path);
+  Sidecar s;
+  s.origin_m = r.required("origin_m").vector<3>();
+  s.config.resolution = static_cast<int>(r.required("resolution").integer(2, 512));
+  const double voxel_m = r.required("voxel_size_m").number();
+  if (!(voxel_m > 0.0)) r.fail("voxel_size_m", "must be positive");
+  s.config.size_m = voxel_m * s.config.resolution;
+  if (const auto v = r.optional("size_m")) {
+    const double size_m = v->number();
+    if (std::abs(size_m - s.config.size_m) > 1e-6 * std::max(1.0, size_m))
+      v->fail(ErrorKind::OutOfRange, "disagrees with voxel_size_m * resolution");
+    s.config.size_m = size_m;
+  }
+  s.config.truncation_m = r.required("truncation_m").number();
+  if (!(s.config.truncation_m > 0.0)) r.fail("truncation_m", "must be positive");
+  if (const auto v = r.optional("layout"); v && v->string() != kLayout)
+    v->fail(ErrorKind::OutOfRange, std::string("expected \"").append(kLayout).append("\""));
+  return s;
+}
+
+}  // namespace
 
 std::string tsdfSidecarPath(const std::string& npy_path) {
   const std::size_t slash = npy_path.find_last_of('/');
@@ -32,7 +69,7 @@ void saveTsdf(const core::TsdfVolume& volume, const std::string& npy_path) {
                      {"resolution", volume.resolution()},
                      {"truncation_m", volume.truncation_m()},
                      {"size_m", volume.config().size_m},
-                     {"layout", "C order [x][y][z]"},
+                     {"layout", kLayout},
                      {"unobserved_value", -1}};
   writeNpy(npy_path, a);
   writeJsonFile(tsdfSidecarPath(npy_path), side);
@@ -40,49 +77,8 @@ void saveTsdf(const core::TsdfVolume& volume, const std::string& npy_path) {
 
 core::TsdfVolume loadTsdf(const std::string& npy_path) {
   const std::string side_path = tsdfSidecarPath(npy_path);
-  const json side = readJsonFile(side_path);
-  const auto bad = [&](const std::string& field, const std::string& what) {
-    return std::runtime_error(side_path + ": " + field + ": " + what);
-  };
-  if (!side.is_object()) throw bad("(root)", "expected a JSON object");
-  const auto num = [&](const char* key) {
-    const auto it = side.find(key);
-    if (it == side.end()) throw bad(key, "missing");
-    if (!it->is_number()) throw bad(key, "expected a number");
-    const double v = it->get<double>();
-    if (!std::isfinite(v)) throw bad(key, "must be finite");
-    return v;
-  };
-  const auto it_origin = side.find("origin_m");
-  if (it_origin == side.end()) throw bad("origin_m", "missing");
-  if (!it_origin->is_array() || it_origin->size() != 3) throw bad("origin_m", "expected 3 numbers");
-  Eigen::Vector3d origin;
-  for (std::size_t n = 0; n < 3; ++n) {
-    if (!(*it_origin)[n].is_number()) throw bad("origin_m", "expected 3 numbers");
-    origin[static_cast<Eigen::Index>(n)] = (*it_origin)[n].get<double>();
-  }
-  if (!origin.allFinite()) throw bad("origin_m", "must be finite");
-  const auto it_res = side.find("resolution");
-  if (it_res == side.end()) throw bad("resolution", "missing");
-  if (!it_res->is_number_integer()) throw bad("resolution", "expected an integer");
-  const auto res64 = it_res->get<std::int64_t>();
-  if (res64 < 2 || res64 > 512) throw bad("resolution", "must be in [2, 512]");
-  core::TsdfVolume::Config cfg;
-  cfg.resolution = static_cast<int>(res64);
-  const double voxel = num("voxel_size_m");
-  if (!(voxel > 0.0)) throw bad("voxel_size_m", "must be positive");
-  cfg.size_m = voxel * cfg.resolution;
-  if (side.contains("size_m")) {
-    const double s = num("size_m");
-    if (std::abs(s - cfg.size_m) > 1e-6 * std::max(1.0, s))
-      throw bad("size_m", "disagrees with voxel_size_m * resolution");
-    cfg.size_m = s;
-  }
-  cfg.truncation_m = num("truncation_m");
-  if (!(cfg.truncation_m > 0.0)) throw bad("truncation_m", "must be positive");
-  if (const auto it = side.find("layout"); it != side.end() &&
-      (!it->is_string() || it->get<std::string>() != "C order [x][y][z]"))
-    throw bad("layout", "expected \"C order [x][y][z]\"");
+  const Sidecar side = readSidecar(readJsonFile(side_path), side_path);
+  const core::TsdfVolume::Config& cfg = side.config;
 
   const NpyArray a = readNpy(npy_path);
   const auto r = static_cast<std::size_t>(cfg.resolution);
@@ -99,7 +95,7 @@ core::TsdfVolume loadTsdf(const std::string& npy_path) {
     tsdf[n] = obs ? v : 0.0f;
     weight[n] = obs ? 1.0f : 0.0f;
   }
-  core::TsdfVolume volume(cfg, origin);
+  core::TsdfVolume volume(cfg, side.origin_m);
   volume.setData(std::move(tsdf), std::move(weight));
   return volume;
 }

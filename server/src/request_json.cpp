@@ -1,55 +1,45 @@
 #include "apm/server/request_json.hpp"
 
-#include <algorithm>
-#include <cstring>
-#include <limits>
+#include <string_view>
+#include <vector>
 
-#include "apm/server/api_error.hpp"
+#include "apm/json/field_reader.hpp"
+#include "apm/json/parse.hpp"
 
 namespace apm::server {
+namespace {
+
+using apm::json::ErrorKind;
+using apm::json::FieldReader;
+
+// Where a parse error or a body that is not an object happened (the body has no field name).
+constexpr const char* kBody = "request body";
+
+}  // namespace
+
+ApiError toApiError(const apm::json::JsonError& e) {
+  if (e.kind() == ErrorKind::OutOfRange) return ApiError(422, "out_of_range", e.what(), e.field());
+  if (e.field().empty()) return ApiError(400, "bad_request", std::string(kBody) + ": " + e.detail());
+  if (e.kind() == ErrorKind::Malformed) return ApiError(400, "bad_request", e.what());
+  return ApiError(400, "bad_request", e.what(), e.field());
+}
 
 nlohmann::json parseBodyObject(const std::string& body, std::initializer_list<const char*> known) {
-  nlohmann::json j = nlohmann::json::parse(body, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) throw ApiError(400, "bad_request", "the body is not valid JSON");
-  if (!j.is_object()) throw ApiError(400, "bad_request", "the body must be a JSON object");
-  for (const auto& [key, value] : j.items()) {
-    const bool ok = std::any_of(known.begin(), known.end(),
-                                [&key = key](const char* k) { return key == k; });
-    if (!ok) throw ApiError(400, "bad_request", "unknown field '" + key + "'", key);
-  }
-  return j;
+  return readingRequest([&] {
+    nlohmann::json j = apm::json::parse(body, kBody);
+    FieldReader r(j, "");  // fields named as the client wrote them: "seed", not "body.seed"
+    r.only(std::vector<std::string_view>(known.begin(), known.end()));
+    return j;
+  });
 }
 
 std::string requiredString(const nlohmann::json& object, const char* field) {
-  const auto it = object.find(field);
-  if (it == object.end())
-    throw ApiError(400, "bad_request", std::string("missing field '") + field + "'", field);
-  if (!it->is_string())
-    throw ApiError(400, "bad_request", std::string(field) + " must be a string", field);
-  return it->get<std::string>();
+  return readingRequest([&] { return FieldReader(object, "").required(field).string(); });
 }
 
 std::int64_t requiredInteger(const nlohmann::json& object, const char* field, std::int64_t lo,
                              std::int64_t hi) {
-  const auto it = object.find(field);
-  if (it == object.end())
-    throw ApiError(400, "bad_request", std::string("missing field '") + field + "'", field);
-  if (!it->is_number_integer())
-    throw ApiError(400, "bad_request", std::string(field) + " must be an integer", field);
-  // An unsigned value above int64's range is out of range, not a wrap-around.
-  if (it->is_number_unsigned() &&
-      it->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-    throw ApiError(422, "out_of_range",
-                   std::string(field) + " must be in [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "]",
-                   field);
-  const std::int64_t v = it->get<std::int64_t>();
-  if (v < lo || v > hi)
-    throw ApiError(422, "out_of_range",
-                   std::string(field) + " must be in [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "] (got " + std::to_string(v) + ")",
-                   field);
-  return v;
+  return readingRequest([&] { return FieldReader(object, "").required(field).integer(lo, hi); });
 }
 
 }  // namespace apm::server

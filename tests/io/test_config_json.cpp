@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "apm/io/config_json.hpp"
+#include "apm/json/json_error.hpp"
 
 namespace apm::io {
 namespace {
@@ -12,7 +13,7 @@ using nlohmann::json;
 std::string errorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const std::runtime_error& e) {
+  } catch (const apm::json::JsonError& e) {
     return e.what();
   }
   return "";

@@ -135,7 +135,7 @@ TEST(TsdfIo, LoaderRejectsBadFiles) {
     try {
       (void)loadTsdf(path);
       ADD_FAILURE() << "accepted a bad grid (" << needle << ")";
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {  // runtime_error for the files, JsonError for the sidecar
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };

@@ -14,6 +14,7 @@
 
 #include "apm/io/config_json.hpp"
 #include "apm/io/planner_config_json.hpp"
+#include "apm/json/json_error.hpp"
 
 namespace apm::io {
 namespace {
@@ -24,7 +25,7 @@ using Path = std::vector<std::string>;
 std::string errorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const std::runtime_error& e) {
+  } catch (const apm::json::JsonError& e) {
     return e.what();
   }
   return "";

@@ -1,75 +1,50 @@
 #include "apm/experiments/episode_json.hpp"
 
-#include <cmath>
-#include <cstdint>
-#include <initializer_list>
-#include <limits>
 #include <stdexcept>
-#include <utility>
+
+#include "apm/json/field_reader.hpp"
 
 namespace apm::experiments {
 namespace {
 
 using nlohmann::json;
 
-// A small strict reader (apm_results does not link apm_io, whose FieldReader throws a different
-// exception type): every error names "<context>.<field>".
-class Fields {
- public:
-  Fields(const json& j, std::string context, std::initializer_list<const char*> known)
-      : j_(j), ctx_(std::move(context)) {
-    if (!j_.is_object())
-      throw std::invalid_argument(ctx_ + ": expected a JSON object, got " + j_.type_name());
-    for (const auto& [key, value] : j_.items()) {
-      bool ok = false;
-      for (const char* k : known) ok = ok || key == k;
-      if (!ok) fail(key, "unknown field");
-    }
-  }
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw std::invalid_argument(ctx_ + "." + key + ": " + what);
-  }
-  std::string path(const std::string& key) const { return ctx_ + "." + key; }
-  const json* optional(const char* key) const {
-    const auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-  const json& required(const char* key) const {
-    if (const json* v = optional(key)) return *v;
-    fail(key, "missing field");
-  }
-  double number(const char* key, const json& v) const {
-    if (!v.is_number()) fail(key, std::string("expected a number, got ") + v.type_name());
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(key, "must be finite");
-    return d;
-  }
-  int integer(const char* key, const json& v) const {
-    if (!v.is_number_integer()) fail(key, std::string("expected an integer, got ") + v.dump());
-    if (v.is_number_unsigned() && v.get<std::uint64_t>() >
-                                      static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
-      fail(key, "out of range");
-    const auto x = v.get<std::int64_t>();
-    if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max())
-      fail(key, "out of range");
-    return static_cast<int>(x);
-  }
-  std::uint64_t unsignedInteger(const char* key, const json& v) const {
-    // A parsed "7" is number_unsigned; a json built in code from an int is number_integer.
-    if (v.is_number_unsigned()) return v.get<std::uint64_t>();
-    if (v.is_number_integer() && v.get<std::int64_t>() >= 0)
-      return static_cast<std::uint64_t>(v.get<std::int64_t>());
-    fail(key, "expected a non-negative integer, got " + v.dump());
-  }
-  std::string string(const char* key, const json& v) const {
-    if (!v.is_string()) fail(key, std::string("expected a string, got ") + v.type_name());
-    return v.get<std::string>();
-  }
+using apm::json::ErrorKind;
+using apm::json::FieldReader;
+using apm::json::Value;
 
- private:
-  const json& j_;
-  std::string ctx_;
-};
+// A name read through one of the *FromString functions, whose message says what is known.
+template <class T>
+T named(const Value& v, T (*fromString)(const std::string&)) {
+  const std::string& name = v.string();  // outside the try: its error is already named
+  try {
+    return fromString(name);
+  } catch (const std::invalid_argument& e) {
+    v.fail(ErrorKind::OutOfRange, e.what());
+  }
+}
+
+sim::SceneKind readSceneKind(const Value& v) {
+  const std::string& name = v.string();
+  try {
+    return sim::sceneKindFromName(name);
+  } catch (const std::invalid_argument&) {
+    v.fail(ErrorKind::OutOfRange,
+           "unknown scene kind '" + name + "' (known: simple, complex, complex_hard)");
+  }
+}
+
+GraspAttempt readAttempt(FieldReader r) {
+  r.only({"step", "quality", "reference", "reference_detail", "physical", "physical_detail"});
+  GraspAttempt a;
+  a.step = r.required("step").int32();
+  a.quality = r.required("quality").number();
+  a.reference = named(r.required("reference"), episodeOutcomeFromString);
+  a.physical = named(r.required("physical"), episodeOutcomeFromString);
+  a.reference_detail = r.required("reference_detail").string();
+  a.physical_detail = r.required("physical_detail").string();
+  return a;
+}
 
 }  // namespace
 
@@ -124,94 +99,55 @@ json toJson(const EpisodeResult& r) {
 }
 
 PolicyOverrides policyOverridesFromJson(const json& j, const std::string& context) {
-  const Fields f(j, context, {"quality_threshold", "stable_window", "ig_weight", "momentum"});
+  FieldReader r(j, context);
+  r.only({"quality_threshold", "stable_window", "ig_weight", "momentum"});
   PolicyOverrides o;
-  if (const json* v = f.optional("quality_threshold"))
-    o.quality_threshold = f.number("quality_threshold", *v);
-  if (const json* v = f.optional("stable_window")) o.stable_window = f.integer("stable_window", *v);
-  if (const json* v = f.optional("ig_weight")) o.ig_weight = f.number("ig_weight", *v);
-  if (const json* v = f.optional("momentum")) o.momentum = f.number("momentum", *v);
+  if (const auto v = r.optional("quality_threshold")) o.quality_threshold = v->number();
+  if (const auto v = r.optional("stable_window")) o.stable_window = v->int32();
+  if (const auto v = r.optional("ig_weight")) o.ig_weight = v->number();
+  if (const auto v = r.optional("momentum")) o.momentum = v->number();
   return o;
 }
 
 EpisodeSpec episodeSpecFromJson(const json& j, const std::string& context) {
-  const Fields f(j, context, {"policy", "scene_kind", "seed", "overrides", "criterion"});
+  FieldReader r(j, context);
+  r.only({"policy", "scene_kind", "seed", "overrides", "criterion"});
   EpisodeSpec s;
-  s.policy = f.string("policy", f.required("policy"));
-  if (!isKnownPolicy(s.policy)) f.fail("policy", "unknown policy '" + s.policy + "'");
-  const std::string kind = f.string("scene_kind", f.required("scene_kind"));
-  try {
-    s.scene_kind = sim::sceneKindFromName(kind);
-  } catch (const std::invalid_argument&) {
-    f.fail("scene_kind", "unknown scene kind '" + kind + "' (known: simple, complex, complex_hard)");
-  }
-  s.seed = f.unsignedInteger("seed", f.required("seed"));
-  if (const json* v = f.optional("overrides"))
-    s.overrides = policyOverridesFromJson(*v, f.path("overrides"));
-  if (const json* v = f.optional("criterion")) {
-    try {
-      s.criterion = successCriterionFromString(f.string("criterion", *v));
-    } catch (const std::invalid_argument& e) {
-      f.fail("criterion", e.what());
-    }
-  }
-  if (std::string err = validateEpisodeSpec(s); !err.empty())
-    throw std::invalid_argument(context + "." + err);
+  const Value policy = r.required("policy");
+  s.policy = policy.string();
+  if (!isKnownPolicy(s.policy)) policy.fail(ErrorKind::OutOfRange, "unknown policy '" + s.policy + "'");
+  s.scene_kind = readSceneKind(r.required("scene_kind"));
+  s.seed = r.required("seed").uint64();
+  if (const auto v = r.optional("overrides")) s.overrides = policyOverridesFromJson(v->raw(), v->path());
+  if (const auto v = r.optional("criterion")) s.criterion = named(*v, successCriterionFromString);
+  r.validateAt(validateEpisodeSpec(s));
   return s;
 }
 
-GraspAttempt graspAttemptFromJson(const json& j, const std::string& context) {
-  const Fields f(j, context, {"step", "quality", "reference", "reference_detail", "physical",
-                              "physical_detail"});
-  GraspAttempt a;
-  a.step = f.integer("step", f.required("step"));
-  a.quality = f.number("quality", f.required("quality"));
-  for (const auto& [key, out] : {std::pair{"reference", &a.reference},
-                                 std::pair{"physical", &a.physical}}) {
-    try {
-      *out = episodeOutcomeFromString(f.string(key, f.required(key)));
-    } catch (const std::invalid_argument& e) {
-      f.fail(key, e.what());
-    }
-  }
-  a.reference_detail = f.string("reference_detail", f.required("reference_detail"));
-  a.physical_detail = f.string("physical_detail", f.required("physical_detail"));
-  return a;
-}
-
 std::vector<GraspAttempt> graspAttemptsFromJson(const json& j, const std::string& context) {
-  if (!j.is_array())
-    throw std::invalid_argument(context + ": expected an array, got " + j.type_name());
   std::vector<GraspAttempt> out;
-  for (std::size_t i = 0; i < j.size(); ++i)
-    out.push_back(graspAttemptFromJson(j[i], context + "[" + std::to_string(i) + "]"));
+  for (const Value& a : Value(j, context).elements()) out.push_back(readAttempt(a.object()));
   return out;
 }
 
 EpisodeResult episodeResultFromJson(const json& j, const std::string& context) {
-  const Fields f(j, context,
-                 {"spec", "outcome", "detail", "views", "base_distance_m", "steps", "attempts",
-                  "plan_ms_mean", "plan_ms_max", "wall_s", "config_json"});
-  EpisodeResult r;
-  r.spec = episodeSpecFromJson(f.required("spec"), f.path("spec"));
-  const std::string outcome = f.string("outcome", f.required("outcome"));
-  try {
-    r.outcome = episodeOutcomeFromString(outcome);
-  } catch (const std::invalid_argument& e) {
-    f.fail("outcome", e.what());
-  }
-  r.detail = f.string("detail", f.required("detail"));
-  r.views = f.integer("views", f.required("views"));
-  r.base_distance_m = f.number("base_distance_m", f.required("base_distance_m"));
-  r.steps = f.integer("steps", f.required("steps"));
-  r.attempts = graspAttemptsFromJson(f.required("attempts"), f.path("attempts"));
-  r.plan_ms_mean = f.number("plan_ms_mean", f.required("plan_ms_mean"));
-  r.plan_ms_max = f.number("plan_ms_max", f.required("plan_ms_max"));
-  r.wall_s = f.number("wall_s", f.required("wall_s"));
-  r.config_json = f.string("config_json", f.required("config_json"));
-  if (std::string err = validateEpisodeResult(r); !err.empty())
-    throw std::invalid_argument(context + "." + err);
-  return r;
+  FieldReader r(j, context);
+  r.only({"spec", "outcome", "detail", "views", "base_distance_m", "steps", "attempts",
+          "plan_ms_mean", "plan_ms_max", "wall_s", "config_json"});
+  EpisodeResult res;
+  res.spec = episodeSpecFromJson(r.required("spec").raw(), r.path("spec"));
+  res.outcome = named(r.required("outcome"), episodeOutcomeFromString);
+  res.detail = r.required("detail").string();
+  res.views = r.required("views").int32();
+  res.base_distance_m = r.required("base_distance_m").number();
+  res.steps = r.required("steps").int32();
+  res.attempts = graspAttemptsFromJson(r.required("attempts").raw(), r.path("attempts"));
+  res.plan_ms_mean = r.required("plan_ms_mean").number();
+  res.plan_ms_max = r.required("plan_ms_max").number();
+  res.wall_s = r.required("wall_s").number();
+  res.config_json = r.required("config_json").string();
+  r.validateAt(validateEpisodeResult(res));
+  return res;
 }
 
 }  // namespace apm::experiments

@@ -5,8 +5,10 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <unistd.h>
 
+#include "apm/json/json_error.hpp"
 #include "apm/sim/scene_json.hpp"
 #include "scene_test_util.hpp"
 
@@ -61,11 +63,11 @@ void expectError(const std::function<void(json&)>& edit, const std::string& expe
 TEST(SceneJson, RejectsBadFieldsNamingThePath) {
   EXPECT_EQ(errorAfter([](json&) {}), "");
   expectError([](json& j) { j["objects"][2]["pose"]["position_m"] = {1.0, 2.0}; },
-              "scene.objects[2].pose.position_m: expected 3 numbers");
+              "scene.objects[2].pose.position_m: expected an array of 3 numbers");
   expectError([](json& j) { j["objects"][2]["pose"]["position_m"] = "here"; },
-              "scene.objects[2].pose.position_m: expected 3 numbers");
+              "scene.objects[2].pose.position_m: expected an array of 3 numbers");
   expectError([](json& j) { j["objects"][1]["pose"]["position_m"][0] = std::nan(""); },
-              "scene.objects[1].pose.position_m: expected 3 numbers (all finite)");
+              "scene.objects[1].pose.position_m[0]: must be finite");
   expectError([](json& j) { j["table"].erase("height_m"); }, "scene.table.height_m: missing field");
   expectError([](json& j) { j["table"]["height_m"] = "tall"; }, "scene.table.height_m: expected a number");
   expectError([](json& j) { j["table"]["height_m"] = -0.75; }, "scene.table.height_m: must be positive");
@@ -92,7 +94,34 @@ TEST(SceneJson, RejectsBadFieldsNamingThePath) {
   expectError([](json& j) { j["target_rough_box"]["min_m"] = j["target_rough_box"]["max_m"]; j["target_rough_box"]["max_m"][0] = -100.0; },
               "scene.target_rough_box: min_m must not exceed max_m");
   expectError([](json& j) { j["version"] = 2; }, "scene.version: unsupported version");
-  expectError([](json& j) { j = json::array(); }, "scene: expected an object");
+  expectError([](json& j) { j = json::array(); }, "scene: expected a JSON object");
+}
+
+// The error carries the field's path and its kind, for callers that answer without reading the
+// message (the server's 400 and 422).
+TEST(SceneJson, ErrorsAreJsonErrorsWithPathAndKind) {
+  json j = sceneToJson(test::scenesOf(SceneKind::Complex).front());
+  using Fault = std::pair<std::string, apm::json::ErrorKind>;
+  const auto errorOf = [](const json& bad) -> Fault {
+    try {
+      (void)sceneFromJson(bad);
+    } catch (const apm::json::JsonError& e) {
+      return {e.field(), e.kind()};
+    }
+    return {"", apm::json::ErrorKind::Malformed};
+  };
+  json wrong_type = j;
+  wrong_type["objects"][2]["pose"] = 3;
+  EXPECT_EQ(errorOf(wrong_type), Fault("scene.objects[2].pose", apm::json::ErrorKind::WrongType));
+  json unknown = j;
+  unknown["obstacles"][0]["colour"] = "red";
+  EXPECT_EQ(errorOf(unknown), Fault("scene.obstacles[0].colour", apm::json::ErrorKind::UnknownField));
+  json missing = j;
+  missing["table"].erase("yaw_rad");
+  EXPECT_EQ(errorOf(missing), Fault("scene.table.yaw_rad", apm::json::ErrorKind::MissingField));
+  json out_of_range = j;
+  out_of_range["table"]["height_m"] = -1.0;
+  EXPECT_EQ(errorOf(out_of_range), Fault("scene.table.height_m", apm::json::ErrorKind::OutOfRange));
 }
 
 TEST(SceneJson, SyntaxErrorIsInvalidArgument) {

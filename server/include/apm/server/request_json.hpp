@@ -1,12 +1,16 @@
 #pragma once
-// Request bodies are outside input: parsed strictly, every error an ApiError naming the field.
-// 400 for malformed JSON, a body that is not an object, an unknown field or a wrong type; 422 for
-// a value out of range.
+// Request bodies are outside input: parsed strictly with apm::json's reader, every error an
+// ApiError naming the field. 400 for malformed JSON, a body that is not an object, an unknown or
+// missing field or a wrong type; 422 for a value out of range.
 #include <cstdint>
 #include <initializer_list>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
+
+#include "apm/json/json_error.hpp"
+#include "apm/server/api_error.hpp"
 
 namespace apm::server {
 
@@ -18,5 +22,20 @@ namespace apm::server {
 // An integer in [lo, hi].
 [[nodiscard]] std::int64_t requiredInteger(const nlohmann::json& object, const char* field,
                                            std::int64_t lo, std::int64_t hi);
+
+// The answer to a request whose reading failed: 422 for a value out of range, 400 for the other
+// kinds, the field as the reader named it (paths relative to the body: "seed", "scene.kind").
+[[nodiscard]] ApiError toApiError(const apm::json::JsonError& e);
+
+// Runs `read`, which reads (part of) a request with apm::json's reader, turning its JsonError
+// into the ApiError.
+template <class F>
+decltype(auto) readingRequest(F&& read) {
+  try {
+    return std::forward<F>(read)();
+  } catch (const apm::json::JsonError& e) {
+    throw toApiError(e);
+  }
+}
 
 }  // namespace apm::server
