@@ -138,14 +138,17 @@ std::unique_ptr<server::EpisodeHandle> SimEpisodeBackend::open(
   }
   if (!experiments::isKnownPolicy(spec.policy))
     throw server::ApiError(422, "out_of_range", "unknown policy '" + spec.policy + "'", "policy");
-  spec.overrides = policyOverridesFromParams(spec.policy, request.params);
-  checkJudgeParams(request.judge);
+  SimOverrides overrides = simOverridesFromRequest(spec.policy, request.params, request.judge);
+  spec.overrides = overrides.knobs;
   if (const auto err = experiments::validateEpisodeSpec(spec); !err.empty())
     throw server::ApiError(422, "out_of_range", err, "params");
   std::optional<core::Aabb> rough;
   if (request.target) rough = userRoughTarget(*request.target, scene);
   try {
-    return std::make_unique<SimEpisodeHandle>(runner()->open(scene, spec, rough));
+    return std::make_unique<SimEpisodeHandle>(runner()->open(scene, spec, rough, overrides.config));
+  } catch (const experiments::OverrideError& e) {
+    // Fixed settings and what the configs' validation refuses.
+    throw server::ApiError(422, "out_of_range", e.what(), e.field());
   } catch (const std::invalid_argument& e) {
     // The table's ranges are the factory's; this is a table out of step with it.
     if (spec.overrides == experiments::PolicyOverrides{}) throw;

@@ -1,27 +1,38 @@
 #include "sim_parameters.hpp"
 
-#include <array>
 #include <cmath>
+#include <numbers>
 #include <optional>
-#include <set>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
 #include "apm/experiments/judge_config_json.hpp"
 #include "apm/experiments/number_format.hpp"
-#include "apm/io/planner_config_json.hpp"
 #include "apm/server/api_error.hpp"
 
 namespace apm::app {
 namespace {
 
+using nlohmann::json;
+
 enum class ParamType { Number, Integer };
 
-// One settable parameter. The bounds are the policy factory's (its override checks, which are
-// tighter than the policies' own validate()) and the spec validator's.
-struct PolicyParameter {
-  const char* path;  // dotted, as nested in the policy's config JSON
+bool isActPerMoMa(const std::string& policy) { return policy.rfind("actpermoma", 0) == 0; }
+bool everyPolicy(const std::string&) { return true; }
+bool actPerMoMaOnly(const std::string& policy) { return isActPerMoMa(policy); }
+bool withInformationGain(const std::string& policy) {
+  return policy == "breyer" || isActPerMoMa(policy);
+}
+bool breyerOnly(const std::string& policy) { return policy == "breyer"; }
+bool breyerOrRandom(const std::string& policy) { return policy == "breyer" || policy == "random"; }
+bool randomOnly(const std::string& policy) { return policy == "random"; }
+
+// One parameter with a range. The bounds are the ones the episode refuses beyond: the policy
+// factory's override checks (tighter than the policies' own validate() for the sweep's knobs),
+// the runner's view budget, the configs' validate().
+struct Parameter {
+  const char* path;  // dotted, as nested in the config JSON
   ParamType type;
   double min;
   bool min_exclusive;
@@ -29,72 +40,148 @@ struct PolicyParameter {
   bool max_exclusive;
   const char* unit;
   const char* description;
-  bool actpermoma_only;  // the IG weight and momentum exist in ActPerMoMa's config alone
+  bool (*applies_to)(const std::string& policy);
+  // A sweep knob: set on the spec's PolicyOverrides; null: read over the config.
   void (*apply)(experiments::PolicyOverrides&, double);
 };
 
-const std::array<PolicyParameter, 4>& policyParameters() {
-  static const std::array<PolicyParameter, 4> table{{
+constexpr std::nullopt_t kUnbounded = std::nullopt;
+constexpr double kHalfPi = std::numbers::pi / 2.0;
+
+const std::vector<Parameter>& policyParameters() {
+  using O = experiments::PolicyOverrides;
+  static const std::vector<Parameter> table{
       {"perception.stability.quality_threshold", ParamType::Number, 0.0, true, 1.0, true, "",
        "q_th: a grasp counts (detector and stability check) above this quality; the grasp "
        "detector's threshold follows it",
-       false, [](experiments::PolicyOverrides& o, double v) { o.quality_threshold = v; }},
+       everyPolicy, [](O& o, double v) { o.quality_threshold = v; }},
       {"perception.stability.window_steps", ParamType::Integer, 1.0, false, 100.0, false, "steps",
-       "n_stab: a grasp must stay above q_th for this many consecutive steps",
-       false,
-       [](experiments::PolicyOverrides& o, double v) { o.stable_window = static_cast<int>(v); }},
-      {"ig_weight", ParamType::Number, 0.0, false, std::nullopt, false, "",
-       "w_IG: weight of the information gain against executability in a path's utility", true,
-       [](experiments::PolicyOverrides& o, double v) { o.ig_weight = v; }},
-      {"momentum.grasp_mode_momentum", ParamType::Number, 0.0, false, std::nullopt, false,
+       "n_stab: a grasp must stay above q_th for this many consecutive steps", everyPolicy,
+       [](O& o, double v) { o.stable_window = static_cast<int>(v); }},
+      {"ig_weight", ParamType::Number, 0.0, false, kUnbounded, false, "",
+       "w_IG: weight of the information gain against executability in a path's utility",
+       actPerMoMaOnly, [](O& o, double v) { o.ig_weight = v; }},
+      {"momentum.grasp_mode_momentum", ParamType::Number, 0.0, false, kUnbounded, false,
        "utility",
        "how much better another path must be to switch to it in grasp mode; explore mode uses "
-       "half of it (the reference's gain weight 0.5)",
-       true, [](experiments::PolicyOverrides& o, double v) { o.momentum = v; }},
-  }};
+       "half of it (the reference's gain weight 0.5) unless momentum.explore_momentum is set",
+       actPerMoMaOnly, [](O& o, double v) { o.momentum = v; }},
+      {"max_views", ParamType::Integer, 1.0, false, 1000.0, false, "views",
+       "the episode's view budget: it ends after this many planning steps", everyPolicy, nullptr},
+      {"perception.stability.match_radius_vox", ParamType::Integer, 0.0, false, 10.0, false,
+       "voxels", "a grasp in the next step within this distance is the same grasp", everyPolicy,
+       nullptr},
+      {"perception.base_free_radius_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
+       "cells within this radius of the robot's base are free in the navigation map",
+       everyPolicy, nullptr},
+      {"astar.inflation_radius_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
+       "obstacles grow by this much for the base's A* paths", everyPolicy, nullptr},
+      {"ig.march_step_voxels", ParamType::Number, 0.01, false, 8.0, false, "voxels",
+       "information gain: ray-marching step through the TSDF", withInformationGain, nullptr},
+      {"exec_weight", ParamType::Number, 0.0, false, kUnbounded, false, "",
+       "weight of executability against the information gain in a path's utility",
+       actPerMoMaOnly, nullptr},
+      {"momentum.explore_momentum", ParamType::Number, 0.0, false, kUnbounded, false, "utility",
+       "how much better another path must be to switch to it in explore mode", actPerMoMaOnly,
+       nullptr},
+      {"arm_activation_radius_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
+       "grasps are checked for executability within this distance of the base", actPerMoMaOnly,
+       nullptr},
+      {"top_grasp_max_angle_rad", ParamType::Number, 0.0, false, kHalfPi, false, "rad",
+       "a grasp approaching within this angle of straight down counts as a top grasp",
+       actPerMoMaOnly, nullptr},
+      {"min_gain", ParamType::Number, 0.0, false, kUnbounded, false, "",
+       "Breyer: a view must gain at least this much information to be chosen", breyerOnly,
+       nullptr},
+      {"view_radius_m", ParamType::Number, 0.0, true, kUnbounded, false, "m",
+       "Breyer: radius of the circle its candidate views lie on", breyerOnly, nullptr},
+      {"grasp_view_radius_m", ParamType::Number, 0.0, true, kUnbounded, false, "m",
+       "Breyer: radius of the view circle once a grasp is stable", breyerOnly, nullptr},
+      {"grasp_radius_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
+       "the base grasps once within this distance of the target", breyerOrRandom, nullptr},
+      {"grasp_mode_min_coverage_rad", ParamType::Number, 0.0, false, kUnbounded, false, "rad",
+       "Random: azimuth the views must cover before it grasps", randomOnly, nullptr},
+  };
   return table;
 }
 
-bool isActPerMoMa(const std::string& policy) { return policy.rfind("actpermoma", 0) == 0; }
+// The judge's parameters with a bound of their own (the friction coefficients' bounds depend on
+// each other, 0 <= dynamic_friction <= static_friction: GraspJudgeConfig::validate() checks them).
+const std::vector<Parameter>& judgeParameters() {
+  const auto judge = [](const std::string&) { return true; };
+  static const std::vector<Parameter> table{
+      {"collision_margin_m", ParamType::Number, 0.0, true, kUnbounded, false, "m",
+       "Bullet's collision margin", judge, nullptr},
+      {"finger_force_n", ParamType::Number, 0.0, true, kUnbounded, false, "N",
+       "closing force per finger (the PAL gripper's effort limit: 28 N)", judge, nullptr},
+      {"finger_mass_kg", ParamType::Number, 0.0, true, kUnbounded, false, "kg",
+       "mass of each finger", judge, nullptr},
+      {"finger_close_speed_mps", ParamType::Number, 0.0, true, kUnbounded, false, "m/s",
+       "closing speed per finger", judge, nullptr},
+      {"close_timeout_s", ParamType::Number, 0.0, true, kUnbounded, false, "s",
+       "the fingers stop closing after this long", judge, nullptr},
+      {"close_stall_speed_mps", ParamType::Number, 0.0, true, kUnbounded, false, "m/s",
+       "the fingers have stopped when the opening shrinks slower than this ...", judge, nullptr},
+      {"close_stall_time_s", ParamType::Number, 0.0, true, kUnbounded, false, "s",
+       "... on average over this long", judge, nullptr},
+      {"pre_grasp_offset_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
+       "the approach starts this far back along the grasp's -z", judge, nullptr},
+      {"lift_m", ParamType::Number, 0.0, true, kUnbounded, false, "m",
+       "how far the gripper lifts after closing", judge, nullptr},
+      {"lift_speed_mps", ParamType::Number, 0.0, true, kUnbounded, false, "m/s",
+       "mean lift speed (smoothstep profile)", judge, nullptr},
+      {"hold_duration_s", ParamType::Number, 0.0, false, kUnbounded, false, "s",
+       "the gripper holds this long after the lift, so a slow slip shows", judge, nullptr},
+      {"success_lift_fraction", ParamType::Number, 0.0, true, 1.0, false, "",
+       "physical success: the target rose at least this fraction of lift_m", judge, nullptr},
+      {"min_opening_fraction", ParamType::Number, 0.0, false, 1.0, true, "",
+       "physical: an opening below this fraction of the gripper's maximum is a miss", judge,
+       nullptr},
+      {"reference_min_opening_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
+       "reference success: the fingers are open wider than this after the lift", judge, nullptr},
+      {"time_step_s", ParamType::Number, 0.0, true, 0.02, false, "s",
+       "physics time step (above 0.02 s the fingers tunnel)", judge, nullptr},
+      {"solver_iterations", ParamType::Integer, 1.0, false, kUnbounded, false, "",
+       "Bullet's constraint solver iterations", judge, nullptr},
+      {"gravity_mps2", ParamType::Number, 0.0, true, kUnbounded, false, "m/s^2", "gravity",
+       judge, nullptr},
+      {"settle_duration_s", ParamType::Number, 0.0, false, kUnbounded, false, "s",
+       "the scene settles this long before the gripper appears", judge, nullptr},
+      {"tube_wall_segments", ParamType::Integer, 8.0, false, kUnbounded, false, "",
+       "tubes (the mug) are a ring of this many boxes", judge, nullptr},
+  };
+  return table;
+}
 
-std::vector<const PolicyParameter*> parametersOf(const std::string& policy) {
-  std::vector<const PolicyParameter*> out;
-  for (const PolicyParameter& p : policyParameters())
-    if (!p.actpermoma_only || isActPerMoMa(policy)) out.push_back(&p);
+std::vector<const Parameter*> parametersOf(const std::vector<Parameter>& table,
+                                           const std::string& policy) {
+  std::vector<const Parameter*> out;
+  for (const Parameter& p : table)
+    if (p.applies_to(policy)) out.push_back(&p);
   return out;
 }
 
-// The policy's config struct with its in-class defaults, as its config JSON.
-nlohmann::json defaultConfigJson(const std::string& policy) {
-  if (policy == "naive") return io::toJson(core::NaivePolicyConfig{});
-  if (policy == "random") return io::toJson(core::RandomPolicyConfig{});
-  if (policy == "breyer") return io::toJson(core::BreyerPolicyConfig{});
-  if (isActPerMoMa(policy)) return io::toJson(core::ActPerMoMaConfig{});
-  throw std::logic_error("defaultConfigJson: no config for policy '" + policy + "'");
+json::json_pointer pointerOf(const std::string& dotted) {
+  std::string p = "/";
+  for (const char ch : dotted) p.push_back(ch == '.' ? '/' : ch);
+  return json::json_pointer(p);
 }
 
-nlohmann::json::json_pointer pointerOf(const std::string& dotted) {
-  std::string p = "/" + dotted;
-  for (char& ch : p)
-    if (ch == '.') ch = '/';
-  return nlohmann::json::json_pointer(p);
-}
-
-nlohmann::json describe(const PolicyParameter& p, const nlohmann::json& config) {
+json describe(const Parameter& p, const json& config) {
   const auto ptr = pointerOf(p.path);
   if (!config.contains(ptr))
     throw std::logic_error(std::string("parameter table: '") + p.path + "' is not in the config");
   const bool integer = p.type == ParamType::Integer;
   const auto bound = [integer](double v) {
-    return integer ? nlohmann::json(static_cast<long long>(v)) : nlohmann::json(v);
+    return integer ? json(static_cast<long long>(v)) : json(v);
   };
-  nlohmann::json d{{"path", p.path},
-                   {"type", integer ? "integer" : "number"},
-                   {"default", config.at(ptr)},
-                   {"min", bound(p.min)},
-                   {"min_exclusive", p.min_exclusive},
-                   {"unit", p.unit},
-                   {"description", p.description}};
+  json d{{"path", p.path},
+         {"type", integer ? "integer" : "number"},
+         {"default", config.at(ptr)},
+         {"min", bound(p.min)},
+         {"min_exclusive", p.min_exclusive},
+         {"unit", p.unit},
+         {"description", p.description}};
   if (p.max) {
     d["max"] = bound(*p.max);
     d["max_exclusive"] = p.max_exclusive;
@@ -102,44 +189,106 @@ nlohmann::json describe(const PolicyParameter& p, const nlohmann::json& config) 
   return d;
 }
 
-std::string rangeText(const PolicyParameter& p) {
+json describeAll(const std::vector<const Parameter*>& params, const json& config) {
+  json out = json::array();
+  for (const Parameter* p : params) out.push_back(describe(*p, config));
+  return out;
+}
+
+std::string rangeText(const Parameter& p) {
   std::string t = p.min_exclusive ? "(" : "[";
   t.append(experiments::shortestDecimal(p.min)).append(", ");
   if (!p.max) return t.append("inf)");
   return t.append(experiments::shortestDecimal(*p.max)).append(p.max_exclusive ? ")" : "]");
 }
 
-bool inRange(const PolicyParameter& p, double v) {
+bool inRange(const Parameter& p, double v) {
   if (!std::isfinite(v)) return false;
   if (p.min_exclusive ? !(v > p.min) : !(v >= p.min)) return false;
   if (p.max && (p.max_exclusive ? !(v < *p.max) : !(v <= *p.max))) return false;
   return true;
 }
 
-// Every leaf of a nested override object, by dotted path; an empty object has none.
-void leaves(const nlohmann::json& j, const std::string& prefix,
-            std::vector<std::pair<std::string, const nlohmann::json*>>& out) {
-  for (const auto& [key, value] : j.items()) {
-    const std::string path = prefix.empty() ? key : prefix + "." + key;
-    if (value.is_object())
-      leaves(value, path, out);
-    else
-      out.emplace_back(path, &value);
+std::string typeName(const json& v) {
+  if (v.is_number_integer()) return "an integer";
+  if (v.is_number()) return "a number";
+  if (v.is_boolean()) return "true or false";
+  if (v.is_string()) return "a string";
+  if (v.is_array()) return "an array of numbers";
+  return "an object";
+}
+
+bool sameType(const json& given, const json& default_value) {
+  if (default_value.is_number_integer()) return given.is_number_integer();
+  if (default_value.is_number()) return given.is_number();
+  if (default_value.is_boolean()) return given.is_boolean();
+  if (default_value.is_string()) return given.is_string();
+  if (default_value.is_array()) {
+    if (!given.is_array()) return false;
+    for (const json& x : given)
+      if (!x.is_number()) return false;
+    return true;
+  }
+  return false;
+}
+
+// 400 for a field the configuration does not have, or a value of another JSON type than its
+// default's (an integer for an integer, any number for a number, ...).
+void checkShape(const json& given, const json& config, const std::string& path) {
+  if (!given.is_object())
+    throw server::ApiError(400, "bad_request", path + " must be an object", path);
+  for (const auto& [key, value] : given.items()) {
+    const std::string field = path + "." + key;
+    const auto it = config.find(key);
+    if (it == config.end())
+      throw server::ApiError(400, "bad_request",
+                             "unknown field '" + field + "' (GET /api/defaults lists the "
+                             "configuration)",
+                             field);
+    if (it->is_object())
+      checkShape(value, *it, field);
+    else if (!sameType(value, *it))
+      throw server::ApiError(400, "bad_request", field + " must be " + typeName(*it), field);
   }
 }
 
-double readValue(const PolicyParameter& p, const nlohmann::json& v, const std::string& field) {
-  if (p.type == ParamType::Integer && !v.is_number_integer())
-    throw server::ApiError(400, "bad_request", field + " must be an integer", field);
-  if (!v.is_number()) throw server::ApiError(400, "bad_request", field + " must be a number", field);
+// The table's range check (the shape is checked already).
+double readValue(const Parameter& p, const json& v, const std::string& field) {
   const double value = v.get<double>();
   if (!inRange(p, value))
     throw server::ApiError(422, "out_of_range", field + " must be in " + rangeText(p), field);
   return value;
 }
 
-nlohmann::json criteria() {
-  return nlohmann::json::array(
+// Drops objects left empty, so what overrides nothing is empty.
+void pruneEmpty(json& j) {
+  for (auto it = j.begin(); it != j.end();) {
+    if (it->is_object()) pruneEmpty(*it);
+    if (it->is_object() && it->empty())
+      it = j.erase(it);
+    else
+      ++it;
+  }
+}
+
+// Range-checks the table's parameters in `overrides` (prefix.<path>); moves the sweep's knobs
+// out of it into `knobs`.
+void applyTable(const std::vector<const Parameter*>& params, const std::string& prefix,
+                json& overrides, experiments::PolicyOverrides* knobs) {
+  for (const Parameter* p : params) {
+    const auto ptr = pointerOf(p->path);
+    if (!overrides.contains(ptr)) continue;
+    const double value = readValue(*p, overrides.at(ptr), prefix + "." + p->path);
+    if (p->apply && knobs) {
+      p->apply(*knobs, value);
+      overrides.at(ptr.parent_pointer()).erase(ptr.back());
+    }
+  }
+  pruneEmpty(overrides);
+}
+
+json criteria() {
+  return json::array(
       {{{"name", experiments::toString(experiments::SuccessCriterion::Reference)},
         {"description", "the authors' rule: IK over base yaw and arm at the 0.15 m torso without "
                         "collision checks, arm placed there, fingers closed, 5 cm lift; success "
@@ -150,65 +299,54 @@ nlohmann::json criteria() {
                         "lifting 5 cm; success if the target came along"}}});
 }
 
+json fixedOf(const std::string& policy) {
+  json out = json::array();
+  for (const auto& f : experiments::fixedPolicySettings(policy))
+    out.push_back({{"path", f.path}, {"reason", f.reason}});
+  return out;
+}
+
+json bodyOrEmpty(const json& j) { return j.is_null() ? json::object() : j; }
+
 }  // namespace
 
-nlohmann::json simParameterDefaults() {
-  nlohmann::json policies = nlohmann::json::object();
+json simParameterDefaults() {
+  json policies = json::object();
   for (const std::string& name : experiments::policyNames()) {
-    const nlohmann::json config = defaultConfigJson(name);
-    nlohmann::json params = nlohmann::json::array();
-    for (const PolicyParameter* p : parametersOf(name)) params.push_back(describe(*p, config));
-    policies[name] = {{"params", std::move(params)}};
+    json config = experiments::defaultPolicyConfig(name);
+    json params = describeAll(parametersOf(policyParameters(), name), config);
+    policies[name] = {{"config", std::move(config)},
+                      {"params", std::move(params)},
+                      {"fixed", fixedOf(name)}};
   }
-  return {{"policies", std::move(policies)},
-          {"criteria", criteria()},
-          {"judge",
-           {{"params", nlohmann::json::array()},
-            {"description", "the simulator's judge runs every episode with this configuration; "
-                            "none of it is settable per episode"},
-            {"config", experiments::judgeConfigJson()}}}};
+  const json judge_config = experiments::judgeConfigJson();
+  return {
+      {"description",
+       "params may set any field of a policy's config and judge any field of the judge's, "
+       "nested as there (fields left out keep their default): the listed params within their "
+       "range, the rest as the config's own validation allows (422 naming the field); unknown "
+       "fields and wrong types are 400, the fixed settings 422"},
+      {"policies", std::move(policies)},
+      {"criteria", criteria()},
+      {"judge",
+       {{"config", judge_config},
+        {"params", describeAll(parametersOf(judgeParameters(), ""), judge_config)},
+        {"description", "the simulator's Bullet judge (physical criterion) and the reference "
+                        "criterion's opening; the friction coefficients (Coulomb, every contact "
+                        "pair) must satisfy 0 <= dynamic_friction <= static_friction, 0 < "
+                        "static_friction"}}}};
 }
 
-experiments::PolicyOverrides policyOverridesFromParams(const std::string& policy,
-                                                       const nlohmann::json& params) {
-  if (!params.is_object())
-    throw server::ApiError(400, "bad_request", "params must be an object", "params");
-  std::vector<std::pair<std::string, const nlohmann::json*>> given;
-  leaves(params, "", given);
-  const auto known = parametersOf(policy);
-  experiments::PolicyOverrides overrides;
-  for (const auto& [path, value] : given) {
-    const std::string field = "params." + path;
-    const PolicyParameter* p = nullptr;
-    for (const PolicyParameter* k : known)
-      if (path == k->path) p = k;
-    if (!p)
-      throw server::ApiError(400, "bad_request",
-                             "unknown field '" + field + "' for policy '" + policy +
-                                 "' (GET /api/defaults lists the parameters)",
-                             field);
-    p->apply(overrides, readValue(*p, *value, field));
-  }
-  return overrides;
-}
-
-void checkJudgeParams(const nlohmann::json& judge) {
-  if (!judge.is_object())
-    throw server::ApiError(400, "bad_request", "judge must be an object", "judge");
-  std::vector<std::pair<std::string, const nlohmann::json*>> given;
-  leaves(judge, "", given);
-  if (given.empty()) return;
-  std::vector<std::pair<std::string, const nlohmann::json*>> fixed;
-  const nlohmann::json config = experiments::judgeConfigJson();
-  leaves(config, "", fixed);
-  std::set<std::string> fixed_paths;
-  for (const auto& f : fixed) fixed_paths.insert(f.first);
-  const std::string field = "judge." + given.front().first;
-  if (fixed_paths.count(given.front().first))
-    throw server::ApiError(422, "out_of_range",
-                           field + " is fixed in the simulator's judge (not settable per episode)",
-                           field);
-  throw server::ApiError(400, "bad_request", "unknown field '" + field + "'", field);
+SimOverrides simOverridesFromRequest(const std::string& policy, const json& params,
+                                     const json& judge) {
+  SimOverrides out;
+  out.config.policy = bodyOrEmpty(params);
+  checkShape(out.config.policy, experiments::defaultPolicyConfig(policy), "params");
+  applyTable(parametersOf(policyParameters(), policy), "params", out.config.policy, &out.knobs);
+  out.config.judge = bodyOrEmpty(judge);
+  checkShape(out.config.judge, experiments::judgeConfigJson(), "judge");
+  applyTable(parametersOf(judgeParameters(), ""), "judge", out.config.judge, nullptr);
+  return out;
 }
 
 }  // namespace apm::app

@@ -1,32 +1,42 @@
 #pragma once
-// The parameters a server request may set on a simulated episode (params, judge), each with its
-// default read from the config struct it lands in, its range (the bounds the policy factory and
-// the policies' validators enforce: tests/apps/test_sim_defaults.cpp probes each bound against
-// them), unit and meaning; and the reading of a request's overrides against this table.
+// What a server request may set on a simulated episode (params, judge): every field of the
+// policy's configuration and of the success judge's, nested as in the configuration JSON that
+// GET /api/defaults lists in full. A table of parameters carries a range each (the bounds the
+// policy factory, the runner and the configs' validators enforce: tests/apps/test_sim_defaults.cpp
+// probes each bound against them), its unit and meaning; a field outside the table is checked by
+// its config's own validation when the episode opens. The settings that keep episodes
+// deterministic are listed as fixed.
 //
-// A policy parameter reaches the episode through the spec's PolicyOverrides (the sweep's Table I
-// knobs), the only per-episode seam the episode runner has; the judge runs with its fixed
-// configuration, listed but not settable.
+// The sweep's knobs (quality threshold, stable window, IG weight, momentum) reach the episode
+// through the spec's PolicyOverrides, as a sweep sets them, so a REST episode with one of them is
+// the episode run() gives for that spec; every other field through EpisodeConfigOverrides.
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "apm/experiments/episode_result.hpp"
+#include "apm/experiments/episode_runner.hpp"
 
 namespace apm::app {
 
-// {"policies": {name: {"params": [parameter]}}, "criteria": [...], "judge": {"params": [],
-// "config": the judge's configuration as every episode runs it}} (see EpisodeBackend::defaults).
+// {"policies": {name: {"config": the full configuration as an episode runs it, "params":
+// [parameter], "fixed": [{path, reason}]}}, "criteria": [...], "judge": {"config", "params",
+// "description"}, "description"} (see EpisodeBackend::defaults).
 [[nodiscard]] nlohmann::json simParameterDefaults();
 
-// The overrides a request's params give the policy. Throws server::ApiError: 400 naming
-// "params.<path>" for a field the policy does not have or of the wrong type, 422 naming it for a
-// value out of range.
-[[nodiscard]] experiments::PolicyOverrides policyOverridesFromParams(const std::string& policy,
-                                                                     const nlohmann::json& params);
+// A request's overrides, split by the way they reach the episode.
+struct SimOverrides {
+  experiments::PolicyOverrides knobs;        // the sweep's knobs, for the spec
+  experiments::EpisodeConfigOverrides config;  // the rest of params, and judge
+};
 
-// Checks a request's judge overrides: 422 naming "judge.<path>" for a judge parameter (fixed in
-// the simulator), 400 naming it for an unknown one.
-void checkJudgeParams(const nlohmann::json& judge);
+// Reads a request's params and judge against the policy's and the judge's configuration and the
+// table. Throws server::ApiError: 400 naming "params.<path>" / "judge.<path>" for a field the
+// configuration does not have or of the wrong type, 422 naming it for a table value out of range.
+// Fixed settings and values the configs' validation refuses are the runner's to refuse
+// (experiments::OverrideError, 422 naming the field).
+[[nodiscard]] SimOverrides simOverridesFromRequest(const std::string& policy,
+                                                   const nlohmann::json& params,
+                                                   const nlohmann::json& judge);
 
 }  // namespace apm::app

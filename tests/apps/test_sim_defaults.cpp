@@ -1,8 +1,11 @@
 // The simulator backend's parameter table (GET /api/defaults) against the code it describes:
-// every listed default is the config struct's in-class default, and each listed bound is the
-// policy factory's and spec validator's (just outside: the backend says 422 naming the field and
-// the runner itself refuses it; just inside: the episode opens). Overrides of the wrong type or
-// unknown are 400 naming the field; a point target picks the object under it.
+// each policy's listed configuration is its config struct's in-class defaults with the
+// deterministic settings, the judge's is GraspJudgeConfig's; the sweep's knobs' defaults are the
+// structs'; each listed bound (policy and judge) is the policy factory's, the runner's and the
+// configs' validators' (just outside: the backend says 422 naming the field and the runner itself
+// refuses it; just inside: the episode opens). Overrides of the wrong type or unknown are 400
+// naming the field, fixed settings and values a config's validation refuses 422; a point target
+// picks the object under it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +14,8 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "../episode/episode_test_util.hpp"
 #include "apm/app/sim_episode_backend.hpp"
@@ -19,6 +24,7 @@
 #include "apm/core/naive_policy.hpp"
 #include "apm/core/random_policy.hpp"
 #include "apm/experiments/judge_config_json.hpp"
+#include "apm/io/planner_config_json.hpp"
 #include "apm/server/api_error.hpp"
 #include "apm/sim/scene.hpp"
 #include "apm/sim/scene_json.hpp"
@@ -53,8 +59,9 @@ core::PerceptionConfig perceptionOf(const std::string& policy) {
   return core::ActPerMoMaConfig{}.perception;
 }
 
-// What the test knows of each parameter, written against the structs and PolicyOverrides
-// directly (not through the backend's table).
+// What the test knows of the sweep's knobs, written against the structs and PolicyOverrides
+// directly (not through the backend's table); every other parameter reaches the runner as a
+// configuration override.
 struct Known {
   std::function<double(const std::string& policy)> struct_default;
   std::function<void(experiments::PolicyOverrides&, double)> set;
@@ -108,15 +115,23 @@ std::pair<int, std::string> backendVerdict(const server::EpisodeRequest& r) {
   }
 }
 
-// Whether the runner itself (spec validator and policy factory) refuses the override.
-bool runnerRefuses(const std::string& policy, const Known& k, double value) {
+// Whether the runner itself (spec validator, policy factory, config validation) refuses the
+// override of `path` (under params, or judge when `judge`).
+bool runnerRefuses(const std::string& policy, const std::string& path, bool judge,
+                   const nlohmann::json& value) {
   experiments::EpisodeSpec spec;
   spec.policy = policy;
   spec.seed = 3;
-  k.set(spec.overrides, value);
+  experiments::EpisodeConfigOverrides overrides;
+  if (judge)
+    overrides.judge = nested(path, value);
+  else if (known().count(path))
+    known().at(path).set(spec.overrides, value.get<double>());
+  else
+    overrides.policy = nested(path, value);
   if (!experiments::validateEpisodeSpec(spec).empty()) return true;
   try {
-    (void)experiments::test::runner().open(scene(), spec);
+    (void)experiments::test::runner().open(scene(), spec, std::nullopt, overrides);
     return false;
   } catch (const std::invalid_argument&) {
     return true;
@@ -127,62 +142,139 @@ nlohmann::json valueOf(double v, bool integer) {
   return integer ? nlohmann::json(static_cast<long long>(v)) : nlohmann::json(v);
 }
 
-TEST(SimDefaults, EveryPolicyListsItsParametersWithTheStructsDefaults) {
+// The config struct's in-class defaults as every episode runs them: no wall-clock A* budget,
+// one IG thread, the variant's flags, Random's seed derived from the episode's (seed 0 here).
+nlohmann::json expectedConfig(const std::string& policy) {
+  nlohmann::json c;
+  if (policy == "naive") c = io::toJson(core::NaivePolicyConfig{});
+  if (policy == "random") c = io::toJson(core::RandomPolicyConfig{});
+  if (policy == "breyer") c = io::toJson(core::BreyerPolicyConfig{});
+  if (isActPerMoMa(policy)) c = io::toJson(core::ActPerMoMaConfig{});
+  c["astar"]["max_time_per_goal_s"] = 0.0;
+  if (c.contains("ig")) c["ig"]["num_threads"] = 1;
+  if (policy == "random") c["seed"] = 0x72616e646f6dULL;
+  if (policy == "actpermoma_ig_only") c["ig_only"] = true;
+  if (policy == "actpermoma_no_weights") c["no_weights"] = true;
+  c["grasp_detector"] = io::toJson(core::AntipodalGraspDetectorConfig{});
+  return c;
+}
+
+nlohmann::json::json_pointer pointerOf(const std::string& dotted) {
+  std::string p = "/" + dotted;
+  for (char& ch : p)
+    if (ch == '.') ch = '/';
+  return nlohmann::json::json_pointer(p);
+}
+
+TEST(SimDefaults, EveryPolicyListsItsFullConfigurationItsParametersAndItsFixedSettings) {
   const auto d = backend().defaults();
   for (const std::string& policy : backend().policies()) {
     ASSERT_TRUE(d["policies"].contains(policy)) << policy;
+    const auto& entry = d["policies"][policy];
+    EXPECT_EQ(entry["config"], expectedConfig(policy)) << policy;
     std::set<std::string> listed;
-    for (const auto& p : d["policies"][policy]["params"]) {
+    for (const auto& p : entry["params"]) {
       const std::string path = p["path"];
       listed.insert(path);
-      ASSERT_TRUE(known().count(path)) << policy << ": the test does not know " << path;
-      EXPECT_EQ(p["default"].get<double>(), known().at(path).struct_default(policy))
-          << policy << " " << path;
+      ASSERT_TRUE(entry["config"].contains(pointerOf(path))) << policy << " " << path;
+      EXPECT_EQ(p["default"], entry["config"].at(pointerOf(path))) << policy << " " << path;
+      if (known().count(path)) {
+        EXPECT_EQ(p["default"].get<double>(), known().at(path).struct_default(policy))
+            << policy << " " << path;
+      }
       EXPECT_TRUE(p["type"] == "number" || p["type"] == "integer") << p.dump();
+      EXPECT_EQ(p["type"] == "integer", p["default"].is_number_integer()) << p.dump();
       EXPECT_TRUE(p["unit"].is_string() && p["description"].is_string()) << p.dump();
     }
     for (const auto& [path, k] : known())
       EXPECT_EQ(listed.count(path), !k.actpermoma_only || isActPerMoMa(policy))
           << policy << " " << path;
+    EXPECT_TRUE(listed.count("max_views")) << policy;
+    std::set<std::string> fixed;
+    for (const auto& f : entry["fixed"]) {
+      fixed.insert(f["path"]);
+      EXPECT_TRUE(entry["config"].contains(pointerOf(f["path"]))) << f.dump();
+    }
+    EXPECT_TRUE(fixed.count("astar.max_time_per_goal_s")) << policy;
+    EXPECT_EQ(fixed.count("ig.num_threads"), entry["config"].contains("ig")) << policy;
+    EXPECT_EQ(fixed.count("seed"), policy == "random") << policy;
   }
   EXPECT_EQ(d["criteria"].size(), 2u);
   EXPECT_EQ(d["judge"]["config"], experiments::judgeConfigJson());
-  EXPECT_TRUE(d["judge"]["params"].empty());
+  // GraspJudgeConfig's defaults, read back into a default struct field by field.
+  sim::GraspJudgeConfig judge;
+  judge.lift_m = 1.0;
+  experiments::fromJson(d["judge"]["config"], judge, "judge");
+  EXPECT_EQ(judge.lift_m, sim::GraspJudgeConfig{}.lift_m);
+  EXPECT_EQ(judge.finger_force_n, 28.0);
+  EXPECT_GE(d["judge"]["params"].size(), 10u);
+  for (const auto& p : d["judge"]["params"])
+    EXPECT_EQ(p["default"], d["judge"]["config"][p["path"].get<std::string>()]) << p.dump();
+}
+
+// Just outside and just inside each bound of each listed parameter.
+struct Probe {
+  double outside;
+  double inside;
+};
+std::vector<Probe> probesOf(const nlohmann::json& p) {
+  const bool integer = p["type"] == "integer";
+  const double step = integer ? 1.0 : 1e-6;
+  std::vector<Probe> probes;
+  const double lo = p["min"];
+  probes.push_back(p["min_exclusive"] ? Probe{lo, lo + step} : Probe{lo - step, lo});
+  if (p.contains("max")) {
+    const double hi = p["max"];
+    probes.push_back(p["max_exclusive"] ? Probe{hi, hi - step} : Probe{hi + step, hi});
+  }
+  return probes;
+}
+
+// Probes one listed parameter (of `policy`'s params, or the judge's); returns the probe count.
+int probeBounds(const std::string& policy, const nlohmann::json& p, bool judge) {
+  const std::string path = p["path"];
+  const bool integer = p["type"] == "integer";
+  const std::string field = (judge ? "judge." : "params.") + path;
+  int probes = 0;
+  for (const Probe& b : probesOf(p)) {
+    const std::string where = policy + " " + field + " = ";
+    server::EpisodeRequest out = requestWith(policy, nlohmann::json::object());
+    server::EpisodeRequest in = out;
+    (judge ? out.judge : out.params) = nested(path, valueOf(b.outside, integer));
+    (judge ? in.judge : in.params) = nested(path, valueOf(b.inside, integer));
+    const auto refused = backendVerdict(out);
+    EXPECT_EQ(refused.first, 422) << where << b.outside;
+    EXPECT_EQ(refused.second, field) << where << b.outside;
+    EXPECT_TRUE(runnerRefuses(policy, path, judge, valueOf(b.outside, integer)))
+        << where << b.outside << ": the runner takes it";
+    const auto opened = backendVerdict(in);
+    EXPECT_EQ(opened.first, 0) << where << b.inside << ": " << opened.second;
+    probes += 2;
+  }
+  return probes;
 }
 
 TEST(SimDefaults, EachListedBoundIsTheRunnersJustOutsideRefusedJustInsideOpened) {
   const auto d = backend().defaults();
   int probes = 0;
-  for (const std::string& policy : backend().policies()) {
+  int expected = 0;
+  for (const std::string& policy : backend().policies())
     for (const auto& p : d["policies"][policy]["params"]) {
-      const std::string path = p["path"];
-      const Known& k = known().at(path);
-      const bool integer = p["type"] == "integer";
-      const double step = integer ? 1.0 : 1e-6;
-      std::vector<std::pair<double, double>> bounds;  // (just outside, just inside)
-      const double lo = p["min"];
-      bounds.emplace_back(p["min_exclusive"] ? lo : lo - step, p["min_exclusive"] ? lo + step : lo);
-      if (p.contains("max")) {
-        const double hi = p["max"];
-        bounds.emplace_back(p["max_exclusive"] ? hi : hi + step,
-                            p["max_exclusive"] ? hi - step : hi);
-      }
-      for (const auto& [outside, inside] : bounds) {
-        const std::string where = policy + " " + path + " = ";
-        const auto refused = backendVerdict(requestWith(policy, nested(path, valueOf(outside, integer))));
-        EXPECT_EQ(refused.first, 422) << where << outside;
-        EXPECT_EQ(refused.second, "params." + path) << where << outside;
-        EXPECT_TRUE(runnerRefuses(policy, k, outside)) << where << outside << ": the runner takes it";
-        const auto opened = backendVerdict(requestWith(policy, nested(path, valueOf(inside, integer))));
-        EXPECT_EQ(opened.first, 0) << where << inside << ": " << opened.second;
-        probes += 2;
-      }
+      probes += probeBounds(policy, p, false);
+      expected += p.contains("max") ? 4 : 2;
     }
+  for (const auto& p : d["judge"]["params"]) {
+    probes += probeBounds("actpermoma", p, true);
+    expected += p.contains("max") ? 4 : 2;
   }
-  EXPECT_EQ(probes, 3 * 8 + 3 * 12);  // 3 policies with 2 two-sided parameters, 3 with 2 more one-sided
+  EXPECT_EQ(probes, expected);
+  // The table as it stands: 6 policies x (4 two-sided + 2 one-sided common parameters), the IG
+  // step (two-sided) for 4, ActPerMoMa's 6 (one two-sided) for 3, Breyer's 4 and Random's 2
+  // (one-sided); the judge's 19 (3 two-sided).
+  EXPECT_EQ(probes, 6 * 20 + 4 * 4 + 3 * 14 + 8 + 4 + (3 * 4 + 16 * 2));
 }
 
-TEST(SimDefaults, UnknownOrMistypedOverridesAre400NamingTheField) {
+TEST(SimDefaults, UnknownMistypedFixedOrRefusedOverridesNameTheField) {
   struct Case {
     const char* policy;
     const char* params;
@@ -199,17 +291,54 @@ TEST(SimDefaults, UnknownOrMistypedOverridesAre400NamingTheField) {
            Case{"breyer", R"({"perception": {"tsdf": {"voxel_size_m": 0.01}}})", "{}", 400,
                 "params.perception.tsdf.voxel_size_m"},
            Case{"random", R"({"perception": 3})", "{}", 400, "params.perception"},
-           Case{"actpermoma", "{}", R"({"lift_m": 0.1})", 422, "judge.lift_m"},
+           Case{"actpermoma", R"({"ig_weight": {}})", "{}", 400, "params.ig_weight"},
+           Case{"breyer", R"({"camera_heights_m": [1.0, "x"]})", "{}", 400,
+                "params.camera_heights_m"},
+           Case{"actpermoma", R"({"views": {"sampling": 2}})", "{}", 400, "params.views.sampling"},
            Case{"actpermoma", "{}", R"({"gentleness": 1})", 400, "judge.gentleness"},
+           Case{"actpermoma", "{}", R"({"lift_m": "high"})", 400, "judge.lift_m"},
+           Case{"actpermoma", "{}", R"({"solver_iterations": 2.5})", 400,
+                "judge.solver_iterations"},
+           Case{"actpermoma", "{}", "[]", 400, "judge"},
+           // Out of the table's range.
+           Case{"actpermoma", "{}", R"({"lift_m": 0})", 422, "judge.lift_m"},
+           Case{"breyer", R"({"ig": {"march_step_voxels": 9}})", "{}", 422,
+                "params.ig.march_step_voxels"},
+           // Not in the table: the config's own validation.
+           Case{"actpermoma", R"({"perception": {"tsdf": {"resolution": 1}}})", "{}", 422,
+                "params.perception.tsdf.resolution"},
+           Case{"actpermoma", R"({"views": {"sampling": "every_day"}})", "{}", 422,
+                "params.views.sampling"},
+           Case{"naive", R"({"grasp_detector": {"quality_threshold": 1.5}})", "{}", 422,
+                "params.grasp_detector.quality_threshold"},
+           Case{"actpermoma", "{}", R"({"dynamic_friction": 0.9})", 422, "judge.dynamic_friction"},
+           // Fixed.
+           Case{"random", R"({"astar": {"max_time_per_goal_s": 0.03}})", "{}", 422,
+                "params.astar.max_time_per_goal_s"},
+           Case{"breyer", R"({"ig": {"num_threads": 4}})", "{}", 422, "params.ig.num_threads"},
+           Case{"random", R"({"seed": 5})", "{}", 422, "params.seed"},
+           Case{"actpermoma", R"({"no_weights": true})", "{}", 422, "params.no_weights"},
        }) {
     server::EpisodeRequest r = requestWith(c.policy, nlohmann::json::parse(c.params));
     r.judge = nlohmann::json::parse(c.judge);
     const auto verdict = backendVerdict(r);
-    EXPECT_EQ(verdict.first, c.status) << c.params << " " << c.judge;
-    EXPECT_EQ(verdict.second, c.field) << c.params << " " << c.judge;
+    EXPECT_EQ(verdict.first, c.status) << c.policy << " " << c.params << " " << c.judge;
+    EXPECT_EQ(verdict.second, c.field) << c.policy << " " << c.params << " " << c.judge;
   }
-  // Empty nested objects override nothing.
+  try {
+    (void)backend().open(requestWith("actpermoma", {{"ig", {{"num_threads", 2}}}}));
+    ADD_FAILURE() << "a fixed setting was taken";
+  } catch (const server::ApiError& e) {
+    EXPECT_NE(std::string(e.what()).find("fixed so that the same seed gives the same episode"),
+              std::string::npos)
+        << e.what();
+  }
+  // Empty nested objects override nothing; a fixed setting may be sent with its value.
   EXPECT_EQ(backendVerdict(requestWith("naive", nlohmann::json::parse(R"({"perception": {}})"))).first, 0);
+  EXPECT_EQ(backendVerdict(requestWith("actpermoma", nlohmann::json::parse(
+                                                         R"({"ig": {"num_threads": 1}})")))
+                .first,
+            0);
 }
 
 TEST(SimDefaults, APointTargetPicksTheObjectUnderItWithARoughBoxAroundIt) {

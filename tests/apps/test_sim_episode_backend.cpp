@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <string>
 #include <cmath>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include "apm/server/api_error.hpp"
 #include "apm/server/http_server.hpp"
 #include "apm/sim/scene.hpp"
+#include "apm/sim/scene_generator.hpp"
 #include "apm/sim/scene_json.hpp"
 
 namespace apm::app {
@@ -124,6 +126,76 @@ TEST(SimEpisodeBackend, AParamsOverrideReachesTheEpisode) {
   EXPECT_GE(strict.lastGraspQuality(), 0.99);
   ASSERT_FALSE(result["attempts"].empty());
   EXPECT_EQ(result["attempts"].back()["quality"].get<double>(), strict.lastGraspQuality());
+}
+
+// Any other field of the policy's configuration, and the judge's, reach the episode through the
+// runner's configuration overrides: the record shows them, it is the episode the runner gives
+// with them, and the view budget of 3 ends it (the default episode takes longer).
+TEST(SimEpisodeBackend, AnOverrideOfAnyFieldAndOfTheJudgeReachesTheEpisode) {
+  SimServer s;
+  const nlohmann::json params{{"max_views", 3}, {"ig", {{"march_step_voxels", 1.5}}}};
+  const nlohmann::json judge{{"lift_m", 0.08}, {"finger_force_n", 20.0}};
+  const auto created = s.post("/api/episodes", nlohmann::json{{"scene", {{"kind", "simple"},
+                                                                         {"seed", 7}}},
+                                                              {"policy", "actpermoma"},
+                                                              {"params", params},
+                                                              {"judge", judge}}
+                                                   .dump());
+  ASSERT_TRUE(created.contains("id")) << created.dump();
+  const auto e = ended(s, created["id"]);
+  ASSERT_EQ(e["status"], "finished") << e.dump().substr(0, 300);
+  const auto& result = e["result"];
+  const auto config = nlohmann::json::parse(result["config_json"].get<std::string>());
+  EXPECT_EQ(config["policy"]["max_views"], 3);
+  EXPECT_EQ(config["policy"]["ig"]["march_step_voxels"], 1.5);
+  EXPECT_EQ(config["runner"]["max_views"], 3);
+  EXPECT_EQ(config["grasp_execution"]["judge"]["lift_m"], 0.08);
+  EXPECT_EQ(config["grasp_execution"]["judge"]["finger_force_n"], 20.0);
+  EXPECT_LE(result["steps"].get<int>(), 3);
+
+  experiments::EpisodeSpec spec;
+  spec.policy = "actpermoma";
+  spec.scene_kind = sim::SceneKind::Simple;
+  spec.seed = 7;
+  EXPECT_GT(experiments::test::runner().run(spec).steps, 3);
+  sim::SceneGenConfig gen = experiments::test::runner().config().scene;
+  gen.kind = spec.scene_kind;
+  gen.seed = spec.seed;
+  const auto session =
+      experiments::test::runner().open(sim::generateScene(gen), spec, std::nullopt, {params, judge});
+  session->runToEnd();
+  const experiments::EpisodeResult expected = session->result();
+  EXPECT_EQ(result["outcome"], experiments::toString(expected.outcome));
+  EXPECT_EQ(result["steps"], expected.steps);
+  EXPECT_EQ(result["base_distance_m"].get<double>(), expected.base_distance_m);
+  EXPECT_EQ(config, nlohmann::json::parse(expected.config_json));
+}
+
+TEST(SimEpisodeBackend, AFixedSettingIs422AndAnUnknownField400OverHttp) {
+  SimServer s;
+  const auto post = [&](const nlohmann::json& params, const nlohmann::json& judge) {
+    return server::test::request(s.http.port(), "POST", "/api/episodes",
+                                 nlohmann::json{{"scene", {{"kind", "simple"}, {"seed", 7}}},
+                                                {"policy", "actpermoma"},
+                                                {"params", params},
+                                                {"judge", judge}}
+                                     .dump());
+  };
+  const auto fixed = post({{"astar", {{"max_time_per_goal_s", 0.03}}}}, nlohmann::json::object());
+  EXPECT_EQ(fixed.status, 422);
+  const auto fixed_error = nlohmann::json::parse(fixed.body)["error"];
+  EXPECT_EQ(fixed_error["field"], "params.astar.max_time_per_goal_s");
+  EXPECT_NE(fixed_error["message"].get<std::string>().find("same seed gives the same episode"),
+            std::string::npos)
+      << fixed.body;
+  const auto unknown = post(nlohmann::json::object(), {{"lift_height_m", 0.1}});
+  EXPECT_EQ(unknown.status, 400);
+  EXPECT_EQ(nlohmann::json::parse(unknown.body)["error"]["field"], "judge.lift_height_m");
+  const auto refused = post({{"perception", {{"tsdf", {{"resolution", 1}}}}}},
+                            nlohmann::json::object());
+  EXPECT_EQ(refused.status, 422);
+  EXPECT_EQ(nlohmann::json::parse(refused.body)["error"]["field"],
+            "params.perception.tsdf.resolution");
 }
 
 TEST(SimEpisodeBackend, AManualEpisodeStepsAndStops) {

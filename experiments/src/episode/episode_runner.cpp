@@ -5,9 +5,12 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "apm/experiments/build_commit.hpp"
 #include "apm/experiments/episode_loop.hpp"
+#include "apm/experiments/judge_config_json.hpp"
 #include "apm/io/config_json.hpp"
 #include "apm/robot/reachability_map.hpp"
 #include "apm/robot/tiago_executability.hpp"
@@ -36,7 +39,41 @@ core::Pose2 startPose(const core::Aabb& rough_W, const sim::Scene& scene, double
   return {p.x(), p.y(), std::atan2(-away.y(), -away.x())};
 }
 
+// The judge's overrides over its configuration; errors name "judge.<field>".
+void applyJudgeOverrides(const nlohmann::json& judge, sim::GraspJudgeConfig& config) {
+  if (judge.is_null() || (judge.is_object() && judge.empty())) return;
+  if (!judge.is_object()) throw OverrideError("judge", "judge must be an object");
+  try {
+    fromJson(judge, config, "judge");
+  } catch (const std::runtime_error& e) {
+    throw OverrideError::fromReader(e.what(), "judge");
+  } catch (const std::invalid_argument& e) {
+    throw OverrideError::fromReader(e.what(), "judge");
+  }
+}
+
+// The runner's configuration with this episode's view budget (the policy's, which params may
+// set), checked by the runner's own rule.
+EpisodeRunnerConfig withViewBudget(EpisodeRunnerConfig config, int max_views) {
+  config.max_views = max_views;
+  if (const auto err = config.validate(); !err.empty())
+    throw OverrideError("params.max_views", "params.max_views: " + err);
+  return config;
+}
+
 }  // namespace
+
+OverrideError::OverrideError(std::string field, const std::string& message)
+    : std::invalid_argument(message), field_(std::move(field)) {}
+
+OverrideError OverrideError::fromReader(const std::string& message, const std::string& context) {
+  const std::size_t colon = message.find(": ");
+  std::string field = colon == std::string::npos ? context : message.substr(0, colon);
+  const bool under_context =
+      field == context || (field.size() > context.size() && field.rfind(context + ".", 0) == 0);
+  if (!under_context || field.find(' ') != std::string::npos) field = context;
+  return OverrideError(std::move(field), message);
+}
 
 std::string EpisodeRunnerConfig::validate() const {
   std::string err;
@@ -116,7 +153,8 @@ EpisodeResult EpisodeSession::result() const {
 
 std::unique_ptr<EpisodeSession> EpisodeRunner::open(
     const sim::Scene& scene, const EpisodeSpec& spec,
-    const std::optional<core::Aabb>& rough_target_W) const {
+    const std::optional<core::Aabb>& rough_target_W,
+    const EpisodeConfigOverrides& overrides) const {
   const auto t_setup = Clock::now();
   auto s = std::make_unique<EpisodeSession::Impl>();
   s->spec = spec;
@@ -130,13 +168,15 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
   if (reachability_) reach = std::make_shared<robot::TiagoReachability>(reachability_);
   // Grasps count as executable only with an arm clear of what the robot observed.
   const auto exec = std::make_shared<robot::TiagoExecutability>(model_, reachability_);
-  s->built = makePolicy(spec, s->rough_W, reach, config_.max_views, exec);
+  s->built = makePolicy(spec, s->rough_W, reach, config_.max_views, exec, overrides.policy);
+  const EpisodeRunnerConfig episode_config = withViewBudget(config_, s->built.max_views);
 
   SimRobotConfig robot_config;
   robot_config.grasp.arm_planner.time_budget_s = config_.arm_plan_budget_s;
   robot_config.depth_noise = config_.depth_noise;
+  applyJudgeOverrides(overrides.judge, robot_config.grasp.judge);
   s->config_json = nlohmann::json{{"commit", buildCommit()},
-                                  {"runner", toJson(config_)},
+                                  {"runner", toJson(episode_config)},
                                   {"camera", io::toJson(robot_config.camera)},
                                   {"motion", toJson(robot_config.motion)},
                                   {"grasp_execution", toJson(robot_config.grasp)},
@@ -147,7 +187,7 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
                                         target_W, spec.seed, robot_config);
   s->loop = std::make_unique<EpisodeLoop>(
       *s->robot, *s->built.policy, target_W,
-      EpisodeLoopConfig{config_.max_views, config_.back_off_m, spec.criterion});
+      EpisodeLoopConfig{episode_config.max_views, config_.back_off_m, spec.criterion});
   s->busy_s = secondsSince(t_setup);
   return std::make_unique<EpisodeSession>(std::move(s));
 }

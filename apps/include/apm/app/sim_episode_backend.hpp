@@ -19,11 +19,13 @@ class SimEpisodeBackend final : public server::EpisodeBackend {
   explicit SimEpisodeBackend(RunnerFactory make_runner);
 
   [[nodiscard]] std::vector<std::string> policies() const override;
-  // Every policy's settable parameters, the criteria and the judge (sim_parameters.hpp); needs
-  // no runner.
+  // Every policy's full configuration, its parameters with their ranges and its fixed settings,
+  // the criteria and the judge's configuration and parameters (sim_parameters.hpp); needs no
+  // runner.
   [[nodiscard]] nlohmann::json defaults() const override;
   // 422 naming "scene" for a scene that does not parse, "policy" / "criterion" for unknown ones,
-  // "params.<path>" / "judge.<path>" for an override out of range (400 for an unknown one),
+  // "params.<path>" / "judge.<path>" for an override out of range or fixed (400 for an unknown
+  // one or a wrong type),
   // "target" / "target.point_m" for a pick on no object.
   [[nodiscard]] std::unique_ptr<server::EpisodeHandle> open(
       const server::EpisodeRequest& request) const override;

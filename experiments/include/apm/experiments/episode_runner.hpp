@@ -7,8 +7,11 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "apm/core/aabb.hpp"
 #include "apm/core/step_snapshot.hpp"
@@ -33,6 +36,45 @@ struct EpisodeRunnerConfig {
   sim::DepthNoiseConfig depth_noise;  // off: the reference renders noise-free depth
   [[nodiscard]] std::string validate() const;
 };
+
+// One episode's changes to the configuration it runs with, nested as in the result's config:
+// `policy` over the policy's ("grasp_detector" for its detector's), after the spec's overrides;
+// `judge` over the success judge's. Fields left out keep their value; empty (the default): the
+// runner's configuration, bit for bit. The settings that make the same seed give the same
+// episode (fixedPolicySettings) may not change.
+struct EpisodeConfigOverrides {
+  nlohmann::json policy = nlohmann::json::object();
+  nlohmann::json judge = nlohmann::json::object();
+};
+
+// An override an episode cannot take: unknown, of the wrong type, fixed or out of range.
+// field() names it as a request does: "params.<path>" (policy) or "judge.<path>".
+class OverrideError : public std::invalid_argument {
+ public:
+  OverrideError(std::string field, const std::string& message);
+  // From a strict config reader's error "<context>.<path>: what" (the field: the part before
+  // ": "; `context` itself when the message names nothing under it).
+  [[nodiscard]] static OverrideError fromReader(const std::string& message,
+                                                const std::string& context);
+  [[nodiscard]] const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
+};
+
+// A setting of a policy's configuration that an override may not change, and why.
+struct FixedSetting {
+  std::string path;    // dotted, as nested in the policy's config JSON
+  std::string reason;  // "fixed so that the same seed gives the same episode", ...
+};
+// Throws nothing; an unknown policy has the settings every policy has.
+[[nodiscard]] std::vector<FixedSetting> fixedPolicySettings(const std::string& policy);
+
+// The policy's configuration as an episode of a runner with `config` runs it without overrides
+// (the result's config "policy"; Random's seed as for episode seed 0). Throws
+// std::invalid_argument for an unknown policy.
+[[nodiscard]] nlohmann::json defaultPolicyConfig(const std::string& policy,
+                                                 const EpisodeRunnerConfig& config = {});
 
 // What an episode did step by step, for logs, the server's stream and tests.
 struct EpisodeLog {
@@ -81,11 +123,14 @@ class EpisodeRunner {
   [[nodiscard]] EpisodeResult runScene(const sim::Scene& scene, const EpisodeSpec& spec,
                                        EpisodeLog* log = nullptr) const;
   // An episode on `scene`, ready to step. rough_target_W replaces the scene's rough target box
-  // (a user's pick; the scene's target_index names the object the judge scores). Throws
-  // std::invalid_argument as run(), or for an empty or non-finite rough target.
+  // (a user's pick; the scene's target_index names the object the judge scores); `overrides`
+  // change this episode's configuration (params.max_views is its view budget too). Throws
+  // OverrideError for an override it cannot take, std::invalid_argument as run(), or for an empty
+  // or non-finite rough target.
   [[nodiscard]] std::unique_ptr<EpisodeSession> open(
       const sim::Scene& scene, const EpisodeSpec& spec,
-      const std::optional<core::Aabb>& rough_target_W = std::nullopt) const;
+      const std::optional<core::Aabb>& rough_target_W = std::nullopt,
+      const EpisodeConfigOverrides& overrides = {}) const;
   [[nodiscard]] const EpisodeRunnerConfig& config() const { return config_; }
 
  private:
