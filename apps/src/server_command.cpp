@@ -12,6 +12,7 @@
 #include "apm/app/robot_data.hpp"
 #include "apm/app/sim_episode_backend.hpp"
 #include "apm/app/sim_scene_source.hpp"
+#include "apm/app/sim_step_renderer.hpp"
 #include "apm/app/sim_sweep_backend.hpp"
 #include "apm/experiments/build_commit.hpp"
 #include "apm/server/api.hpp"
@@ -166,6 +167,7 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
                                           command.sweep_threads > 0 ? command.sweep_threads
                                                                     : experiments::defaultSweepThreads()),
         sweep_config);
+    api.renderer = std::make_shared<SimStepRenderer>();
     http = std::make_unique<server::HttpServer>(command.config, server::makeApiRouter(api), hub);
     http->start();
   } catch (const std::runtime_error& e) {

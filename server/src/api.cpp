@@ -8,6 +8,7 @@
 #include "api_shared.hpp"
 #include "defaults_routes.hpp"
 #include "episode_routes.hpp"
+#include "render_routes.hpp"
 #include "sweep_routes.hpp"
 
 namespace apm::server {
@@ -80,6 +81,7 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
   documentDefaultsRoutes(paths);
   documentEpisodeRoutes(paths);
   documentSweepRoutes(paths);
+  documentRenderRoutes(paths);
   paths["/api/stop"]["post"] = {
       {"summary", "Halt every active episode and every queued or running sweep at once"},
       {"security", nlohmann::json::array({{{"bearer", nlohmann::json::array()}}})},
@@ -159,6 +161,7 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
   addDefaultsRoutes(*router, context);
   addEpisodeRoutes(*router, context);
   addSweepRoutes(*router, context.sweeps);
+  addRenderRoutes(*router, context.episodes, context.renderer);
   const auto episodes = context.episodes;
   const auto sweeps = context.sweeps;
   router->add(

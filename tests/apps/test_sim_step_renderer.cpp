@@ -1,0 +1,322 @@
+// The simulator's step renders on a real short episode (the episode loop over the simulated robot,
+// stepped by the server's manager): every view is a PNG of the asked size; the overview shows the
+// target's colour where the target projects; the depth view follows the camera; the same input
+// gives the same bytes, whether the TSDF was rebuilt step by step or at once; renders asked from
+// many threads all run on the one render thread; a full queue is 503; bad input is 422.
+#include <gtest/gtest.h>
+
+#include <zlib.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include "../../apps/src/sim_step_renderer_views.hpp"
+#include "../../server/src/render_routes.hpp"
+#include "../episode/episode_test_util.hpp"
+#include "apm/app/sim_episode_backend.hpp"
+#include "apm/app/sim_step_renderer.hpp"
+#include "apm/server/api_error.hpp"
+#include "apm/server/episode_manager.hpp"
+#include "apm/sim/scene_generator.hpp"
+#include "apm/sim/scene_json.hpp"
+
+namespace apm::app {
+namespace {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+  [[nodiscard]] Eigen::Vector3i at(int u, int v) const {
+    const std::size_t i = (std::size_t(v) * std::size_t(width) + std::size_t(u)) * 3u;
+    return {rgb[i], rgb[i + 1], rgb[i + 2]};
+  }
+};
+
+std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
+  return (std::uint32_t(b[at]) << 24) | (std::uint32_t(b[at + 1]) << 16) | (std::uint32_t(b[at + 2]) << 8) |
+         std::uint32_t(b[at + 3]);
+}
+
+// Decodes the RGB8 PNGs io::encodePng writes (filter 0 rows); fails the test on anything else.
+Image decodeRgbPng(const std::vector<std::uint8_t>& png) {
+  Image img;
+  const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  EXPECT_GE(png.size(), 8u);
+  if (png.size() < 8 || std::memcmp(png.data(), signature, 8) != 0) {
+    ADD_FAILURE() << "not a PNG";
+    return img;
+  }
+  std::vector<std::uint8_t> idat;
+  for (std::size_t pos = 8; pos + 12 <= png.size();) {
+    const std::uint32_t len = be32(png, pos);
+    const std::string type(png.begin() + std::ptrdiff_t(pos + 4), png.begin() + std::ptrdiff_t(pos + 8));
+    const std::size_t data = pos + 8;
+    if (type == "IHDR") {
+      img.width = int(be32(png, data));
+      img.height = int(be32(png, data + 4));
+      EXPECT_EQ(png[data + 8], 8) << "bit depth";
+      EXPECT_EQ(png[data + 9], 2) << "colour type RGB";
+    } else if (type == "IDAT") {
+      idat.insert(idat.end(), png.begin() + std::ptrdiff_t(data), png.begin() + std::ptrdiff_t(data + len));
+    }
+    pos = data + len + 4;
+  }
+  const std::size_t row = std::size_t(img.width) * 3u;
+  std::vector<std::uint8_t> raw((row + 1) * std::size_t(img.height));
+  uLongf raw_len = raw.size();
+  EXPECT_EQ(uncompress(raw.data(), &raw_len, idat.data(), uLong(idat.size())), Z_OK);
+  EXPECT_EQ(raw_len, raw.size());
+  for (int y = 0; y < img.height; ++y)
+    img.rgb.insert(img.rgb.end(), raw.begin() + std::ptrdiff_t(std::size_t(y) * (row + 1) + 1),
+                   raw.begin() + std::ptrdiff_t(std::size_t(y + 1) * (row + 1)));
+  return img;
+}
+
+// A short real episode, stepped by hand through the server's manager: its request, record and
+// snapshots as the render route hands them over.
+struct RealEpisode {
+  RealEpisode() {
+    server::EpisodeManagerConfig config;
+    config.max_active = 4;
+    config.max_kept = 10;
+    manager = std::make_shared<server::EpisodeManager>(
+        std::make_shared<SimEpisodeBackend>([] {
+          return std::shared_ptr<const experiments::EpisodeRunner>(
+              &experiments::test::runner(), [](const experiments::EpisodeRunner*) {});
+        }),
+        config);
+    sim::SceneGenConfig scene = experiments::test::runner().config().scene;
+    scene.kind = sim::SceneKind::Complex;
+    scene.seed = 3;
+    server::EpisodeRequest request;
+    request.scene = sim::sceneToJson(sim::generateScene(scene));
+    request.seed = 3;
+    id = manager->create(request, {}, /*manual=*/true)["id"].get<std::string>();
+    for (int i = 0; i < 4; ++i)
+      if (manager->step(id)["status"] != "paused") break;
+  }
+  [[nodiscard]] server::RenderInput input(const std::string& view, int w = 160, int h = 120,
+                                          std::optional<std::size_t> step = std::nullopt) const {
+    server::EpisodeLog log = manager->log(id);
+    server::RenderInput in;
+    in.episode_id = id;
+    in.request = log.request;
+    in.result = manager->get(id)["result"];
+    in.snapshots = log.snapshots;
+    in.step = step.value_or(log.snapshots.size() - 1);
+    in.view = view;
+    in.width_px = w;
+    in.height_px = h;
+    return in;
+  }
+  std::shared_ptr<server::EpisodeManager> manager;
+  std::string id;
+};
+
+const RealEpisode& episode() {
+  static const RealEpisode e;
+  return e;
+}
+
+TEST(SimStepRenderer, EveryViewIsAPngOfTheAskedSize) {
+  ASSERT_GE(episode().input("overview").snapshots.size(), 2u);
+  SimStepRenderer r;
+  for (const std::string& view : server::renderViews())
+    for (const auto& [w, h] : {std::pair{160, 120}, std::pair{640, 480}, std::pair{17, 300}}) {
+      const Image img = decodeRgbPng(r.renderPng(episode().input(view, w, h)));
+      EXPECT_EQ(img.width, w) << view;
+      EXPECT_EQ(img.height, h) << view;
+      // Not one flat colour: something was drawn.
+      std::set<std::array<int, 3>> colours;
+      for (std::size_t i = 0; i + 2 < img.rgb.size(); i += 3) colours.insert({img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]});
+      EXPECT_GT(colours.size(), 4u) << view << " " << w << "x" << h;
+    }
+}
+
+TEST(SimStepRenderer, TheOverviewShowsTheTargetsColourWhereTheTargetProjects) {
+  const server::RenderInput in = episode().input("overview", 640, 480);
+  const render::EpisodeModel model = render::parseEpisode(in);
+  const core::CameraConfig cam = render::overviewCamera(640, 480);
+  const Eigen::Isometry3d T_W_C = render::overviewPose(model);
+  SimStepRenderer r;
+  const Image img = decodeRgbPng(r.renderPng(in));
+  // The target's red shows, and only inside the target's projected bounds.
+  const core::Aabb box = sim::targetAabb(model.scene);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9);
+  Eigen::Vector2d hi = -lo;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d p_W((c & 1) ? box.max_m.x() : box.min_m.x(), (c & 2) ? box.max_m.y() : box.min_m.y(),
+                              (c & 4) ? box.max_m.z() : box.min_m.z());
+    const Eigen::Vector3d p_C = T_W_C.inverse() * p_W;
+    const Eigen::Vector2d uv(cam.intrinsics.fx_px * p_C.x() / p_C.z() + cam.intrinsics.cx_px,
+                             cam.intrinsics.fy_px * p_C.y() / p_C.z() + cam.intrinsics.cy_px);
+    lo = lo.cwiseMin(uv);
+    hi = hi.cwiseMax(uv);
+  }
+  ASSERT_TRUE((lo.array() > 0.0).all() && hi.x() < 640 && hi.y() < 480) << lo.transpose() << " " << hi.transpose();
+  int inside = 0;
+  int outside = 0;
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) {
+      const Eigen::Vector3i p = img.at(u, v);
+      if (!(p.x() > 90 && p.x() > 3 * p.y() && p.x() > 3 * p.z())) continue;  // the target's red
+      const bool in_box = u >= lo.x() - 1 && u <= hi.x() + 1 && v >= lo.y() - 1 && v <= hi.y() + 1;
+      (in_box ? inside : outside) += 1;
+    }
+  EXPECT_GE(inside, 10) << "box " << lo.transpose() << " .. " << hi.transpose();
+  EXPECT_EQ(outside, 0);
+}
+
+TEST(SimStepRenderer, TheDepthViewFollowsTheCamera) {
+  const server::RenderInput first = episode().input("depth", 320, 240, 0);
+  const server::RenderInput second = episode().input("depth", 320, 240, 1);
+  ASSERT_NE(*first.snapshots[0], *first.snapshots[1]);
+  ASSERT_NE(render::parseStep(*first.snapshots[0]).T_W_C.matrix(), render::parseStep(*first.snapshots[1]).T_W_C.matrix());
+  SimStepRenderer r;
+  const Image a = decodeRgbPng(r.renderPng(first));
+  const Image b = decodeRgbPng(r.renderPng(second));
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) differ += a.rgb[i] != b.rgb[i];
+  EXPECT_GT(differ, a.rgb.size() / 20);
+  // The head camera sees the table: most pixels have a return (not black).
+  std::size_t black = 0;
+  for (int v = 0; v < a.height; ++v)
+    for (int u = 0; u < a.width; ++u) black += a.at(u, v) == Eigen::Vector3i::Zero();
+  EXPECT_LT(black, std::size_t(a.width * a.height) / 2);
+}
+
+TEST(SimStepRenderer, TheSameInputGivesTheSameBytesWhetherTheTsdfGrewStepByStepOrAtOnce) {
+  const std::size_t last = episode().input("tsdf").step;
+  SimStepRenderer stepped;
+  std::vector<std::uint8_t> by_steps;
+  for (std::size_t k = 0; k <= last; ++k) by_steps = stepped.renderPng(episode().input("tsdf", 200, 150, k));
+  EXPECT_EQ(stepped.stats().tsdf_views_integrated, last + 1);  // one depth image per step
+  SimStepRenderer fresh;
+  EXPECT_EQ(fresh.renderPng(episode().input("tsdf", 200, 150, last)), by_steps);
+  EXPECT_EQ(fresh.stats().tsdf_views_integrated, last + 1);
+  // Going back rebuilds; the picture of a step does not change.
+  const auto first = stepped.renderPng(episode().input("tsdf", 200, 150, 0));
+  EXPECT_EQ(SimStepRenderer().renderPng(episode().input("tsdf", 200, 150, 0)), first);
+  EXPECT_NE(first, by_steps);
+  for (const std::string& view : server::renderViews())
+    EXPECT_EQ(stepped.renderPng(episode().input(view)), fresh.renderPng(episode().input(view))) << view;
+}
+
+TEST(SimStepRenderer, RequestsFromManyThreadsAllRunOnTheRenderThread) {
+  SimStepRenderer r(SimStepRendererConfig{64, 4});
+  const std::vector<std::uint8_t> expected = r.renderPng(episode().input("paths"));
+  std::vector<std::thread::id> callers;
+  std::mutex callers_mutex;
+  std::atomic<int> same{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 6; ++t)
+    threads.emplace_back([&, t] {
+      {
+        std::lock_guard lock(callers_mutex);
+        callers.push_back(std::this_thread::get_id());
+      }
+      const std::string view = server::renderViews()[std::size_t(t) % server::renderViews().size()];
+      (void)r.renderPng(episode().input(view, 96, 64));
+      same += r.renderPng(episode().input("paths")) == expected;
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(same.load(), 6);
+  const SimStepRendererStats s = r.stats();
+  EXPECT_EQ(s.rendered, 13u);
+  EXPECT_EQ(s.refused, 0u);
+  ASSERT_EQ(s.ran_on.size(), 1u);
+  EXPECT_EQ(*s.ran_on.begin(), s.render_thread);
+  for (const auto& id : callers) EXPECT_NE(id, s.render_thread);
+  EXPECT_NE(s.render_thread, std::this_thread::get_id());
+}
+
+TEST(SimStepRenderer, AFullQueueIs503) {
+  SimStepRenderer r(SimStepRendererConfig{1, 1});
+  bool saw_503 = false;
+  // A slow render (the whole TSDF rebuilt at full size) holds the one slot; a second is refused.
+  for (int attempt = 0; attempt < 5 && !saw_503; ++attempt) {
+    server::RenderInput slow = episode().input("tsdf", 1920, 1080);
+    slow.episode_id = "slow" + std::to_string(attempt);  // a fresh cache entry every time
+    const server::RenderInput other = episode().input("overview");
+    std::atomic<bool> done{false};
+    std::thread holder([&] {
+      (void)r.renderPng(slow);
+      done = true;
+    });
+    while (r.pending() == 0 && !done) std::this_thread::yield();
+    try {
+      (void)r.renderPng(other);
+    } catch (const server::ApiError& e) {
+      saw_503 = e.status() == 503;
+      EXPECT_NE(std::string(e.what()).find("renderer busy"), std::string::npos) << e.what();
+    }
+    holder.join();
+  }
+  EXPECT_TRUE(saw_503);
+  EXPECT_GE(r.stats().refused, 1u);
+  EXPECT_EQ(r.pending(), 0u);
+  EXPECT_NO_THROW((void)r.renderPng(episode().input("overview")));  // free again
+}
+
+int statusOf(SimStepRenderer& r, const server::RenderInput& in, std::string* field = nullptr) {
+  try {
+    (void)r.renderPng(in);
+  } catch (const server::ApiError& e) {
+    if (field) *field = e.field();
+    return e.status();
+  }
+  return 200;
+}
+
+TEST(SimStepRenderer, BadInputIs422NamingTheField) {
+  SimStepRenderer r;
+  std::string field;
+  EXPECT_EQ(statusOf(r, episode().input("map"), &field), 422);
+  EXPECT_EQ(field, "view");
+  EXPECT_EQ(statusOf(r, episode().input("depth", 15, 100), &field), 422);
+  EXPECT_EQ(field, "w");
+  EXPECT_EQ(statusOf(r, episode().input("depth", 100, 1081), &field), 422);
+  EXPECT_EQ(field, "h");
+  EXPECT_EQ(statusOf(r, episode().input("depth", 100, 100, 99), &field), 422);
+  EXPECT_EQ(field, "step");
+  server::RenderInput broken = episode().input("overview");
+  broken.episode_id = "broken";
+  broken.request["scene"]["objects"] = 3;
+  EXPECT_EQ(statusOf(r, broken, &field), 422);
+  EXPECT_EQ(field, "scene");
+  server::RenderInput no_config = episode().input("overview");
+  no_config.episode_id = "no_config";
+  no_config.result = nlohmann::json::object();
+  EXPECT_EQ(statusOf(r, no_config, &field), 422);
+  EXPECT_EQ(field, "result");
+  server::RenderInput bad_step = episode().input("overview");
+  bad_step.episode_id = "bad_step";
+  bad_step.snapshots.back() = std::make_shared<const std::string>("{\"base\": 1}");
+  EXPECT_EQ(statusOf(r, bad_step, &field), 422);
+  EXPECT_EQ(field, "step");
+  EXPECT_EQ(statusOf(r, episode().input("overview")), 200);  // the renderer goes on
+}
+
+TEST(SimStepRenderer, TheRouteServesItsPictures) {
+  server::Router router;
+  auto renderer = std::make_shared<SimStepRenderer>();
+  server::addRenderRoutes(router, episode().manager, renderer);
+  server::Request req;
+  req.method = "GET";
+  req.path = "/api/episodes/" + episode().id + "/render/ig.png";
+  req.query = {{"w", "320"}, {"h", "200"}, {"step", "1"}};
+  const server::Response res = router.dispatch(req, "");
+  ASSERT_EQ(res.status, 200) << res.body;
+  EXPECT_EQ(res.content_type, "image/png");
+  const Image img = decodeRgbPng({res.body.begin(), res.body.end()});
+  EXPECT_EQ(img.width, 320);
+  EXPECT_EQ(img.height, 200);
+  EXPECT_EQ(std::vector<std::uint8_t>(res.body.begin(), res.body.end()),
+            renderer->renderPng(episode().input("ig", 320, 200, 1)));
+}
+
+}  // namespace
+}  // namespace apm::app
