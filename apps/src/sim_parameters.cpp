@@ -101,6 +101,17 @@ const std::vector<Parameter>& policyParameters() {
        "the base grasps once within this distance of the target", breyerOrRandom, nullptr},
       {"grasp_mode_min_coverage_rad", ParamType::Number, 0.0, false, kUnbounded, false, "rad",
        "Random: azimuth the views must cover before it grasps", randomOnly, nullptr},
+      // Bounds of the server's (serverBounds()): what one episode may cost in memory.
+      {"perception.tsdf.resolution", ParamType::Integer, 8.0, false, 128.0, false, "voxels",
+       "the target TSDF's voxels per side (memory grows with its cube)", everyPolicy, nullptr},
+      {"perception.navigation.size_m", ParamType::Number, 1.0, false, 20.0, false, "m",
+       "side of the square navigation map", everyPolicy, nullptr},
+      {"perception.navigation.cell_m", ParamType::Number, 0.04, false, 1.0, false, "m",
+       "navigation map cell", everyPolicy, nullptr},
+      {"perception.navigation.voxel_z_m", ParamType::Number, 0.02, false, 1.0, false, "m",
+       "height of the navigation map's obstacle voxels", everyPolicy, nullptr},
+      {"goals.num_goals", ParamType::Integer, 1.0, false, 72.0, false, "goals",
+       "candidate base goals around the target per step", everyPolicy, nullptr},
   };
   return table;
 }
@@ -116,21 +127,21 @@ const std::vector<Parameter>& judgeParameters() {
        "closing force per finger (the PAL gripper's effort limit: 28 N)", judge, nullptr},
       {"finger_mass_kg", ParamType::Number, 0.0, true, kUnbounded, false, "kg",
        "mass of each finger", judge, nullptr},
-      {"finger_close_speed_mps", ParamType::Number, 0.0, true, kUnbounded, false, "m/s",
+      {"finger_close_speed_mps", ParamType::Number, 0.005, false, kUnbounded, false, "m/s",
        "closing speed per finger", judge, nullptr},
-      {"close_timeout_s", ParamType::Number, 0.0, true, kUnbounded, false, "s",
+      {"close_timeout_s", ParamType::Number, 0.0, true, 10.0, false, "s",
        "the fingers stop closing after this long", judge, nullptr},
       {"close_stall_speed_mps", ParamType::Number, 0.0, true, kUnbounded, false, "m/s",
        "the fingers have stopped when the opening shrinks slower than this ...", judge, nullptr},
-      {"close_stall_time_s", ParamType::Number, 0.0, true, kUnbounded, false, "s",
+      {"close_stall_time_s", ParamType::Number, 0.0, true, 10.0, false, "s",
        "... on average over this long", judge, nullptr},
       {"pre_grasp_offset_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
        "the approach starts this far back along the grasp's -z", judge, nullptr},
-      {"lift_m", ParamType::Number, 0.0, true, kUnbounded, false, "m",
+      {"lift_m", ParamType::Number, 0.0, true, 0.5, false, "m",
        "how far the gripper lifts after closing", judge, nullptr},
-      {"lift_speed_mps", ParamType::Number, 0.0, true, kUnbounded, false, "m/s",
+      {"lift_speed_mps", ParamType::Number, 0.005, false, kUnbounded, false, "m/s",
        "mean lift speed (smoothstep profile)", judge, nullptr},
-      {"hold_duration_s", ParamType::Number, 0.0, false, kUnbounded, false, "s",
+      {"hold_duration_s", ParamType::Number, 0.0, false, 10.0, false, "s",
        "the gripper holds this long after the lift, so a slow slip shows", judge, nullptr},
       {"success_lift_fraction", ParamType::Number, 0.0, true, 1.0, false, "",
        "physical success: the target rose at least this fraction of lift_m", judge, nullptr},
@@ -139,15 +150,15 @@ const std::vector<Parameter>& judgeParameters() {
        nullptr},
       {"reference_min_opening_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
        "reference success: the fingers are open wider than this after the lift", judge, nullptr},
-      {"time_step_s", ParamType::Number, 0.0, true, 0.02, false, "s",
+      {"time_step_s", ParamType::Number, 1e-4, false, 0.02, false, "s",
        "physics time step (above 0.02 s the fingers tunnel)", judge, nullptr},
-      {"solver_iterations", ParamType::Integer, 1.0, false, kUnbounded, false, "",
+      {"solver_iterations", ParamType::Integer, 1.0, false, 1000.0, false, "",
        "Bullet's constraint solver iterations", judge, nullptr},
       {"gravity_mps2", ParamType::Number, 0.0, true, kUnbounded, false, "m/s^2", "gravity",
        judge, nullptr},
-      {"settle_duration_s", ParamType::Number, 0.0, false, kUnbounded, false, "s",
+      {"settle_duration_s", ParamType::Number, 0.0, false, 10.0, false, "s",
        "the scene settles this long before the gripper appears", judge, nullptr},
-      {"tube_wall_segments", ParamType::Integer, 8.0, false, kUnbounded, false, "",
+      {"tube_wall_segments", ParamType::Integer, 8.0, false, 256.0, false, "",
        "tubes (the mug) are a ring of this many boxes", judge, nullptr},
   };
   return table;
@@ -165,6 +176,32 @@ json::json_pointer pointerOf(const std::string& dotted) {
   std::string p = "/";
   for (const char ch : dotted) p.push_back(ch == '.' ? '/' : ch);
   return json::json_pointer(p);
+}
+
+// The bounds the server sets on what one episode may cost (memory, simulated time), tighter than
+// anything the episode itself refuses: a request must not be able to exhaust the machine or keep
+// a worker in one grasp for hours (a grasp in progress cannot be stopped). "min" / "max": which
+// side is the server's; every other bound is the episode's own.
+struct ServerBound {
+  const char* path;
+  bool min;
+  bool max;
+};
+constexpr ServerBound kServerBounds[] = {
+    {"perception.tsdf.resolution", true, true}, {"perception.navigation.size_m", true, true},
+    {"perception.navigation.cell_m", true, true}, {"perception.navigation.voxel_z_m", true, true},
+    {"goals.num_goals", false, true},           {"finger_close_speed_mps", true, false},
+    {"close_timeout_s", false, true},           {"close_stall_time_s", false, true},
+    {"lift_m", false, true},                    {"lift_speed_mps", true, false},
+    {"hold_duration_s", false, true},           {"time_step_s", true, false},
+    {"solver_iterations", false, true},         {"settle_duration_s", false, true},
+    {"tube_wall_segments", false, true},
+};
+
+const ServerBound* serverBoundOf(const std::string& path) {
+  for (const ServerBound& b : kServerBounds)
+    if (path == b.path) return &b;
+  return nullptr;
 }
 
 json describe(const Parameter& p, const json& config) {
@@ -186,6 +223,9 @@ json describe(const Parameter& p, const json& config) {
     d["max"] = bound(*p.max);
     d["max_exclusive"] = p.max_exclusive;
   }
+  const ServerBound* server = serverBoundOf(p.path);
+  d["min_by"] = server && server->min ? "server" : "episode";
+  if (p.max) d["max_by"] = server && server->max ? "server" : "episode";
   return d;
 }
 

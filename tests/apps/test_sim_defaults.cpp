@@ -216,16 +216,19 @@ TEST(SimDefaults, EveryPolicyListsItsFullConfigurationItsParametersAndItsFixedSe
 struct Probe {
   double outside;
   double inside;
+  bool server_bound;  // the server's cost limit: the runner itself would take the value
 };
 std::vector<Probe> probesOf(const nlohmann::json& p) {
   const bool integer = p["type"] == "integer";
   const double step = integer ? 1.0 : 1e-6;
   std::vector<Probe> probes;
   const double lo = p["min"];
-  probes.push_back(p["min_exclusive"] ? Probe{lo, lo + step} : Probe{lo - step, lo});
+  probes.push_back(p["min_exclusive"] ? Probe{lo, lo + step, p["min_by"] == "server"}
+                                      : Probe{lo - step, lo, p["min_by"] == "server"});
   if (p.contains("max")) {
     const double hi = p["max"];
-    probes.push_back(p["max_exclusive"] ? Probe{hi, hi - step} : Probe{hi + step, hi});
+    probes.push_back(p["max_exclusive"] ? Probe{hi, hi - step, p["max_by"] == "server"}
+                                        : Probe{hi + step, hi, p["max_by"] == "server"});
   }
   return probes;
 }
@@ -245,8 +248,10 @@ int probeBounds(const std::string& policy, const nlohmann::json& p, bool judge) 
     const auto refused = backendVerdict(out);
     EXPECT_EQ(refused.first, 422) << where << b.outside;
     EXPECT_EQ(refused.second, field) << where << b.outside;
-    EXPECT_TRUE(runnerRefuses(policy, path, judge, valueOf(b.outside, integer)))
-        << where << b.outside << ": the runner takes it";
+    if (!b.server_bound) {
+      EXPECT_TRUE(runnerRefuses(policy, path, judge, valueOf(b.outside, integer)))
+          << where << b.outside << ": the runner takes it";
+    }
     const auto opened = backendVerdict(in);
     EXPECT_EQ(opened.first, 0) << where << b.inside << ": " << opened.second;
     probes += 2;
@@ -268,10 +273,10 @@ TEST(SimDefaults, EachListedBoundIsTheRunnersJustOutsideRefusedJustInsideOpened)
     expected += p.contains("max") ? 4 : 2;
   }
   EXPECT_EQ(probes, expected);
-  // The table as it stands: 6 policies x (4 two-sided + 2 one-sided common parameters), the IG
-  // step (two-sided) for 4, ActPerMoMa's 6 (one two-sided) for 3, Breyer's 4 and Random's 2
-  // (one-sided); the judge's 19 (3 two-sided).
-  EXPECT_EQ(probes, 6 * 20 + 4 * 4 + 3 * 14 + 8 + 4 + (3 * 4 + 16 * 2));
+  // The table as it stands: 6 policies x (9 two-sided, 5 of them the server's memory bounds, + 2
+  // one-sided common parameters), the IG step (two-sided) for 4, ActPerMoMa's 6 (one two-sided)
+  // for 3, Breyer's 4 and Random's 2 (one-sided); the judge's 19 (10 two-sided).
+  EXPECT_EQ(probes, 6 * 40 + 4 * 4 + 3 * 14 + 8 + 4 + (10 * 4 + 9 * 2));
 }
 
 TEST(SimDefaults, UnknownMistypedFixedOrRefusedOverridesNameTheField) {
