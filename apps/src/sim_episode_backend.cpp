@@ -9,6 +9,7 @@
 #include "apm/sim/scene.hpp"
 #include "apm/sim/scene_json.hpp"
 #include "sim_parameters.hpp"
+#include "user_target.hpp"
 
 namespace apm::app {
 namespace {
@@ -34,53 +35,6 @@ class SimEpisodeHandle final : public server::EpisodeHandle {
   nlohmann::json last_;
 };
 
-constexpr double kPickRadiusM = 0.3;  // a pick a little off an object still selects it
-
-// The object a user's box picks: the one whose bounds hold the box's centre, else the one whose
-// bounds' centre is nearest it in the plane within kPickRadiusM (a box drawn a little off).
-int pickedObject(const sim::Scene& scene, const core::Aabb& box) {
-  const Eigen::Vector3d c = box.center();
-  int best = -1;
-  double best_d = kPickRadiusM;
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const core::Aabb b = sim::objectWorldAabb(scene, i);
-    if (b.contains(c)) return static_cast<int>(i);
-    const double d = (b.center().head<2>() - c.head<2>()).norm();
-    if (d < best_d) {
-      best_d = d;
-      best = static_cast<int>(i);
-    }
-  }
-  return best;
-}
-
-// The object a user's point picks: the one whose bounds hold it, else the one whose bounds are
-// nearest it within kPickRadiusM (a click on the table beside an object).
-int pickedObject(const sim::Scene& scene, const Eigen::Vector3d& point) {
-  int best = -1;
-  double best_d = kPickRadiusM;
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const core::Aabb b = sim::objectWorldAabb(scene, i);
-    const Eigen::Vector3d gap = (b.min_m - point).cwiseMax(point - b.max_m).cwiseMax(0.0);
-    const double d = gap.norm();
-    if (d == 0.0) return static_cast<int>(i);
-    if (d < best_d) {
-      best_d = d;
-      best = static_cast<int>(i);
-    }
-  }
-  return best;
-}
-
-// The rough box the scene generator would give an object (its bounds grown by the margins in x, y
-// and at the top, bottom kept), without the generator's random shift: the user said where it is.
-core::Aabb roughBoxAround(const sim::Scene& scene, int object, const sim::SceneGenConfig& gen) {
-  const core::Aabb b = sim::objectWorldAabb(scene, static_cast<std::size_t>(object));
-  const double mxy = gen.rough_target_margin_xy_m;
-  return {b.min_m - Eigen::Vector3d(mxy, mxy, 0.0),
-          b.max_m + Eigen::Vector3d(mxy, mxy, gen.rough_target_margin_top_m)};
-}
-
 }  // namespace
 
 SimEpisodeBackend::SimEpisodeBackend(RunnerFactory make_runner)
@@ -103,7 +57,7 @@ core::Aabb SimEpisodeBackend::userRoughTarget(const server::UserTarget& target,
   if (const auto* box = std::get_if<server::TargetBox>(&target)) {
     const core::Aabb rough{{box->min_m[0], box->min_m[1], box->min_m[2]},
                            {box->max_m[0], box->max_m[1], box->max_m[2]}};
-    const int picked = pickedObject(scene, rough);
+    const int picked = objectPickedBy(scene, rough);
     if (picked < 0)
       throw server::ApiError(422, "out_of_range",
                              "target: no object within 0.3 m of the box's centre", "target");
@@ -111,7 +65,7 @@ core::Aabb SimEpisodeBackend::userRoughTarget(const server::UserTarget& target,
     return rough;
   }
   const auto& p = std::get<server::TargetPoint>(target).point_m;
-  const int picked = pickedObject(scene, Eigen::Vector3d(p[0], p[1], p[2]));
+  const int picked = objectPickedBy(scene, Eigen::Vector3d(p[0], p[1], p[2]));
   if (picked < 0)
     throw server::ApiError(422, "out_of_range", "target.point_m: no object within 0.3 m of the point",
                            "target.point_m");

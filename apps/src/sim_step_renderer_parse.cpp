@@ -12,6 +12,7 @@
 #include "apm/sim/mesh_primitives.hpp"
 #include "apm/sim/scene_json.hpp"
 #include "sim_step_renderer_views.hpp"
+#include "user_target.hpp"
 
 namespace apm::app::render {
 namespace {
@@ -37,24 +38,6 @@ Eigen::Isometry3d pose(const nlohmann::json& j) {
   T.linear() = r.normalized().toRotationMatrix();
   T.translation() = vec3(j.at("position_m"));
   return T;
-}
-
-// The object a user's rough box picks, by the rule the episode backend uses: the one whose
-// bounds hold the box's centre, else the nearest in the plane within 0.3 m.
-int pickedObject(const sim::Scene& scene, const core::Aabb& box) {
-  const Eigen::Vector3d c = box.center();
-  int best = scene.target_index;
-  double best_d = 0.3;
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const core::Aabb b = sim::objectWorldAabb(scene, i);
-    if (b.contains(c)) return static_cast<int>(i);
-    const double d = (b.center().head<2>() - c.head<2>()).norm();
-    if (d < best_d) {
-      best_d = d;
-      best = static_cast<int>(i);
-    }
-  }
-  return best;
 }
 
 // Object colours (never the target's red).
@@ -103,12 +86,15 @@ EpisodeModel parseEpisode(const server::RenderInput& input) {
   }
   e.rough_W = e.scene.target_rough_box;
   if (const auto t = request.find("target"); t != request.end() && !t->is_null()) {
+    // The backend's rule and margins (the server's runner uses the default generator config).
+    PickedTarget picked;
     try {
-      e.rough_W = {vec3(t->at("min_m")), vec3(t->at("max_m"))};
+      picked = pickTarget(e.scene, *t, sim::SceneGenConfig{});
     } catch (const std::exception& ex) {
       unreadable("target", ex.what());
     }
-    e.scene.target_index = pickedObject(e.scene, e.rough_W);
+    if (picked.object >= 0) e.scene.target_index = picked.object;
+    e.rough_W = picked.rough_box_W;
   }
   std::string config_text;
   try {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "apm/server/api_error.hpp"
+#include "apm/server/request_json.hpp"
 
 namespace apm::server {
 namespace {
@@ -101,6 +102,10 @@ Response Router::dispatch(Request request, const std::string& token) const {
       return route.handler(request);
     } catch (const ApiError& e) {
       return errorResponse(e.status(), e.code(), e.what(), e.field());
+    } catch (const apm::json::JsonError& e) {
+      // Input a handler read without readingRequest(): still the client's mistake, not ours.
+      const ApiError api = toApiError(e);
+      return errorResponse(api.status(), api.code(), api.what(), api.field());
     } catch (const std::exception& e) {
       return errorResponse(500, "internal", std::string("internal error: ") + e.what());
     }

@@ -1,6 +1,8 @@
 #include "sweep_routes.hpp"
 
+#include "apm/json/parse.hpp"
 #include "apm/server/api_error.hpp"
+#include "apm/server/request_json.hpp"
 #include "api_shared.hpp"
 
 namespace apm::server {
@@ -36,12 +38,8 @@ void addSweepRoutes(Router& router, std::shared_ptr<SweepManager> sweeps) {
   router.add(
       "POST", "/api/sweeps",
       [sweeps](const Request& r) {
-        nlohmann::json body;
-        try {
-          body = nlohmann::json::parse(r.body);
-        } catch (const nlohmann::json::parse_error& e) {
-          throw ApiError(400, "bad_request", std::string("malformed JSON: ") + e.what());
-        }
+        // The backend checks the fields (it knows the policies and scene kinds).
+        const nlohmann::json body = readingRequest([&] { return apm::json::parse(r.body, "body"); });
         if (!body.is_object()) throw ApiError(400, "bad_request", "the body must be a JSON object");
         return jsonReply(201, need(sweeps).create(body));
       },

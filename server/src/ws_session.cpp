@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apm/json/json_error.hpp"
+#include "apm/json/parse.hpp"
+
 namespace apm::server {
 namespace {
 
@@ -69,8 +72,12 @@ void WsSession::onRead(beast::error_code ec) {
 }
 
 void WsSession::handleText(const std::string& text) {
-  const auto message = nlohmann::json::parse(text, nullptr, false);
-  if (message.is_discarded()) return replyError("malformed JSON");
+  nlohmann::json message;
+  try {
+    message = apm::json::parse(text, "message");  // nesting-limited: outside input
+  } catch (const apm::json::JsonError& e) {
+    return replyError(e.what());
+  }
   if (!message.is_object()) return replyError("a message must be a JSON object");
   const auto op = message.find("op");
   if (op == message.end() || !op->is_string())

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apm/json/json_error.hpp"
 #include "apm/server/api_error.hpp"
 #include "apm/server/router.hpp"
 
@@ -40,6 +41,22 @@ TEST(Router, ApiErrorsKeepTheirStatusCodeAndField) {
   EXPECT_EQ(j["error"]["code"], "out_of_range");
   EXPECT_EQ(j["error"]["field"], "seed");
   EXPECT_EQ(j["error"]["message"], "seed must be >= 0");
+}
+
+TEST(Router, AReadingErrorAHandlerLetsThroughIsTheClientsNot500) {
+  Router router;
+  router.add("GET", "/api/range", [](const Request&) -> Response {
+    throw json::JsonError(json::ErrorKind::OutOfRange, "params.max_views", "must be >= 1");
+  });
+  router.add("GET", "/api/type", [](const Request&) -> Response {
+    throw json::JsonError(json::ErrorKind::WrongType, "scene.seed", "expected an integer");
+  });
+  const Response range = router.dispatch(get("/api/range"), "");
+  EXPECT_EQ(range.status, 422);
+  EXPECT_EQ(nlohmann::json::parse(range.body)["error"]["field"], "params.max_views");
+  const Response type = router.dispatch(get("/api/type"), "");
+  EXPECT_EQ(type.status, 400);
+  EXPECT_EQ(nlohmann::json::parse(type.body)["error"]["field"], "scene.seed");
 }
 
 TEST(Router, QueriesAndEscapesDecode) {
