@@ -30,6 +30,12 @@ nlohmann::json parameterSchema() {
   p["values"] = {{"type", "array"}, {"description", "the allowed values, when listed"}};
   p["unit"] = {{"type", "string"}};
   p["description"] = {{"type", "string"}};
+  const nlohmann::json by{{"type", "string"},
+                          {"enum", {"episode", "server"}},
+                          {"description", "episode: the episode itself refuses beyond it; server: "
+                                          "the server's bound on what one episode may cost"}};
+  p["min_by"] = by;
+  p["max_by"] = by;
   return {{"type", "object"},
           {"required", {"path", "type", "default", "unit", "description"}},
           {"properties", p}};
@@ -37,16 +43,30 @@ nlohmann::json parameterSchema() {
 
 nlohmann::json defaultsSchema() {
   const nlohmann::json params{{"type", "array"}, {"items", parameterSchema()}};
+  const nlohmann::json config{{"type", "object"},
+                              {"description", "the full configuration as an episode runs it: every "
+                                              "parameter with its default; any field may be "
+                                              "overridden (the ranged ones are in params)"}};
+  const nlohmann::json fixed{
+      {"type", "array"},
+      {"description", "settings that keep the same seed giving the same episode: not overridable"},
+      {"items",
+       {{"type", "object"},
+        {"properties", {{"path", {{"type", "string"}}}, {"reason", {{"type", "string"}}}}}}}};
   nlohmann::json p;
+  p["description"] = {{"type", "string"}, {"description", "the rules overrides follow"}};
   p["policies"] = {{"type", "object"},
-                   {"description", "by policy name: {params}"},
+                   {"description", "by policy name: {config, params, fixed}"},
                    {"additionalProperties",
-                    {{"type", "object"}, {"properties", {{"params", params}}}}}};
+                    {{"type", "object"},
+                     {"properties", {{"config", config}, {"params", params}, {"fixed", fixed}}}}}};
   const nlohmann::json criterion{
       {"type", "object"},
       {"properties", {{"name", {{"type", "string"}}}, {"description", {{"type", "string"}}}}}};
   p["criteria"] = {{"type", "array"}, {"items", criterion}};
-  p["judge"] = {{"type", "object"}, {"properties", {{"params", params}}}};
+  p["judge"] = {{"type", "object"},
+                {"properties",
+                 {{"config", config}, {"params", params}, {"description", {{"type", "string"}}}}}};
   p["default_policy"] = {{"type", "string"}};
   p["default_criterion"] = {{"type", "string"}};
   p["scene_kinds"] = {{"type", "array"}, {"items", {{"type", "string"}}}};

@@ -62,14 +62,16 @@ class EpisodeBackend {
  public:
   virtual ~EpisodeBackend() = default;
   [[nodiscard]] virtual std::vector<std::string> policies() const = 0;
-  // What a request may set, for GET /api/defaults: {"policies": {name: {"params": [parameter]}},
-  // "criteria": [{name, description}], "judge": {"params": [parameter], ...}}, where a parameter
-  // is {path, type ("number" | "integer" | "boolean" | "string"), default, min?, max?,
-  // min_exclusive?, max_exclusive?, values?, unit, description}; path is dotted, as nested in
-  // params or judge. The default: every policy, nothing settable.
+  // What a request may set, for GET /api/defaults: {"description", "policies": {name: {"config",
+  // "params": [parameter], "fixed": [{path, reason}]}}, "criteria": [{name, description}],
+  // "judge": {"config", "params": [parameter], "description"}}. config is the full configuration
+  // an episode runs with; a parameter is {path, type ("number" | "integer" | "boolean" |
+  // "string"), default, min?, max?, min_exclusive?, max_exclusive?, min_by?, max_by?, values?,
+  // unit, description}; path is dotted, as nested in params or judge. The default: every
+  // policy, nothing settable.
   [[nodiscard]] virtual nlohmann::json defaults() const;
-  // Throws ApiError (400 or 422 naming the field) for a request it cannot run, params and judge
-  // overrides it does not list among them.
+  // Throws ApiError (400 or 422 naming the field) for a request it cannot run: an unknown field
+  // of params or judge, a value out of its range or refused by the configuration's validation.
   [[nodiscard]] virtual std::unique_ptr<EpisodeHandle> open(const EpisodeRequest& request) const = 0;
 };
 
