@@ -71,6 +71,17 @@ struct EpisodeManager::Episode {
   }
 };
 
+bool EpisodeFilter::matches(const nlohmann::json& view) const {
+  const auto is = [&view](const char* object, const char* key, const std::string& want) {
+    if (want.empty()) return true;
+    const nlohmann::json* v = object ? (view.contains(object) && view[object].is_object() ? &view[object] : nullptr)
+                                     : &view;
+    return v && v->contains(key) && (*v)[key].is_string() && (*v)[key].get<std::string>() == want;
+  };
+  return is(nullptr, "status", status) && is("labels", "policy", policy) &&
+         is("labels", "scene_kind", scene_kind) && is("result", "outcome", outcome);
+}
+
 void EpisodeManager::notify(const EpisodeEvent& event) const {
   for (const auto& listener : config_.listeners) listener->onEpisodeEvent(event);
 }
@@ -189,16 +200,16 @@ EpisodeLog EpisodeManager::log(const std::string& id) const {
   return {e->request, e->snapshots};
 }
 
-nlohmann::json EpisodeManager::list(const std::string& status, std::size_t offset,
+nlohmann::json EpisodeManager::list(const EpisodeFilter& filter, std::size_t offset,
                                     std::size_t limit) const {
   // The database holds every episode (the active ones up to their last step).
-  if (config_.store) return config_.store->listEpisodes(status, offset, limit);
+  if (config_.store) return config_.store->listEpisodes(filter, offset, limit);
   std::vector<std::shared_ptr<Episode>> matching;
   {
     std::lock_guard lock(mutex_);
     for (auto it = order_.rbegin(); it != order_.rend(); ++it) {
       const auto& e = episodes_.at(*it);
-      if (status.empty() || e->currentStatus() == status) matching.push_back(e);
+      if (filter.matches(e->view(false))) matching.push_back(e);
     }
   }
   nlohmann::json page = nlohmann::json::array();

@@ -139,8 +139,12 @@ void addEpisodeRoutes(Router& router, const ApiContext& context) {
   const auto& m = c.episodes;
   router.add("POST", "/api/episodes", [c](const Request& r) { return createEpisode(r, c); }, true);
   router.add("GET", "/api/episodes", [m](const Request& r) {
-    const auto status = r.query.count("status") ? r.query.at("status") : std::string();
-    return jsonReply(200, m->list(status, queryCount(r, "offset", 0, 1'000'000),
+    const auto query = [&r](const char* name) {
+      const auto it = r.query.find(name);
+      return it == r.query.end() ? std::string() : it->second;
+    };
+    const EpisodeFilter filter{query("status"), query("policy"), query("scene_kind"), query("outcome")};
+    return jsonReply(200, m->list(filter, queryCount(r, "offset", 0, 1'000'000),
                              queryCount(r, "limit", 50, 500)));
   });
   router.add("GET", "/api/episodes/{id}",
@@ -197,6 +201,27 @@ nlohmann::json createEpisodeBodyDoc() {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json listParametersDoc() {
+  nlohmann::json params = nlohmann::json::array();
+  const auto text = [&params](const char* name, const char* description) {
+    params.push_back({{"name", name}, {"in", "query"}, {"description", description},
+                      {"schema", {{"type", "string"}}}});
+  };
+  text("status", "queued, running, paused, finished, stopped or error");
+  text("policy", "the policy's name");
+  text("scene_kind", "simple, complex or complex_hard");
+  text("outcome", "the episode's outcome: success, abort, collided, ...");
+  params.push_back({{"name", "offset"}, {"in", "query"},
+                    {"schema", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}}});
+  params.push_back({{"name", "limit"}, {"in", "query"},
+                    {"schema", {{"type", "integer"}, {"minimum", 0}, {"maximum", 500}, {"default", 50}}}});
+  return params;
+}
+
+}  // namespace
+
 void documentEpisodeRoutes(nlohmann::json& paths) {
   const nlohmann::json episode{{"description", "the episode: id, status (queued, running, paused, "
                                                "finished, stopped, error), manual, labels, steps, "
@@ -220,7 +245,8 @@ void documentEpisodeRoutes(nlohmann::json& paths) {
                                  "range; no object at the target")},
         {"429", errorResponseDoc("too many active episodes")}}}};
   paths["/api/episodes"]["get"] = {
-      {"summary", "Episodes, newest first (?status=&offset=&limit=)"},
+      {"summary", "Episodes, newest first, filtered by status, policy, scene kind and outcome, paged"},
+      {"parameters", listParametersDoc()},
       {"responses", {{"200", {{"description", "{total, offset, episodes}"}}}, {"400", errorResponseDoc("bad query")}, {"422", errorResponseDoc("offset or limit out of range")}}}};
   paths["/api/episodes/{id}"]["get"] = {
       {"summary", "One episode with its last snapshot"},

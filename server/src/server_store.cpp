@@ -198,17 +198,25 @@ std::optional<std::string> ServerStore::episodeSteps(const std::string& id) cons
   return out;
 }
 
-nlohmann::json ServerStore::listEpisodes(const std::string& status, std::size_t offset,
+nlohmann::json ServerStore::listEpisodes(const EpisodeFilter& filter, std::size_t offset,
                                          std::size_t limit) const {
+  // SQLite's JSON functions read the labels and the outcome out of the stored view.
+  static const std::string kWhere =
+      " WHERE (?1 = '' OR status = ?1)"
+      " AND (?2 = '' OR json_extract(view_json, '$.labels.policy') = ?2)"
+      " AND (?3 = '' OR json_extract(view_json, '$.labels.scene_kind') = ?3)"
+      " AND (?4 = '' OR json_extract(view_json, '$.result.outcome') = ?4)";
+  const auto bindFilter = [&filter](SqliteStatement& st) {
+    st.bind(1, filter.status).bind(2, filter.policy).bind(3, filter.scene_kind).bind(4, filter.outcome);
+  };
   std::lock_guard lock(mutex_);
-  SqliteStatement count(*db_, "SELECT count(*) FROM episodes WHERE ?1 = '' OR status = ?1");
-  count.bind(1, status);
+  SqliteStatement count(*db_, "SELECT count(*) FROM episodes" + kWhere);
+  bindFilter(count);
   count.step();
   const std::int64_t total = count.integer(0);
-  SqliteStatement st(*db_,
-                     "SELECT view_json FROM episodes WHERE ?1 = '' OR status = ?1 "
-                     "ORDER BY seq DESC LIMIT ?2 OFFSET ?3");
-  st.bind(1, status).bind(2, static_cast<std::int64_t>(limit)).bind(3, static_cast<std::int64_t>(offset));
+  SqliteStatement st(*db_, "SELECT view_json FROM episodes" + kWhere + " ORDER BY seq DESC LIMIT ?5 OFFSET ?6");
+  bindFilter(st);
+  st.bind(5, static_cast<std::int64_t>(limit)).bind(6, static_cast<std::int64_t>(offset));
   nlohmann::json page = nlohmann::json::array();
   while (st.step()) page.push_back(parseStored(st.text(0), *db_, "an episode"));
   return {{"total", total}, {"offset", offset}, {"episodes", page}};

@@ -94,10 +94,39 @@ TEST(ServerStore, FinishedEpisodesWithTheirStepsSurviveTheProcess) {
   EXPECT_EQ(status([&] { (void)again.stop("episode-1"); }), 409);
   EXPECT_EQ(status([&] { (void)again.step("episode-1"); }), 409);
   EXPECT_EQ(again.create(requestOn(4), {}, true)["id"], "episode-2");
-  const auto list = again.list("", 0, 10);
+  const auto list = again.list({}, 0, 10);
   EXPECT_EQ(list["total"], 2);
   EXPECT_EQ(list["episodes"][0]["id"], "episode-2");
-  EXPECT_EQ(again.list("finished", 0, 10)["total"], 1);
+  EXPECT_EQ(again.list({"finished", "", "", ""}, 0, 10)["total"], 1);
+}
+
+TEST(ServerStore, ListsFilterByStatusPolicySceneKindAndOutcomeInMemoryAndStored) {
+  apm::test::TempDir dir;
+  const auto filterCounts = [](const EpisodeManager& m) {
+    return std::vector<nlohmann::json>{
+        m.list({}, 0, 10)["total"],
+        m.list({"finished", "", "", ""}, 0, 10)["total"],
+        m.list({"", "naive", "", ""}, 0, 10)["total"],
+        m.list({"", "", "complex", ""}, 0, 10)["total"],
+        m.list({"", "", "", "success"}, 0, 10)["total"],
+        m.list({"", "naive", "complex", "success"}, 0, 10)["total"],
+        m.list({"paused", "actpermoma", "", ""}, 0, 10)["total"]};
+  };
+  const auto fill = [](EpisodeManager& m) {
+    const auto labels = [](const char* policy, const char* kind) {
+      return nlohmann::json{{"policy", policy}, {"scene_kind", kind}};
+    };
+    waitEnded(m, m.create(requestOn(1), labels("naive", "simple"), false)["id"]);
+    waitEnded(m, m.create(requestOn(2), labels("naive", "complex"), false)["id"]);
+    (void)m.create(requestOn(3), labels("actpermoma", "complex"), true);  // paused, no outcome
+  };
+  EpisodeManager memory(backend(2));
+  fill(memory);
+  const std::vector<nlohmann::json> expected{3, 2, 2, 2, 2, 1, 1};
+  EXPECT_EQ(filterCounts(memory), expected);
+  EpisodeManager stored(backend(2), withStore(std::make_shared<ServerStore>(dir / "s.sqlite")));
+  fill(stored);
+  EXPECT_EQ(filterCounts(stored), expected);
 }
 
 TEST(ServerStore, EpisodesForgottenFromMemoryAreReadBack) {
@@ -115,7 +144,7 @@ TEST(ServerStore, EpisodesForgottenFromMemoryAreReadBack) {
   EXPECT_EQ(status([&] { (void)m.get(a); }), 404);
   EXPECT_EQ(status([&] { m.remove(a); }), 404);
   m.remove(b);  // in memory: the Removed event deletes it from the database too
-  EXPECT_EQ(m.list("", 0, 10)["total"], 0);
+  EXPECT_EQ(m.list({}, 0, 10)["total"], 0);
 }
 
 TEST(ServerStore, EpisodesADeadProcessLeftRunningEndAsErrors) {

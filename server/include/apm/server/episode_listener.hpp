@@ -33,6 +33,16 @@ struct EpisodeLog {
   std::vector<std::shared_ptr<const std::string>> snapshots;  // JSON texts, in step order
 };
 
+// Which episodes a list shows; an empty field matches every episode.
+struct EpisodeFilter {
+  std::string status;      // queued, running, paused, finished, stopped, error
+  std::string policy;      // labels.policy
+  std::string scene_kind;  // labels.scene_kind
+  std::string outcome;     // result.outcome (success, abort, collided, ...)
+  // Whether an episode's view {status, labels, result, ...} passes.
+  [[nodiscard]] bool matches(const nlohmann::json& view) const;
+};
+
 class EpisodeListener {
  public:
   virtual ~EpisodeListener() = default;

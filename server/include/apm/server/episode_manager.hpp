@@ -51,7 +51,7 @@ class EpisodeManager {
   // The request and the snapshots so far; 404 for an unknown id.
   [[nodiscard]] EpisodeLog log(const std::string& id) const;
   // Newest first, without snapshots; status "" = any.
-  [[nodiscard]] nlohmann::json list(const std::string& status, std::size_t offset,
+  [[nodiscard]] nlohmann::json list(const EpisodeFilter& filter, std::size_t offset,
                                     std::size_t limit) const;
   // One step of a manual, paused episode (409 otherwise); returns its view.
   nlohmann::json step(const std::string& id);

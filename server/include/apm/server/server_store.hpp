@@ -57,8 +57,8 @@ class ServerStore : public EpisodeListener {
   // Every snapshot as a JSON array's text.
   [[nodiscard]] std::optional<std::string> episodeSteps(const std::string& id) const;
   [[nodiscard]] std::optional<EpisodeLog> episodeLog(const std::string& id) const;
-  // Newest first, without snapshots; status "" = any: {total, offset, episodes}.
-  [[nodiscard]] nlohmann::json listEpisodes(const std::string& status, std::size_t offset,
+  // Newest first, without snapshots: {total, offset, episodes}.
+  [[nodiscard]] nlohmann::json listEpisodes(const EpisodeFilter& filter, std::size_t offset,
                                             std::size_t limit) const;
   bool removeEpisode(const std::string& id);
   [[nodiscard]] std::uint64_t lastEpisodeNumber() const;
