@@ -18,6 +18,7 @@
 #include "apm/server/api.hpp"
 #include "apm/server/api_error.hpp"
 #include "apm/server/http_server.hpp"
+#include "apm/server/render_streamer.hpp"
 #include "apm/server/ws_hub.hpp"
 
 namespace apm::app {
@@ -144,7 +145,7 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
 
   server::ApiContext api;
   api.info = {"0.1.0", experiments::buildCommit()};
-  std::shared_ptr<server::SweepManager> sweeps;
+  std::shared_ptr<server::RenderStreamer> streamer;
   std::unique_ptr<server::HttpServer> http;
   try {
     api.store = std::make_shared<server::ServerStore>(command.db);
@@ -157,7 +158,12 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
     episodes.workers = command.config.threads;
     episodes.store = api.store;
     episodes.listeners.push_back(hub);
+    // Render frames for WebSocket watchers, drawn on the streamer's thread.
+    api.renderer = std::make_shared<SimStepRenderer>();
+    streamer = std::make_shared<server::RenderStreamer>(hub, api.renderer);
+    episodes.listeners.push_back(streamer);
     api.episodes = std::make_shared<server::EpisodeManager>(std::make_shared<SimEpisodeBackend>(runner.forRequests()), episodes);
+    streamer->setEpisodes(api.episodes);
     server::SweepManagerConfig sweep_config;
     sweep_config.store = api.store;
     sweep_config.publish = [hub](const std::string& topic, std::shared_ptr<const std::string> text,
@@ -167,7 +173,6 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
                                           command.sweep_threads > 0 ? command.sweep_threads
                                                                     : experiments::defaultSweepThreads()),
         sweep_config);
-    api.renderer = std::make_shared<SimStepRenderer>();
     http = std::make_unique<server::HttpServer>(command.config, server::makeApiRouter(api), hub);
     http->start();
   } catch (const std::runtime_error& e) {
@@ -184,6 +189,7 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
   out << "actpermoma-server: " << (received == SIGINT ? "SIGINT" : "SIGTERM")
       << ", shutting down" << std::endl;
   http->stop();
+  streamer->stop();  // before the episode manager it reads from goes away
   return 0;
 }
 

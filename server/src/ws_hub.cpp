@@ -1,5 +1,7 @@
 #include "apm/server/ws_hub.hpp"
 
+#include "apm/server/render_topic.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
@@ -72,6 +74,10 @@ WsHub::WsHub(WsHubConfig config) : config_(config) {
 
 std::string WsHub::topicError(const std::string& topic) {
   if (topic == "episodes") return {};
+  if (topic.rfind("render:", 0) == 0) {
+    std::string why;
+    return parseRenderTopic(topic, &why) ? std::string() : why;
+  }
   for (const std::string prefix : {"episode:", "sweep:"}) {
     if (topic.rfind(prefix, 0) != 0) continue;
     const std::string id = topic.substr(prefix.size());
@@ -80,7 +86,7 @@ std::string WsHub::topicError(const std::string& topic) {
     return {};
   }
   return "unknown topic '" + topic.substr(0, kMaxIdChars) +
-         "' (expected 'episodes', 'episode:<id>' or 'sweep:<id>')";
+         "' (expected 'episodes', 'episode:<id>', 'sweep:<id>' or 'render:<id>:<view>')";
 }
 
 std::size_t WsHub::fanOut(const std::string& topic_a, const std::string& topic_b,
@@ -158,6 +164,14 @@ void WsHub::detach(WsSubscriber& subscriber) {
     if (t->second.empty()) topics_.erase(t);
   }
   subscribers_.erase(s);
+}
+
+std::vector<std::string> WsHub::topicsStartingWith(const std::string& prefix) const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  for (auto it = topics_.lower_bound(prefix); it != topics_.end() && it->first.rfind(prefix, 0) == 0; ++it)
+    out.push_back(it->first);
+  return out;
 }
 
 WsHubStats WsHub::stats() const {

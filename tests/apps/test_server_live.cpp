@@ -11,6 +11,7 @@
 #include "../experiments/temp_dir.hpp"
 #include "../server/http_client.hpp"
 #include "../server/ws_client.hpp"
+#include "apm/server/ws_frame.hpp"
 #include "server_process.hpp"
 
 namespace apm::app {
@@ -35,12 +36,23 @@ TEST(ServerLive, AWebSocketClientReceivesEveryStepOfARestEpisodeInOrder) {
   }
   ASSERT_EQ(created.status, 201) << created.body;
   const std::string id = nlohmann::json::parse(created.body)["id"];
+  // Its overview as frames too, from whichever step it has reached.
+  ws.send({{"op", "subscribe"}, {"topic", "render:" + id + ":overview:160x120"}});
 
   std::vector<nlohmann::json> snapshots;
   nlohmann::json ended;
+  int frames = 0;
   for (int guard = 0; guard < 1000 && ended.is_null(); ++guard) {
     const auto m = ws.read(std::chrono::seconds(60));
     ASSERT_TRUE(m.ok) << m.error;
+    if (m.binary) {
+      const auto frame = server::parseBinaryFrame(m.data);
+      ASSERT_TRUE(frame);
+      EXPECT_EQ(frame->header["view"], "overview");
+      EXPECT_EQ(frame->payload.substr(1, 3), "PNG");
+      ++frames;
+      continue;
+    }
     const nlohmann::json j = m.json();
     ASSERT_NE(j["type"], "dropped") << "a reading client lost messages";
     if (j["type"] == "step") {
@@ -52,6 +64,12 @@ TEST(ServerLive, AWebSocketClientReceivesEveryStepOfARestEpisodeInOrder) {
     }
   }
   ASSERT_FALSE(ended.is_null());
+  // Frames are drawn off the planner's thread and may trail the episode's end; read what comes.
+  for (int i = 0; i < 40 && frames == 0; ++i) {
+    const auto m = ws.read(std::chrono::seconds(5));
+    if (m.ok && m.binary) ++frames;
+  }
+  EXPECT_GT(frames, 0);
   const auto stored = nlohmann::json::parse(
       server::test::request(server.port(), "GET", "/api/episodes/" + id + "/steps").body);
   ASSERT_GT(snapshots.size(), 1U);

@@ -14,6 +14,8 @@
 //   {"type":"dropped","count":n}                n messages were lost before the next one
 //   binary frames: see ws_frame.hpp
 // Client -> server: {"op":"subscribe"|"unsubscribe","topic":t}, {"op":"ping"}.
+// Render frames: topic "render:<id>:<view>[:<w>x<h>]" (render_topic.hpp), filled by a
+// RenderStreamer with one binary frame per step.
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -21,6 +23,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "apm/server/episode_listener.hpp"
 #include "apm/server/ws_send_queue.hpp"
@@ -75,6 +78,9 @@ class WsHub final : public EpisodeListener {
   SubscribeResult subscribe(WsSubscriber& subscriber, const std::string& topic);
   bool unsubscribe(WsSubscriber& subscriber, const std::string& topic);  // false: was not
   void detach(WsSubscriber& subscriber);
+
+  // The topics someone listens to that start with `prefix` ("render:episode-3:").
+  [[nodiscard]] std::vector<std::string> topicsStartingWith(const std::string& prefix) const;
 
   [[nodiscard]] const WsHubConfig& config() const { return config_; }
   [[nodiscard]] WsHubStats stats() const;
