@@ -3,7 +3,11 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <atomic>
+#include <cstdio>
 #include <future>
+#include <optional>
+#include <thread>
 #include <ostream>
 #include <stdexcept>
 
@@ -28,33 +32,57 @@ using RunnerPtr = std::shared_ptr<const experiments::EpisodeRunner>;
 
 // The runner (robot model + reachability map, ~1 s to load, minutes to build) is made on a
 // thread of its own from the start, so no request's I/O thread waits for it: until it is ready,
-// an episode is refused with 503 saying why. A sweep (on its own thread) waits for it.
-struct BackgroundRunner {
-  std::shared_future<RunnerPtr> future;
-  BackgroundRunner(const DataPaths& paths, std::ostream& log)
-      : future(std::async(std::launch::async, [paths, &log] {
-                 return makeEpisodeRunner(paths, log, "--reachability FILE");
-               }).share()) {}
-  [[nodiscard]] std::function<RunnerPtr()> forRequests() const { return make(std::chrono::seconds(2)); }
-  [[nodiscard]] std::function<RunnerPtr()> waiting() const { return make(std::chrono::hours(24)); }
+// an episode is refused with 503 saying why; a sweep (on its own thread) waits for it. The thread
+// is detached: a server stopped during a first map build exits without waiting minutes for it.
+class BackgroundRunner {
+ public:
+  BackgroundRunner(const DataPaths& paths, std::ostream& log) {
+    auto promise = std::make_shared<std::promise<RunnerPtr>>();
+    future_ = promise->get_future().share();
+    std::thread([promise, paths, &log] {
+      try {
+        promise->set_value(makeEpisodeRunner(paths, log, "--reachability FILE"));
+      } catch (...) {
+        promise->set_exception(std::current_exception());
+      }
+    }).detach();
+  }
+  [[nodiscard]] bool ready() const {
+    return future_.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+  }
+  // Waiting sweeps give up (the server is stopping; they resume at the next start).
+  void abandon() { *abandoned_ = true; }
+
+  // For request threads: 503 unless ready within 2 s.
+  [[nodiscard]] std::function<RunnerPtr()> forRequests() const {
+    return [future = future_]() -> RunnerPtr {
+      if (future.wait_for(std::chrono::seconds(2)) != std::future_status::ready)
+        throw server::ApiError(503, "unavailable",
+                               "the robot's reachability map is still loading (see the server's "
+                               "log); retry in a moment");
+      return get(future);
+    };
+  }
+  // For the sweep thread: waits until ready or abandoned.
+  [[nodiscard]] std::function<RunnerPtr()> waiting() const {
+    return [future = future_, abandoned = abandoned_]() -> RunnerPtr {
+      while (future.wait_for(std::chrono::milliseconds(500)) != std::future_status::ready)
+        if (*abandoned) throw std::runtime_error("the server is stopping");
+      return get(future);
+    };
+  }
 
  private:
-  [[nodiscard]] std::function<RunnerPtr()> make(std::chrono::seconds patience) const;
-};
-
-std::function<RunnerPtr()> BackgroundRunner::make(std::chrono::seconds patience) const {
-  return [future = future, patience]() -> RunnerPtr {
-    if (future.wait_for(patience) != std::future_status::ready)
-      throw server::ApiError(503, "unavailable",
-                             "the robot's reachability map is still loading (see the server's log); "
-                             "retry in a moment");
+  static RunnerPtr get(const std::shared_future<RunnerPtr>& future) {
     try {
       return future.get();
     } catch (const std::exception& e) {
       throw server::ApiError(503, "unavailable", std::string("the simulator cannot run: ") + e.what());
     }
-  };
-}
+  }
+  std::shared_future<RunnerPtr> future_;
+  std::shared_ptr<std::atomic<bool>> abandoned_ = std::make_shared<std::atomic<bool>>(false);
+};
 
 // Where data comes from; a bad APM_DATA_DIR is said here rather than thrown from the usage text.
 std::string dataPathsHelp() {
@@ -145,13 +173,14 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
 
   server::ApiContext api;
   api.info = {"0.1.0", experiments::buildCommit()};
+  std::optional<BackgroundRunner> runner;
   std::shared_ptr<server::RenderStreamer> streamer;
   std::unique_ptr<server::HttpServer> http;
   try {
     api.store = std::make_shared<server::ServerStore>(command.db);
     api.scenes = std::make_shared<server::SceneRegistry>(std::make_shared<SimSceneSource>(), 10000, api.store);
     err << dataPathsLine(paths) << std::endl;
-    const BackgroundRunner runner(paths, err);
+    runner.emplace(paths, err);
     // Every step reaches WebSocket subscribers after the database has it.
     auto hub = std::make_shared<server::WsHub>();
     server::EpisodeManagerConfig episodes;
@@ -162,14 +191,14 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
     api.renderer = std::make_shared<SimStepRenderer>();
     streamer = std::make_shared<server::RenderStreamer>(hub, api.renderer);
     episodes.listeners.push_back(streamer);
-    api.episodes = std::make_shared<server::EpisodeManager>(std::make_shared<SimEpisodeBackend>(runner.forRequests()), episodes);
+    api.episodes = std::make_shared<server::EpisodeManager>(std::make_shared<SimEpisodeBackend>(runner->forRequests()), episodes);
     streamer->setEpisodes(api.episodes);
     server::SweepManagerConfig sweep_config;
     sweep_config.store = api.store;
     sweep_config.publish = [hub](const std::string& topic, std::shared_ptr<const std::string> text,
                                  bool droppable) { hub->publish(topic, std::move(text), droppable); };
     api.sweeps = std::make_shared<server::SweepManager>(
-        std::make_shared<SimSweepBackend>(command.resultsDb(), runner.waiting(),
+        std::make_shared<SimSweepBackend>(command.resultsDb(), runner->waiting(),
                                           command.sweep_threads > 0 ? command.sweep_threads
                                                                     : experiments::defaultSweepThreads()),
         sweep_config);
@@ -190,6 +219,17 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
       << ", shutting down" << std::endl;
   http->stop();
   streamer->stop();  // before the episode manager it reads from goes away
+  runner->abandon();
+  http.reset();          // its routes hold the managers
+  api.sweeps.reset();    // a running sweep stops after its running episodes (stored)
+  api.episodes.reset();  // running episodes stop
+  if (!runner->ready()) {
+    // The map build thread still runs; exiting normally would tear down what it uses.
+    out << "actpermoma-server: stopped while the reachability map was being built (not saved)"
+        << std::endl;
+    std::fflush(nullptr);
+    std::_Exit(0);
+  }
   return 0;
 }
 

@@ -231,7 +231,13 @@ void SweepManager::runOne(Sweep& s) {
     s.set(s.stop && !complete ? "stopped" : final.failed > 0 ? "error" : "finished",
           final.failed > 0 ? std::to_string(final.failed) + " episodes failed (rerun to retry them)" : "");
   } catch (const std::exception& e) {
-    s.set("error", e.what());
+    bool shutting_down = false;
+    {
+      std::lock_guard lock(mutex_);
+      shutting_down = shutting_down_;
+    }
+    // Cut short by the server's end (e.g. while its robot's map still loaded): resumed next start.
+    if (!shutting_down) s.set("error", e.what());
   }
   changed(s, true);
 }

@@ -44,7 +44,8 @@ TEST(ServerCommand, FlagsEnvironmentTokenAndErrors) {
 
 TEST(ServerExecutable, PrintsTheUrlAnswersAndStopsOnSigterm) {
   apm::test::TempDir dir;
-  test::ServerProcess server({"--port", "0", "--db", (dir / "server.sqlite").string()});
+  test::ServerProcess server({"--port", "0", "--db", (dir / "server.sqlite").string(),
+                              "--reachability", test::smallMapPath()});
   ASSERT_NE(server.port(), 0);
   EXPECT_NE(server.line().find("database " + (dir / "server.sqlite").string()), std::string::npos);
   const auto health = server::test::request(server.port(), "GET", "/api/health");
@@ -56,6 +57,24 @@ TEST(ServerExecutable, PrintsTheUrlAnswersAndStopsOnSigterm) {
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_NE(server.line().find("SIGTERM, shutting down"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "server-results.sqlite"));
+}
+
+TEST(ServerExecutable, StoppedDuringItsFirstMapBuildItExitsWithoutWaitingForIt) {
+  apm::test::TempDir dir;
+  // A map file that does not exist yet: the server starts building it (minutes) in the background.
+  test::ServerProcess server({"--port", "0", "--db", (dir / "server.sqlite").string(),
+                              "--reachability", (dir / "map.bin").string()});
+  ASSERT_NE(server.port(), 0);
+  const auto busy = server::test::request(server.port(), "POST", "/api/episodes",
+                                          R"({"scene": {"kind": "simple", "seed": 1}})");
+  EXPECT_EQ(busy.status, 503) << busy.body;
+  EXPECT_NE(busy.body.find("still loading"), std::string::npos);
+  const int status = server.signalAndWait(SIGTERM);
+  EXPECT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::string said;
+  for (std::string line = server.line(); !line.empty(); line = server.line()) said += line;
+  EXPECT_NE(said.find("stopped while the reachability map was being built"), std::string::npos) << said;
 }
 
 TEST(ServerExecutable, ARefusedDatabaseIsAnErrorNamingIt) {
