@@ -58,11 +58,14 @@ Response builtinIndexPage() {
           "<p>The browser UI is not installed (start with <code>--web DIR</code> to serve it). "
           "The REST API is described in <a href=\"/api/openapi.json\">/api/openapi.json</a>; "
           "<a href=\"/api/health\">/api/health</a> says the server is up.</p>"
-          "<p>An episode from a shell:</p><pre>"
+          "<p>An episode from a shell (ids go on across restarts: use the ones the server "
+          "returns):</p><pre>"
+          "curl $URL/api/defaults\n"
           "curl -X POST $URL/api/scenes -d '{\"kind\": \"complex\", \"seed\": 7}'\n"
           "curl -X POST $URL/api/episodes -d '{\"scene_id\": \"scene-1\", \"policy\": "
           "\"actpermoma\"}'\n"
           "curl $URL/api/episodes/episode-1\n"
+          "curl -o overview.png $URL/api/episodes/episode-1/render/overview.png\n"
           "curl -X POST $URL/api/stop</pre></body></html>"};
 }
 
