@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "apm/io/config_json.hpp"
+#include "apm/json/parse.hpp"
 #include "apm/server/api_error.hpp"
 #include "apm/sim/mesh_primitives.hpp"
 #include "apm/sim/scene_json.hpp"
@@ -99,7 +100,7 @@ EpisodeModel parseEpisode(const server::RenderInput& input) {
   std::string config_text;
   try {
     config_text = input.result.at("config_json").get<std::string>();
-    const nlohmann::json config = nlohmann::json::parse(config_text);
+    const nlohmann::json config = apm::json::parse(config_text, "config_json");
     io::fromJson(config.at("camera"), e.camera);
     io::fromJson(config.at("policy").at("perception").at("tsdf"), e.tsdf);
     e.tsdf.num_threads = 1;  // the render thread integrates alone (the grid does not depend on it)
@@ -141,7 +142,7 @@ std::string episodeKey(const server::RenderInput& input) {
 Step parseStep(const std::string& snapshot_text) {
   Step s;
   try {
-    const nlohmann::json j = nlohmann::json::parse(snapshot_text);
+    const nlohmann::json j = apm::json::parse(snapshot_text, "snapshot");
     const nlohmann::json& base = j.at("base");
     s.base_W = {base.at("x_m").get<double>(), base.at("y_m").get<double>(), base.at("yaw_rad").get<double>()};
     s.T_W_C = pose(j.at("T_W_C"));

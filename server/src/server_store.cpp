@@ -1,9 +1,10 @@
 #include "apm/server/server_store.hpp"
-
 #include <iostream>
 #include <stdexcept>
 #include <system_error>
 
+#include "apm/json/json_error.hpp"
+#include "apm/json/parse.hpp"
 #include "sqlite_db.hpp"
 
 namespace apm::server {
@@ -50,9 +51,9 @@ void openSchema(const SqliteDb& db) {
 
 nlohmann::json parseStored(const std::string& text, const SqliteDb& db, const std::string& what) {
   try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(db.context() + ": " + what + " is not JSON: " + e.what());
+    return apm::json::parse(text, what);
+  } catch (const apm::json::JsonError& e) {
+    throw std::runtime_error(db.context() + ": " + e.what());
   }
 }
 

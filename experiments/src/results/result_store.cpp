@@ -9,6 +9,7 @@
 #include <sqlite3.h>
 
 #include "apm/experiments/episode_json.hpp"
+#include "apm/json/parse.hpp"
 
 namespace apm::experiments {
 namespace {
@@ -153,7 +154,7 @@ EpisodeResult readRow(const Statement& st, const std::string& ctx) {
     r.spec.scene_kind = sim::sceneKindFromName(st.text(4));
     r.outcome = episodeOutcomeFromString(st.text(10));
     r.spec.criterion = successCriterionFromString(st.text(20));
-    r.attempts = graspAttemptsFromJson(nlohmann::json::parse(st.text(21)));
+    r.attempts = graspAttemptsFromJson(apm::json::parse(st.text(21), "attempts_json"));
   } catch (const std::exception& e) {
     throw std::runtime_error(ctx + ": row " + std::to_string(sqlite3_column_int64(s, 0)) + ": " +
                              e.what());
