@@ -12,11 +12,20 @@ RenderStreamer::RenderStreamer(std::shared_ptr<WsHub> hub, std::shared_ptr<StepR
   if (!hub_) throw std::invalid_argument("RenderStreamer: no hub");
   if (!renderer_) throw std::invalid_argument("RenderStreamer: no renderer");
   thread_ = std::thread([this] { loop(); });
+  hook_target_->streamer = this;
+  hub_->onSubscribed([target = hook_target_](const std::string& topic) {
+    std::lock_guard lock(target->mutex);
+    if (target->streamer) target->streamer->subscribed(topic);
+  });
 }
 
 RenderStreamer::~RenderStreamer() { stop(); }
 
 void RenderStreamer::stop() {
+  {
+    std::lock_guard lock(hook_target_->mutex);
+    hook_target_->streamer = nullptr;
+  }
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
@@ -50,6 +59,30 @@ void RenderStreamer::onEpisodeEvent(const EpisodeEvent& event) noexcept {
     cv_.notify_one();
   } catch (const std::exception&) {
     // Out of memory queueing a frame: the watcher misses it, the planner goes on.
+  }
+}
+
+void RenderStreamer::subscribed(const std::string& topic) {
+  try {
+    const auto parsed = parseRenderTopic(topic);
+    if (!parsed) return;
+    std::shared_ptr<const EpisodeManager> episodes;
+    {
+      std::lock_guard lock(mutex_);
+      if (stopping_) return;
+      episodes = episodes_.lock();
+    }
+    if (!episodes) return;
+    const std::size_t steps = episodes->get(parsed->episode_id).value("steps", std::size_t{0});
+    if (steps == 0) return;  // the first step's frame comes when it is taken
+    {
+      std::lock_guard lock(mutex_);
+      const auto [it, fresh] = pending_.insert_or_assign(topic, steps - 1);
+      if (!fresh) ++stats_.skipped;
+    }
+    cv_.notify_one();
+  } catch (const std::exception&) {
+    // An unknown episode: nothing to draw; its steps never come either.
   }
 }
 

@@ -135,13 +135,20 @@ void WsHub::attach(WsSubscriber& subscriber) {
 
 WsHub::SubscribeResult WsHub::subscribe(WsSubscriber& subscriber, const std::string& topic) {
   if (!topicError(topic).empty()) return SubscribeResult::BadTopic;
-  std::lock_guard lock(mutex_);
-  auto& mine = subscribers_[&subscriber];
-  if (!mine.count(topic) && mine.size() >= config_.max_subscriptions)
-    return SubscribeResult::TooMany;
-  mine.insert(topic);
-  topics_[topic].insert(&subscriber);
+  {
+    std::lock_guard lock(mutex_);
+    auto& mine = subscribers_[&subscriber];
+    if (!mine.count(topic) && mine.size() >= config_.max_subscriptions)
+      return SubscribeResult::TooMany;
+    mine.insert(topic);
+    topics_[topic].insert(&subscriber);
+  }
+  if (on_subscribed_) on_subscribed_(topic);
   return SubscribeResult::Ok;
+}
+
+void WsHub::onSubscribed(std::function<void(const std::string& topic)> hook) {
+  on_subscribed_ = std::move(hook);
 }
 
 bool WsHub::unsubscribe(WsSubscriber& subscriber, const std::string& topic) {

@@ -111,6 +111,29 @@ TEST(RenderStream, ASubscriberGetsABinaryFrameOfEachStep) {
   EXPECT_EQ(s.renderer->calls.load(), 3);
 }
 
+TEST(RenderStream, ASubscriberArrivingMidEpisodeFirstGetsTheCurrentStep) {
+  StreamServer s;
+  const std::string id = s.manualEpisode();
+  for (int k = 0; k < 4; ++k) ASSERT_EQ(s.step(id), 200);
+  test::WsClient ws(s.http.port());
+  ws.send({{"op", "subscribe"}, {"topic", "render:" + id + ":paths"}});
+  // The frame may come before or after the confirmation.
+  int frame_step = -1;
+  for (int i = 0; i < 2; ++i) {
+    const auto m = ws.read();
+    ASSERT_TRUE(m.ok) << m.error;
+    if (m.binary) frame_step = parseBinaryFrame(m.data)->header["step"];
+  }
+  EXPECT_EQ(frame_step, 3);
+  // Nothing for an episode that has no step yet, or that does not exist.
+  const std::string fresh = s.manualEpisode();
+  ws.send({{"op", "subscribe"}, {"topic", "render:" + fresh + ":paths"}});
+  ws.send({{"op", "subscribe"}, {"topic", "render:episode-99:paths"}});
+  EXPECT_EQ(ws.read().json()["type"], "subscribed");
+  EXPECT_EQ(ws.read().json()["type"], "subscribed");
+  EXPECT_EQ(s.renderer->calls.load(), 1);
+}
+
 TEST(RenderStream, ASlowRendererSkipsStepsAndNeverSlowsTheEpisode) {
   StreamServer s;
   s.renderer->delay_ms = 150;

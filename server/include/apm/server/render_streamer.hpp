@@ -2,7 +2,9 @@
 // Render frames for WebSocket subscribers: after each step of an episode someone watches through
 // a render topic ("render:<id>:<view>[:<w>x<h>]"), that step is drawn by the StepRenderer on the
 // streamer's own thread, never the planner's, and published as a binary frame (ws_frame.hpp,
-// header {"type": "render", "episode", "view", "step", "w", "h", "mime": "image/png"}). Latest
+// header {"type": "render", "episode", "view", "step", "w", "h", "mime": "image/png"}); a new
+// subscriber first gets the episode's current step, so a page that opens mid-episode has a
+// picture at once. Latest
 // wins: a newer step replaces a topic's pending one, so a slow renderer skips frames (counted)
 // rather than falling behind.
 #include <condition_variable>
@@ -28,7 +30,8 @@ struct RenderStreamerStats {
 
 class RenderStreamer final : public EpisodeListener {
  public:
-  // Throws std::invalid_argument without a hub or a renderer.
+  // Registers itself as the hub's subscription hook. Throws std::invalid_argument without a hub
+  // or a renderer.
   RenderStreamer(std::shared_ptr<WsHub> hub, std::shared_ptr<StepRenderer> renderer);
   ~RenderStreamer() override;  // stop()
   // Drops what is pending and joins its thread; later steps are not drawn. Call it before the
@@ -46,10 +49,19 @@ class RenderStreamer final : public EpisodeListener {
 
  private:
   void loop();
+  void subscribed(const std::string& topic);
   void renderOne(const std::string& topic, std::size_t step);
+
+  // What the hub's subscription hook reaches this streamer through, emptied by stop(): the hub
+  // may outlive the streamer.
+  struct HookTarget {
+    std::mutex mutex;
+    RenderStreamer* streamer = nullptr;
+  };
 
   std::shared_ptr<WsHub> hub_;
   std::shared_ptr<StepRenderer> renderer_;
+  std::shared_ptr<HookTarget> hook_target_ = std::make_shared<HookTarget>();
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::weak_ptr<const EpisodeManager> episodes_;

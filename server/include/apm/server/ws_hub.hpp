@@ -18,6 +18,7 @@
 // RenderStreamer with one binary frame per step.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -79,6 +80,11 @@ class WsHub final : public EpisodeListener {
   bool unsubscribe(WsSubscriber& subscriber, const std::string& topic);  // false: was not
   void detach(WsSubscriber& subscriber);
 
+  // Called after each successful subscription, on the subscriber's thread, outside the hub's
+  // lock (the render streamer draws the current step for a new render subscriber). Set it
+  // before the server starts.
+  void onSubscribed(std::function<void(const std::string& topic)> hook);
+
   // The topics someone listens to that start with `prefix` ("render:episode-3:").
   [[nodiscard]] std::vector<std::string> topicsStartingWith(const std::string& prefix) const;
 
@@ -93,6 +99,7 @@ class WsHub final : public EpisodeListener {
                      const WsMessage& message);
 
   WsHubConfig config_;
+  std::function<void(const std::string&)> on_subscribed_;
   mutable std::mutex mutex_;
   std::map<std::string, std::set<WsSubscriber*>> topics_;
   std::map<WsSubscriber*, std::set<std::string>> subscribers_;
