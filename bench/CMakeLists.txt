@@ -9,7 +9,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_mapping.cpp)
     target_compile_definitions(bench_mapping PRIVATE APM_HAVE_OPEN3D=1)
   endif()
 endif()
-# bench_robot: IK, OMPL planning, reachability queries and map generation (issue 3).
+# bench_robot: IK, OMPL planning, reachability queries and map generation.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_robot.cpp AND TARGET apm_robot)
   add_executable(bench_robot bench_robot.cpp)
   target_link_libraries(bench_robot PRIVATE apm_robot apm_core benchmark::benchmark apm_warnings)

@@ -1,4 +1,4 @@
-# Episodes and experiments (issue 5). Two libraries so the results side builds without the robot:
+# Episodes and experiments. Two libraries so the results side builds without the robot:
 #   apm_results: episode records, the SQLite store, the sweep orchestration, reports (src/results)
 #   apm_episode: one whole episode in the internal simulator (src/episode)
 find_package(SQLite3 REQUIRED)  # Debian: libsqlite3-dev

@@ -1,4 +1,4 @@
-# The TIAGo++ model: kinematics, reachability map, arm motion planning (issue 3).
+# The TIAGo++ model: kinematics, reachability map, arm motion planning.
 # URDF parsing uses tinyxml2 (Debian: libtinyxml2-dev); arm planning OMPL (libompl-dev) and
 # collision checking FCL (libfcl-dev).
 find_package(tinyxml2 REQUIRED)
