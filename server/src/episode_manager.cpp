@@ -176,17 +176,7 @@ std::string EpisodeManager::steps(const std::string& id) const {
     throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
   }
   std::lock_guard lock(e->view_mutex);
-  std::size_t size = 2;
-  for (const auto& s : e->snapshots) size += s->size() + 1;
-  std::string out;
-  out.reserve(size);
-  out += '[';
-  for (std::size_t i = 0; i < e->snapshots.size(); ++i) {
-    if (i > 0) out += ',';
-    out += *e->snapshots[i];
-  }
-  out += ']';
-  return out;
+  return snapshotsArray(e->snapshots);
 }
 
 EpisodeLog EpisodeManager::log(const std::string& id) const {
@@ -197,7 +187,7 @@ EpisodeLog EpisodeManager::log(const std::string& id) const {
     throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
   }
   std::lock_guard lock(e->view_mutex);
-  return {e->request, e->snapshots};
+  return {e->request, e->result, e->snapshots};
 }
 
 nlohmann::json EpisodeManager::list(const EpisodeFilter& filter, std::size_t offset,

@@ -11,24 +11,6 @@
 namespace apm::server {
 namespace {
 
-std::size_t queryCount(const Request& r, const char* name, std::size_t fallback, std::size_t max) {
-  const auto it = r.query.find(name);
-  if (it == r.query.end()) return fallback;
-  std::size_t used = 0;
-  long long v = -1;
-  try {
-    v = std::stoll(it->second, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != it->second.size())
-    throw ApiError(400, "bad_request", std::string(name) + " must be an integer", name);
-  if (v < 0 || static_cast<unsigned long long>(v) > max)
-    throw ApiError(422, "out_of_range",
-                   std::string(name) + " must be in [0, " + std::to_string(max) + "]", name);
-  return static_cast<std::size_t>(v);
-}
-
 // The scene an episode runs on: an existing one by id, or {kind, seed} generated now.
 SceneRecord sceneOf(const nlohmann::json& body, SceneRegistry& scenes) {
   const bool by_id = body.contains("scene_id");
@@ -144,8 +126,8 @@ void addEpisodeRoutes(Router& router, const ApiContext& context) {
       return it == r.query.end() ? std::string() : it->second;
     };
     const EpisodeFilter filter{query("status"), query("policy"), query("scene_kind"), query("outcome")};
-    return jsonReply(200, m->list(filter, queryCount(r, "offset", 0, 1'000'000),
-                             queryCount(r, "limit", 50, 500)));
+    return jsonReply(200, m->list(filter, static_cast<std::size_t>(queryInteger(r, "offset", 0, 0, 1'000'000)),
+                             static_cast<std::size_t>(queryInteger(r, "limit", 50, 0, 500))));
   });
   router.add("GET", "/api/episodes/{id}",
              [m](const Request& r) { return jsonReply(200, m->get(r.params.at("id"))); });

@@ -12,24 +12,6 @@ namespace {
 
 constexpr const char* kPngSuffix = ".png";
 
-// An integer query parameter: absent -> fallback; not an integer -> 400; outside [lo, hi] -> 422.
-long long queryInteger(const Request& r, const char* name, long long fallback, long long lo,
-                       long long hi) {
-  const auto it = r.query.find(name);
-  if (it == r.query.end()) return fallback;
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(it->second, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != it->second.size())
-    throw ApiError(400, "bad_request", std::string(name).append(" must be an integer"), name);
-  if (v < lo || v > hi) throw ApiError(422, "out_of_range", rangeMessage(name, lo, hi), name);
-  return v;
-}
-
 // "overview.png" -> "overview"; anything not in renderViews() is 422.
 std::string viewOf(const std::string& segment) {
   const std::string suffix(kPngSuffix);
@@ -58,7 +40,7 @@ Response renderStep(const Request& r, EpisodeManager& episodes, StepRenderer& re
     throw ApiError(409, "conflict", "the episode has no step to draw yet", "step");
   const auto last = static_cast<long long>(log.snapshots.size()) - 1;
   input.step = static_cast<std::size_t>(queryInteger(r, "step", last, 0, last));
-  input.result = episodes.get(id).value("result", nlohmann::json());
+  input.result = std::move(log.result);
   input.request = std::move(log.request);
   input.snapshots = std::move(log.snapshots);
   const std::vector<std::uint8_t> png = renderer.renderPng(input);

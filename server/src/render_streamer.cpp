@@ -121,10 +121,10 @@ void RenderStreamer::renderOne(const std::string& topic, std::size_t step) {
       RenderInput input;
       input.episode_id = parsed->episode_id;
       EpisodeLog log = episodes->log(parsed->episode_id);
-      input.request = std::move(log.request);
-      input.snapshots = std::move(log.snapshots);
-      input.result = episodes->get(parsed->episode_id).value("result", nlohmann::json());
       episodes.reset();  // not held while drawing
+      input.request = std::move(log.request);
+      input.result = std::move(log.result);
+      input.snapshots = std::move(log.snapshots);
       input.step = step;
       input.view = parsed->view;
       input.width_px = parsed->width_px;

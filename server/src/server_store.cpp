@@ -177,10 +177,12 @@ std::optional<nlohmann::json> ServerStore::episodeView(const std::string& id,
 
 std::optional<EpisodeLog> ServerStore::episodeLog(const std::string& id) const {
   std::lock_guard lock(mutex_);
-  SqliteStatement req(*db_, "SELECT request_json FROM episodes WHERE id = ?1");
+  SqliteStatement req(*db_, "SELECT request_json, view_json FROM episodes WHERE id = ?1");
   req.bind(1, id);
   if (!req.step()) return std::nullopt;
-  EpisodeLog log{parseStored(req.text(0), *db_, "the request of " + id), {}};
+  EpisodeLog log{parseStored(req.text(0), *db_, "the request of " + id),
+                 parseStored(req.text(1), *db_, "episode " + id).value("result", nlohmann::json()),
+                 {}};
   SqliteStatement st(*db_, "SELECT snapshot_json FROM steps WHERE episode_id = ?1 ORDER BY idx");
   st.bind(1, id);
   while (st.step()) log.snapshots.push_back(std::make_shared<const std::string>(st.text(0)));
@@ -190,13 +192,7 @@ std::optional<EpisodeLog> ServerStore::episodeLog(const std::string& id) const {
 std::optional<std::string> ServerStore::episodeSteps(const std::string& id) const {
   const auto log = episodeLog(id);
   if (!log) return std::nullopt;
-  std::string out = "[";
-  for (std::size_t i = 0; i < log->snapshots.size(); ++i) {
-    if (i > 0) out += ',';
-    out += *log->snapshots[i];
-  }
-  out += ']';
-  return out;
+  return snapshotsArray(log->snapshots);
 }
 
 nlohmann::json ServerStore::listEpisodes(const EpisodeFilter& filter, std::size_t offset,

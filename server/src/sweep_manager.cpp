@@ -22,6 +22,10 @@ struct SweepManager::Sweep {
   SweepCounts counts;
   std::chrono::steady_clock::time_point last_stored{};
 
+  std::string currentStatus() const {
+    std::lock_guard lock(mutex);
+    return status;
+  }
   nlohmann::json view() const {
     std::lock_guard lock(mutex);
     nlohmann::json v{{"id", id}, {"status", status}, {"spec", spec}, {"progress", progressJson(counts)}};
@@ -98,7 +102,7 @@ nlohmann::json SweepManager::create(const nlohmann::json& spec) {
   {
     std::lock_guard lock(mutex_);
     std::size_t active = 0;
-    for (const auto& [id, other] : sweeps_) active += isActive(other->view()["status"]) ? 1 : 0;
+    for (const auto& [id, other] : sweeps_) active += isActive(other->currentStatus()) ? 1 : 0;
     if (active >= config_.max_queued)
       throw ApiError(429, "too_many_sweeps",
                      std::to_string(config_.max_queued) + " sweeps are queued or running; stop one or wait");

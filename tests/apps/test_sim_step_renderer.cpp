@@ -104,7 +104,7 @@ struct RealEpisode {
     server::RenderInput in;
     in.episode_id = id;
     in.request = log.request;
-    in.result = manager->get(id)["result"];
+    in.result = log.result;
     in.snapshots = log.snapshots;
     in.step = step.value_or(log.snapshots.size() - 1);
     in.view = view;

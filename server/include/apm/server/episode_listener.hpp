@@ -30,8 +30,25 @@ struct EpisodeEvent {
 // What an episode ran and what it saw so far: enough to draw any of its steps again.
 struct EpisodeLog {
   nlohmann::json request;  // toJson(EpisodeRequest): scene, target, policy, criterion, seed
+  nlohmann::json result;   // the episode record so far (its config: camera, TSDF, ...)
   std::vector<std::shared_ptr<const std::string>> snapshots;  // JSON texts, in step order
 };
+
+// The snapshot texts as one JSON array's text (GET .../steps), spliced, not parsed again.
+[[nodiscard]] inline std::string snapshotsArray(
+    const std::vector<std::shared_ptr<const std::string>>& snapshots) {
+  std::size_t size = 2;
+  for (const auto& s : snapshots) size += s->size() + 1;
+  std::string out;
+  out.reserve(size);
+  out += '[';
+  for (std::size_t i = 0; i < snapshots.size(); ++i) {
+    if (i > 0) out += ',';
+    out += *snapshots[i];
+  }
+  out += ']';
+  return out;
+}
 
 // Which episodes a list shows; an empty field matches every episode.
 struct EpisodeFilter {
