@@ -38,8 +38,12 @@ if(APM_BUILD_TESTS OR APM_BUILD_BENCH)
   add_subdirectory(tests/reference)
 endif()
 
-# The browser UI's files, once web/ exists (until then the server serves a built-in index page).
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/actpermoma/web OPTIONAL)
+# The browser UI, bundled into ${CMAKE_BINARY_DIR}/web by npm's toolchain (web/CMakeLists.txt).
+option(APM_BUILD_WEB "Build the browser UI (needs node >= 18 and scripts/setup-deps' npm packages)" ON)
+if(APM_BUILD_WEB)
+  # Its CMake files go to web-cmake/, so that web/ holds only what the server serves.
+  add_subdirectory(web ${CMAKE_BINARY_DIR}/web-cmake)
+endif()
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(APM_BUILD_TESTS)

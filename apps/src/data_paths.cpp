@@ -111,6 +111,7 @@ const char* toString(DataSource source) {
     case DataSource::DataDirEnv: return "APM_DATA_DIR";
     case DataSource::InstallPrefix: return "install prefix";
     case DataSource::SourceTree: return "source tree";
+    case DataSource::BuildTree: return "build tree";
     case DataSource::Cache: return "cache";
     case DataSource::None: break;
   }
@@ -171,7 +172,7 @@ DataPaths resolveDataPaths(const DataPathFlags& flags, const DataPathEnvironment
                       ? DataPath{flags.web_dir, DataSource::Flag}
                       : firstFound({{under(env.data_dir, "web"), DataSource::DataDirEnv},
                                     {under(share, "web"), DataSource::InstallPrefix},
-                                    {dev ? under(layout.source_dir, "web") : fs::path(), DataSource::SourceTree}},
+                                    {dev ? under(layout.build_dir, "web") : fs::path(), DataSource::BuildTree}},
                                    isFolder, nullptr);
 
   resolveMap(flags.map_file, under(env.data_dir, kReachabilityMapFileName),

@@ -101,6 +101,20 @@ nlohmann::json cellJson(const ex::CellSummary& c) {
           {"outcomes", outcomes}};
 }
 
+// The spec's field a SweepGrid::validate() message is about: its messages name the grid's parts
+// in words ("unknown policy 'x'", "no scene kinds") or start with an override's path
+// ("overrides.momentum: ...").
+std::string gridErrorField(const std::string& message) {
+  static const std::pair<const char*, const char*> kByWords[] = {
+      {"polic", "policies"}, {"scene kind", "scene_kinds"}, {"override set", "overrides"},
+      {"criteri", "criteria"}, {"seed_start", "seed_start"}, {"seeds", "episodes"}};
+  const std::size_t colon = message.find(':');
+  if (colon != std::string::npos && message.find(' ') > colon) return message.substr(0, colon);
+  for (const auto& [words, field] : kByWords)
+    if (message.find(words) != std::string::npos) return field;
+  return "overrides";
+}
+
 }  // namespace
 
 ex::SweepGrid sweepGridFromJson(const nlohmann::json& spec, unsigned& threads, unsigned default_threads) {
@@ -139,7 +153,8 @@ ex::SweepGrid sweepGridFromJson(const nlohmann::json& spec, unsigned& threads, u
   grid.seed_start = static_cast<std::uint64_t>(integerField(spec, "seed_start", 0, kMaxSeedStart, 0));
   grid.override_sets = overrideSets(spec);
   threads = static_cast<unsigned>(integerField(spec, "threads", 1, 64, default_threads));
-  if (const std::string e = grid.validate(); !e.empty()) throw ApiError(422, "out_of_range", e);
+  if (const std::string e = grid.validate(); !e.empty())
+    throw ApiError(422, "out_of_range", e, gridErrorField(e));
   return grid;
 }
 

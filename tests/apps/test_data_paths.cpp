@@ -291,5 +291,25 @@ TEST_F(DataPathsTest, UnusableMapInADataFolderIsReportedNotRebuilt) {
   EXPECT_TRUE(log.str().empty()) << log.str();
 }
 
+TEST(DataPathsWeb, ADeveloperServesTheBrowserUiBuiltIntoTheBuildTree) {
+  const fs::path root = fs::temp_directory_path() / ("apm_web_paths_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "src" / "web");  // the sources: not what the server serves
+  fs::create_directories(root / "src" / "build" / "apps");
+  DataPathLayout developer;
+  developer.executable = root / "src" / "build" / "apps" / "actpermoma-server";
+  developer.source_dir = root / "src";
+  developer.build_dir = root / "src" / "build";
+  DataPathEnvironment env;
+  env.home = root / "home";
+  EXPECT_FALSE(resolveDataPaths({}, env, developer).web_dir.found());  // not built yet
+
+  fs::create_directories(root / "src" / "build" / "web");
+  const DataPaths p = resolveDataPaths({}, env, developer);
+  EXPECT_EQ(p.web_dir.path, root / "src" / "build" / "web");
+  EXPECT_EQ(p.web_dir.source, DataSource::BuildTree);
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace apm::app

@@ -22,7 +22,7 @@ inline constexpr const char* kReachabilityMapFileName = "reachability_tiago_dual
 inline constexpr const char* kUrdfFileName = "tiago_dual.urdf";
 
 // Why a path was chosen, for the line every command prints at start.
-enum class DataSource { None, Flag, DataDirEnv, InstallPrefix, SourceTree, Cache };
+enum class DataSource { None, Flag, DataDirEnv, InstallPrefix, SourceTree, BuildTree, Cache };
 [[nodiscard]] const char* toString(DataSource source);
 
 struct DataPath {

@@ -1,0 +1,75 @@
+// The episode page's head: which episode (policy, scene), its status, outcome and steps, why it
+// ended, and its controls: Stop while it is active, Step for a manual one.
+import type { EpisodeView } from '../api';
+import { api } from '../api';
+import { el } from '../dom';
+import { showError } from '../notify';
+import { isActive, outcomeReason } from './episode_words';
+
+const STEP_CATCH_UP_MS = 400;  // after Step: if no live message brought the step, fetch it
+
+export class EpisodeHeader {
+  readonly element: HTMLElement;
+  private readonly title = el('h2', {});
+  private readonly labels = el('span', { class: 'muted' });
+  private readonly status = el('span', { class: 'ep-status', 'data-testid': 'episode-status' }, '…');
+  private readonly outcome = el('span', { class: 'ep-outcome', 'data-testid': 'episode-outcome' });
+  private readonly steps = el('span', { 'data-testid': 'episode-steps' }, '0');
+  private readonly reason = el('div', { class: 'ep-reason', 'data-testid': 'outcome-reason' }, 'loading');
+  private readonly stop = el('button', { type: 'button', class: 'stop', 'data-testid': 'stop-episode', hidden: true }, 'Stop');
+  private readonly stepOnce = el('button', { type: 'button', class: 'primary', 'data-testid': 'step-once', hidden: true }, 'Step');
+  private shownSteps = 0;
+
+  // onView: a view the server answered with; onStepped: a manual step was taken.
+  constructor(private readonly id: string, private readonly onView: (v: EpisodeView) => void,
+              private readonly onStepped: () => Promise<void>) {
+    this.title.textContent = id;
+    this.stop.addEventListener('click', () => void this.act(this.stop, () => api.stopEpisode(this.id), 'stop episode'));
+    this.stepOnce.addEventListener('click', () => void this.stepManually());
+    const field = (name: string, value: HTMLElement) => el('span', { class: 'ep-field' }, el('span', { class: 'muted' }, name), value);
+    this.element = el('section', { class: 'panel ep-header' },
+      el('div', { class: 'ep-title' }, this.title, this.labels, el('span', { class: 'ep-buttons' }, this.stepOnce, this.stop)),
+      el('div', { class: 'ep-fields' }, field('status', this.status), field('outcome', this.outcome), field('steps', this.steps)),
+      this.reason);
+  }
+
+  show(view: EpisodeView | null, stepsShown: number): void {
+    this.shownSteps = stepsShown;
+    this.steps.textContent = String(stepsShown);
+    if (!view) return;
+    const l = view.labels;
+    this.labels.textContent = l ? [l.policy, `${l.criterion} criterion`,
+      `scene ${l.scene_id} (${l.scene_kind}, seed ${l.scene_seed})`, `seed ${l.seed}`, view.manual && 'manual']
+      .filter(Boolean).join(' · ') : '';
+    this.status.textContent = view.status;
+    this.status.dataset.status = view.status;
+    const ended = !isActive(view.status);
+    const outcome = view.result?.outcome;
+    this.outcome.textContent = ended && outcome ? outcome : '';
+    this.outcome.dataset.outcome = ended && outcome ? outcome : '';
+    this.reason.textContent = outcomeReason(view, stepsShown);
+    this.stop.hidden = ended;
+    this.stepOnce.hidden = !(view.manual && !ended);
+  }
+
+  private async stepManually(): Promise<void> {
+    const before = this.shownSteps;
+    const view = await this.act(this.stepOnce, () => api.step(this.id), 'step');
+    if (!view) return;
+    setTimeout(() => { if (this.shownSteps <= before && view.steps > before) void this.onStepped(); }, STEP_CATCH_UP_MS);
+  }
+
+  private async act(button: HTMLButtonElement, call: () => Promise<EpisodeView>, what: string): Promise<EpisodeView | null> {
+    button.disabled = true;
+    try {
+      const view = await call();
+      this.onView(view);
+      return view;
+    } catch (err) {
+      showError(err, what);
+      return null;
+    } finally {
+      button.disabled = false;
+    }
+  }
+}

@@ -1,0 +1,186 @@
+// The 3D view of an episode (three.js, world frame, z up): the true scene, and per step the TSDF
+// surface, the robot and its head camera, the candidate paths, views and grasps, over a floor grid
+// with the world axes. Orbit with the mouse; the camera the user chose survives every setStep.
+// It renders continuously while on screen (recordFrame feeds the replay benchmark) and stops
+// when the canvas leaves the screen or the view is disposed.
+import {
+  AxesHelper, Box3, Color, LineSegments, PerspectiveCamera, Scene,
+  Vector3, WebGLRenderer,
+} from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { recordFrame } from '../probes';
+import type { SceneGeometry } from '../scene_geometry';
+import type { StepSnapshot } from '../generated/step_snapshot';
+import { disposeGrid, floorGrid } from './view3d_grid';
+import { SceneModel } from './view3d_scene';
+import { StepModel } from './view3d_step';
+import type { Surface } from './view3d_step';
+import './view3d.css';
+
+export type { Surface } from './view3d_step';
+
+const BACKGROUND = 0xf4f4f0;
+const FOV_DEG = 50;
+const ELEVATION_RAD = 0.8;    // the first view looks down at about 46 degrees
+const FRAME_MARGIN = 1.6;     // the framed region fills about 1 / FRAME_MARGIN of the view
+const GRID = { size_m: 10, cell_m: 0.5, segment_m: 1, major_every: 2 };
+
+export class View3D {
+  private readonly container: HTMLElement;
+  private readonly canvas: HTMLCanvasElement;
+  private readonly renderer: WebGLRenderer;
+  private readonly scene = new Scene();
+  private readonly camera = new PerspectiveCamera(FOV_DEG, 1, 0.02, 60);
+  private readonly controls: OrbitControls;
+  private readonly grid: LineSegments;
+  private readonly axes = new AxesHelper(0.5);
+  private readonly step = new StepModel();
+  private sceneModel: SceneModel | null = null;
+  private framed = false;  // the camera was placed once; from then on it is the user's
+  private raf = 0;
+  private onScreen = true;
+  private disposed = false;
+  private readonly resizeObserver: ResizeObserver;
+  private readonly intersectionObserver: IntersectionObserver;
+
+  constructor(container: HTMLElement) {
+    this.container = container;
+    this.canvas = document.createElement('canvas');
+    this.canvas.className = 'view3d-canvas';
+    const gl = this.canvas.getContext('webgl2', { antialias: false, alpha: false, powerPreference: 'high-performance' });
+    if (!gl) throw new Error('WebGL is unavailable in this browser (no WebGL 2 context): the 3D view is off, the 2D views work');
+    try {
+      this.renderer = new WebGLRenderer({ canvas: this.canvas, context: gl, antialias: false });
+    } catch (err) {
+      throw new Error(`WebGL is unavailable: ${err instanceof Error ? err.message : String(err)}`);
+    }
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    container.classList.add('view3d-host');
+    container.append(this.canvas);
+
+    this.scene.background = new Color(BACKGROUND);
+    this.camera.up.set(0, 0, 1);
+    this.camera.position.set(-2, -2, 2);
+    this.controls = new OrbitControls(this.camera, this.canvas);
+    this.controls.enableDamping = true;
+    this.controls.dampingFactor = 0.15;
+    this.controls.maxPolarAngle = Math.PI / 2 - 0.02;  // stay above the floor
+
+    this.grid = floorGrid(GRID);
+    this.axes.position.z = 0.002;
+    // No lights: every mesh has its diffuse light baked into vertex colours (view3d_shading.ts).
+    this.scene.add(this.grid, this.axes, this.step.group);
+
+    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver.observe(container);
+    this.intersectionObserver = new IntersectionObserver((entries) => {
+      this.onScreen = entries[entries.length - 1]?.isIntersecting ?? true;
+      if (this.onScreen) this.start();
+    });
+    this.intersectionObserver.observe(this.canvas);
+    this.resize();
+    this.precompile();
+    this.start();
+  }
+
+  // The true scene; a new scene frames its table and target box (the camera is the user's after).
+  setScene(geometry: SceneGeometry | null): void {
+    this.sceneModel?.dispose();
+    this.sceneModel = null;
+    if (!geometry) return;
+    this.sceneModel = new SceneModel(geometry);
+    this.scene.add(this.sceneModel.group);
+    this.step.setIntrinsics(geometry.camera.intrinsics);
+    // Centred between the robot's start and the target: where an episode moves.
+    const t = geometry.target_rough_box;
+    this.grid.position.set(Math.round((geometry.robot_start.x_m + (t.min_m[0] + t.max_m[0]) / 2) / 2),
+      Math.round((geometry.robot_start.y_m + (t.min_m[1] + t.max_m[1]) / 2) / 2), 0);
+    this.frameScene(geometry);
+    this.precompile();
+  }
+
+  // One step replaces the last; surface null keeps the last surface shown.
+  setStep(snapshot: StepSnapshot, surface: Surface | null): void {
+    this.step.update(snapshot, surface);
+    if (!this.framed) this.frameStep(snapshot);
+  }
+
+  dispose(): void {
+    if (this.disposed) return;
+    this.disposed = true;
+    this.stop();
+    this.resizeObserver.disconnect();
+    this.intersectionObserver.disconnect();
+    this.controls.dispose();
+    this.sceneModel?.dispose();
+    this.step.dispose();
+    disposeGrid(this.grid);
+    this.axes.dispose();
+    this.renderer.dispose();
+    this.renderer.forceContextLoss();
+    this.canvas.remove();
+    this.container.classList.remove('view3d-host');
+  }
+
+  private precompile(): void {
+    this.step.withAllVisible(() => this.renderer.compile(this.scene, this.camera));
+  }
+
+  private start(): void {
+    if (!this.raf && !this.disposed) this.raf = requestAnimationFrame(this.frame);
+  }
+
+  private stop(): void {
+    if (this.raf) cancelAnimationFrame(this.raf);
+    this.raf = 0;
+  }
+
+  private readonly frame = (timestampMs: number): void => {
+    this.raf = 0;
+    // Off screen or detached: stop; the intersection observer restarts the loop.
+    if (this.disposed || !this.onScreen || !this.canvas.isConnected) return;
+    this.raf = requestAnimationFrame(this.frame);
+    this.controls.update();
+    this.renderer.render(this.scene, this.camera);
+    recordFrame(timestampMs);
+  };
+
+  private resize(): void {
+    const w = this.container.clientWidth;
+    const h = this.container.clientHeight;
+    if (w === 0 || h === 0) return;
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+  }
+
+  private frameScene(g: SceneGeometry): void {
+    const box = new Box3(new Vector3(...g.target_rough_box.min_m), new Vector3(...g.target_rough_box.max_m));
+    for (const [x, y] of g.table.footprint_m) box.expandByPoint(new Vector3(x, y, g.table.top_z_m));
+    const from = new Vector3(g.robot_start.x_m, g.robot_start.y_m, 0);
+    this.frame3(box, from);
+  }
+
+  // No scene: the robot and where it looks.
+  private frameStep(s: StepSnapshot): void {
+    const look = s.decision.look_at_m;
+    const at = new Vector3(look[0], look[1], look[2]);
+    const box = new Box3(at.clone(), at.clone()).expandByScalar(0.4);
+    this.frame3(box, new Vector3(s.base.x_m, s.base.y_m, 0));
+  }
+
+  // Looks at the box's centre from the side `from` lies on, far enough for the box to fit.
+  private frame3(box: Box3, from: Vector3): void {
+    const centre = box.getCenter(new Vector3());
+    const radius = Math.max(0.4, box.getSize(new Vector3()).length() / 2);
+    const distance = (radius / Math.sin((FOV_DEG * Math.PI) / 360)) * FRAME_MARGIN;
+    const dir = new Vector3(from.x - centre.x, from.y - centre.y, 0);
+    if (dir.lengthSq() < 1e-9) dir.set(-1, -1, 0);
+    dir.normalize().multiplyScalar(Math.cos(ELEVATION_RAD));
+    dir.z = Math.sin(ELEVATION_RAD);
+    this.camera.position.copy(centre).addScaledVector(dir, distance);
+    this.controls.target.copy(centre);
+    this.controls.update();
+    this.framed = true;
+  }
+}
