@@ -15,6 +15,7 @@
 #include "apm/app/data_paths.hpp"
 #include "apm/app/robot_data.hpp"
 #include "apm/app/sim_episode_backend.hpp"
+#include "apm/app/sim_scene_preview.hpp"
 #include "apm/app/sim_scene_source.hpp"
 #include "apm/app/sim_step_renderer.hpp"
 #include "apm/app/sim_sweep_backend.hpp"
@@ -190,6 +191,9 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
     // Render frames for WebSocket watchers, drawn on the streamer's thread.
     api.renderer = std::make_shared<SimStepRenderer>();
     streamer = std::make_shared<server::RenderStreamer>(hub, api.renderer);
+    // The scene preview needs only the robot model (the URDF, read at its first request), not
+    // the reachability map the runner is still loading.
+    api.preview = std::make_shared<SimScenePreview>([paths] { return loadRobotModel(paths); });
     episodes.listeners.push_back(streamer);
     api.episodes = std::make_shared<server::EpisodeManager>(std::make_shared<SimEpisodeBackend>(runner->forRequests()), episodes);
     streamer->setEpisodes(api.episodes);

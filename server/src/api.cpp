@@ -9,6 +9,7 @@
 #include "defaults_routes.hpp"
 #include "episode_routes.hpp"
 #include "render_routes.hpp"
+#include "scene_preview_routes.hpp"
 #include "sweep_routes.hpp"
 
 namespace apm::server {
@@ -78,6 +79,7 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
       {"responses",
        {{"200", jsonResponseDoc("the scene", "#/components/schemas/Scene")},
         {"404", errorResponseDoc("no scene with that id")}}}};
+  documentScenePreviewRoutes(paths);
   documentDefaultsRoutes(paths);
   documentEpisodeRoutes(paths);
   documentSweepRoutes(paths);
@@ -158,6 +160,7 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
     if (!record) throw ApiError(404, "not_found", "no scene '" + r.params.at("id") + "'", "id");
     return jsonReply(200, record->toJson());
   });
+  addScenePreviewRoutes(*router, scenes, context.preview);
   addDefaultsRoutes(*router, context);
   addEpisodeRoutes(*router, context);
   addSweepRoutes(*router, context.sweeps);

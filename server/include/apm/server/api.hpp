@@ -7,6 +7,7 @@
 
 #include "apm/server/episode_manager.hpp"
 #include "apm/server/router.hpp"
+#include "apm/server/scene_preview.hpp"
 #include "apm/server/scene_registry.hpp"
 #include "apm/server/server_store.hpp"
 #include "apm/server/step_renderer.hpp"
@@ -26,6 +27,7 @@ struct ApiContext {
   std::shared_ptr<SweepManager> sweeps;       // optional: without it the sweep routes are 501
   std::shared_ptr<ServerStore> store;         // optional: named (with its write errors) in health
   std::shared_ptr<StepRenderer> renderer;     // optional: without it the render route is 501
+  std::shared_ptr<ScenePreview> preview;      // optional: without it the scene preview routes are 501
 };
 
 // GET /api/health, GET /api/openapi.json, scenes, episodes, sweeps and POST /api/stop.
