@@ -13,7 +13,13 @@ function(apm_test_suite name folder)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
-apm_test_suite(json json apm_json)
+# Helpers several suites share (no test_*.cpp: not a suite of its own). The JSON Schema checker
+# reads the schema files of the source tree.
+add_library(apm_test_support STATIC support/json_schema_check.cpp)
+target_link_libraries(apm_test_support PUBLIC nlohmann_json::nlohmann_json PRIVATE apm_warnings)
+target_compile_definitions(apm_test_support PUBLIC APM_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schema")
+
+apm_test_suite(json json apm_json apm_test_support)
 apm_test_suite(core core apm_core)
 apm_test_suite(io io apm_io apm_core)
 apm_test_suite(sim_render sim/render apm_sim_render apm_core)
@@ -23,7 +29,7 @@ if(TARGET apm_robot)
   apm_test_suite(robot robot apm_robot apm_core)
 endif()
 if(TARGET apm_app)
-  apm_test_suite(apps apps apm_app)
+  apm_test_suite(apps apps apm_app apm_test_support)
   if(TARGET apm_tests_apps AND TARGET actpermoma-server)
     add_dependencies(apm_tests_apps actpermoma-server apm_reachability_build)
     target_compile_definitions(apm_tests_apps PRIVATE

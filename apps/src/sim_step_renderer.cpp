@@ -1,6 +1,7 @@
 #include "apm/app/sim_step_renderer.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <future>
 #include <list>
 #include <stdexcept>
@@ -19,9 +20,11 @@ std::string SimStepRendererConfig::validate() const {
   return err;
 }
 
+// The caller waits for `done`, so what `work` refers to outlives the job.
 struct SimStepRenderer::Job {
-  const server::RenderInput* input = nullptr;  // the caller waits, so it outlives the job
-  std::promise<std::vector<std::uint8_t>> done;
+  std::function<void(Worker&)> work;  // leaves its answer where the caller reads it
+  bool surface = false;               // counted as a surface, not a render
+  std::promise<void> done;
 };
 
 // Everything that lives on the render thread: the renderers (GL) and the episodes drawn lately.
@@ -32,6 +35,9 @@ struct SimStepRenderer::Worker {
     std::vector<std::shared_ptr<const std::string>> texts;  // the snapshots parsed below
     std::vector<render::Step> steps;
     render::TsdfRebuild tsdf;
+    // The surface of the volume as it was at tsdf generation `surface_generation` (0: none).
+    std::uint64_t surface_generation = 0;
+    server::StepSurface surface;
   };
 
   explicit Worker(std::size_t cache_size) : cache_size_(cache_size) {}
@@ -47,13 +53,7 @@ struct SimStepRenderer::Worker {
     if (in.view == "overview") {
       img = render::drawOverview(r_, e.model, e.steps, in.step, w, h);
     } else if (in.view == "tsdf") {
-      std::vector<Eigen::Isometry3d> poses;
-      poses.reserve(in.step + 1);
-      for (std::size_t k = 0; k <= in.step; ++k) poses.push_back(e.steps[k].T_W_C);
-      const std::size_t before = e.tsdf.integratedViews();
-      const core::TsdfVolume& volume = e.tsdf.upTo(e.model, poses, in.step, r_.depthFor(e.model));
-      integrated_views += e.tsdf.integratedViews() - before;
-      img = render::drawTsdf(r_, e.model, volume, step, w, h);
+      img = render::drawTsdf(r_, e.model, tsdfAfter(e, in.step), step, w, h);
     } else if (in.view == "ig") {
       img = render::drawIg(r_, e.model, step, w, h);
     } else if (in.view == "paths") {
@@ -64,12 +64,37 @@ struct SimStepRenderer::Worker {
     return io::encodePng(img.width_px, img.height_px, io::PngColor::Rgb8, img.rgb);
   }
 
-  std::size_t integrated_views = 0;  // depth images integrated into rebuilt TSDFs
+  // The surface after in.step, extracted again only when the volume changed since the last one.
+  server::StepSurface surface(const server::StepInput& in) {
+    Episode& e = episode(in);
+    e.model.tsdf_cleared_after = render::tsdfClearedAfter(in);
+    parseSteps(e, in);
+    const core::TsdfVolume& volume = tsdfAfter(e, in.step);
+    if (e.surface_generation != e.tsdf.generation()) {
+      e.surface = render::surfaceOf(volume);
+      e.surface_generation = e.tsdf.generation();
+      ++surfaces_extracted;
+    }
+    return e.surface;
+  }
+
+  std::size_t integrated_views = 0;    // depth images integrated into rebuilt TSDFs
+  std::size_t surfaces_extracted = 0;  // surfaces extracted (not answered from the cache)
 
  private:
+  const core::TsdfVolume& tsdfAfter(Episode& e, std::size_t step) {
+    std::vector<Eigen::Isometry3d> poses;
+    poses.reserve(step + 1);
+    for (std::size_t k = 0; k <= step; ++k) poses.push_back(e.steps[k].T_W_C);
+    const std::size_t before = e.tsdf.integratedViews();
+    const core::TsdfVolume& volume = e.tsdf.upTo(e.model, poses, step, r_.depthFor(e.model));
+    integrated_views += e.tsdf.integratedViews() - before;
+    return volume;
+  }
+
   // The cached episode for this input (most recent first), parsed again when its request or
   // config changed.
-  Episode& episode(const server::RenderInput& in) {
+  Episode& episode(const server::StepInput& in) {
     auto it = std::find_if(cache_.begin(), cache_.end(), [&](const Episode& e) { return e.id == in.episode_id; });
     if (it != cache_.end() && it->model.key != render::episodeKey(in)) {
       cache_.erase(it);
@@ -89,7 +114,7 @@ struct SimStepRenderer::Worker {
 
   // Parses the snapshots up to in.step that are not parsed yet (the same text object is the same
   // step; a different one is parsed again).
-  static void parseSteps(Episode& e, const server::RenderInput& in) {
+  static void parseSteps(Episode& e, const server::StepInput& in) {
     const std::size_t n = in.step + 1;
     std::size_t same = 0;
     while (same < std::min(n, e.texts.size()) && e.texts[same] == in.snapshots[same]) ++same;
@@ -150,9 +175,23 @@ SimStepRenderer::~SimStepRenderer() {
 
 std::vector<std::uint8_t> SimStepRenderer::renderPng(const server::RenderInput& input) {
   server::checkRenderInput(input);
+  std::vector<std::uint8_t> png;
+  run([&](Worker& w) { png = w.render(input); }, false);
+  return png;
+}
+
+server::StepSurface SimStepRenderer::surface(const server::StepInput& input) {
+  server::checkStepInput(input);
+  server::StepSurface out;
+  run([&](Worker& w) { out = w.surface(input); }, true);
+  return out;
+}
+
+void SimStepRenderer::run(std::function<void(Worker&)> work, bool surface) {
   auto job = std::make_shared<Job>();
-  job->input = &input;
-  std::future<std::vector<std::uint8_t>> result = job->done.get_future();
+  job->work = std::move(work);
+  job->surface = surface;
+  std::future<void> finished = job->done.get_future();
   {
     std::lock_guard lock(mutex_);
     if (stopping_ || pending_ >= config_.max_pending) {
@@ -165,7 +204,7 @@ std::vector<std::uint8_t> SimStepRenderer::renderPng(const server::RenderInput& 
     ++pending_;
   }
   cv_.notify_one();
-  return result.get();  // rethrows the render's error (ApiError passes through)
+  finished.get();  // rethrows the job's error (ApiError passes through)
 }
 
 void SimStepRenderer::loop() {
@@ -178,25 +217,25 @@ void SimStepRenderer::loop() {
       job = std::move(queue_.front());
       queue_.pop_front();
     }
-    std::vector<std::uint8_t> png;
     std::exception_ptr error;
     try {
-      png = worker_->render(*job->input);
+      job->work(*worker_);
     } catch (...) {
       error = std::current_exception();
     }
     {
-      // Counted before the caller wakes, so its stats() sees this render.
+      // Counted before the caller wakes, so its stats() sees this job.
       std::lock_guard lock(mutex_);
       --pending_;
-      if (!error) ++stats_.rendered;
+      if (!error) ++(job->surface ? stats_.surfaces : stats_.rendered);
       stats_.tsdf_views_integrated = worker_->integrated_views;
+      stats_.surfaces_extracted = worker_->surfaces_extracted;
       stats_.ran_on.insert(std::this_thread::get_id());
     }
     if (error)
       job->done.set_exception(error);
     else
-      job->done.set_value(std::move(png));
+      job->done.set_value();
   }
   worker_.reset();  // GL contexts are destroyed on the thread that made them
 }

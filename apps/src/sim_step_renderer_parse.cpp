@@ -77,7 +77,7 @@ void shadeScene(EpisodeModel& e) {
 
 }  // namespace
 
-EpisodeModel parseEpisode(const server::RenderInput& input) {
+EpisodeModel parseEpisode(const server::StepInput& input) {
   EpisodeModel e;
   const nlohmann::json& request = input.request;
   try {
@@ -116,7 +116,7 @@ EpisodeModel parseEpisode(const server::RenderInput& input) {
   return e;
 }
 
-std::vector<std::size_t> tsdfClearedAfter(const server::RenderInput& input) {
+std::vector<std::size_t> tsdfClearedAfter(const server::StepInput& input) {
   std::vector<std::size_t> out;
   try {
     const std::string criterion = input.request.value("criterion", "reference");
@@ -132,7 +132,7 @@ std::vector<std::size_t> tsdfClearedAfter(const server::RenderInput& input) {
   return out;
 }
 
-std::string episodeKey(const server::RenderInput& input) {
+std::string episodeKey(const server::StepInput& input) {
   std::string key = input.request.dump();
   if (const auto it = input.result.find("config_json"); it != input.result.end() && it->is_string())
     key.append(it->get_ref<const std::string&>());

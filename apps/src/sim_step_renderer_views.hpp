@@ -1,7 +1,8 @@
 #pragma once
 // What SimStepRenderer draws, apart from its thread: an episode read back from its request and
 // record (the scene, the rough target, the camera, the TSDF config, where the TSDF was cleared),
-// a step read back from its snapshot text, the TSDF rebuilt up to a step, and the five pictures.
+// a step read back from its snapshot text, the TSDF rebuilt up to a step and its surface, and the
+// five pictures.
 // Everything here runs on the render thread (it touches GL through the renderers it is given).
 #include <cstddef>
 #include <cstdint>
@@ -41,12 +42,12 @@ struct EpisodeModel {
 };
 
 // Throws ApiError 422 naming "scene", "target" or "result" for a request or record it cannot read.
-[[nodiscard]] EpisodeModel parseEpisode(const server::RenderInput& input);
+[[nodiscard]] EpisodeModel parseEpisode(const server::StepInput& input);
 // The steps after which the policy cleared the target's TSDF: every attempt that the episode's
 // criterion judged neither a success nor an IK failure (the episode loop's rule). 422 "result".
-[[nodiscard]] std::vector<std::size_t> tsdfClearedAfter(const server::RenderInput& input);
+[[nodiscard]] std::vector<std::size_t> tsdfClearedAfter(const server::StepInput& input);
 // What parseEpisode read the episode from; a different key is a different episode.
-[[nodiscard]] std::string episodeKey(const server::RenderInput& input);
+[[nodiscard]] std::string episodeKey(const server::StepInput& input);
 
 struct StepPath {
   std::vector<Eigen::Vector2d> points_W;
@@ -85,13 +86,21 @@ class TsdfRebuild {
   const core::TsdfVolume& upTo(const EpisodeModel& episode, const std::vector<Eigen::Isometry3d>& poses,
                                std::size_t step, sim::DepthRenderer& depth);
   [[nodiscard]] std::size_t integratedViews() const { return integrated_total_; }
+  // Changes whenever the volume does (rebuilt or integrated into); 0 before the first upTo.
+  [[nodiscard]] std::uint64_t generation() const { return generation_; }
 
  private:
   std::optional<core::TsdfVolume> volume_;
+  std::uint64_t generation_ = 0;
   std::size_t segment_start_ = 0;          // first step in the volume (after a clearing)
   std::vector<Eigen::Isometry3d> poses_;  // every step's pose up to the last one in the volume
   std::size_t integrated_total_ = 0;       // depth images integrated over the object's lifetime
 };
+
+// The volume's zero-level surface (core::extractSurfaceMesh, surface nets) as the port hands it
+// out: vertices no triangle uses are left out; a vertex's normal is the area-weighted mean of its
+// triangles' normals (outward, as the triangles wind), or the TSDF's gradient where those cancel.
+[[nodiscard]] server::StepSurface surfaceOf(const core::TsdfVolume& volume);
 
 // The render thread's tools: one colour renderer and the head camera's depth renderer.
 struct Renderers {

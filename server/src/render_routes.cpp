@@ -1,6 +1,7 @@
 #include "render_routes.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -27,15 +28,9 @@ std::string viewOf(const std::string& segment) {
   return view;
 }
 
-Response renderStep(const Request& r, EpisodeManager& episodes, StepRenderer& renderer) {
-  const std::string& id = r.params.at("id");
-  EpisodeLog log = episodes.log(id);  // 404 first: nothing else matters for an unknown id
-  using L = RenderSizeLimits;
-  RenderInput input;
-  input.episode_id = id;
-  input.view = viewOf(r.params.at("view"));
-  input.width_px = static_cast<int>(queryInteger(r, "w", L::kDefaultWidth, L::kMinWidth, L::kMaxWidth));
-  input.height_px = static_cast<int>(queryInteger(r, "h", L::kDefaultHeight, L::kMinHeight, L::kMaxHeight));
+// The episode's log as a step input, the step from ?step= (default the last). 409 without steps.
+void fillStep(const Request& r, EpisodeLog log, StepInput& input) {
+  input.episode_id = r.params.at("id");
   if (log.snapshots.empty())
     throw ApiError(409, "conflict", "the episode has no step to draw yet", "step");
   const auto last = static_cast<long long>(log.snapshots.size()) - 1;
@@ -43,8 +38,79 @@ Response renderStep(const Request& r, EpisodeManager& episodes, StepRenderer& re
   input.result = std::move(log.result);
   input.request = std::move(log.request);
   input.snapshots = std::move(log.snapshots);
+}
+
+Response renderStep(const Request& r, EpisodeManager& episodes, StepRenderer& renderer) {
+  EpisodeLog log = episodes.log(r.params.at("id"));  // 404 first: nothing else matters for an unknown id
+  using L = RenderSizeLimits;
+  RenderInput input;
+  input.view = viewOf(r.params.at("view"));
+  input.width_px = static_cast<int>(queryInteger(r, "w", L::kDefaultWidth, L::kMinWidth, L::kMaxWidth));
+  input.height_px = static_cast<int>(queryInteger(r, "h", L::kDefaultHeight, L::kMinHeight, L::kMaxHeight));
+  fillStep(r, std::move(log), input);
   const std::vector<std::uint8_t> png = renderer.renderPng(input);
   return Response{200, "image/png", std::string(png.begin(), png.end())};
+}
+
+// Rounded to 1 / per_unit (coordinates to 0.1 mm, normals to 1e-4), far below a voxel: about
+// half the text of a float widened to double. Divided last, so 2.0123 prints as 2.0123.
+nlohmann::json roundedArray(const std::vector<float>& values, double per_unit) {
+  nlohmann::json out = nlohmann::json::array();
+  out.get_ref<nlohmann::json::array_t&>().reserve(values.size());
+  for (const float v : values) out.push_back(std::round(static_cast<double>(v) * per_unit) / per_unit);
+  return out;
+}
+
+Response surfaceOfStep(const Request& r, EpisodeManager& episodes, StepRenderer& renderer) {
+  StepInput input;
+  fillStep(r, episodes.log(r.params.at("id")), input);
+  const StepSurface surface = renderer.surface(input);
+  return jsonReply(200, {{"episode", input.episode_id},
+                         {"step", input.step},
+                         {"voxel_size_m", surface.voxel_size_m},
+                         {"vertices_m", roundedArray(surface.vertices_m, 1e4)},
+                         {"normals", roundedArray(surface.normals, 1e4)},
+                         {"triangles", surface.triangles}});
+}
+
+nlohmann::json numberArrayDoc(const char* type, const char* description) {
+  return {{"type", "array"}, {"items", {{"type", type}}}, {"description", description}};
+}
+
+void documentSurfaceRoute(nlohmann::json& paths) {
+  nlohmann::json parameters = idPathParameterDoc();
+  parameters.push_back({{"name", "step"},
+                        {"in", "query"},
+                        {"description", "step index (0-based); default the last step"},
+                        {"schema", {{"type", "integer"}, {"minimum", 0}}}});
+  const nlohmann::json surface = {
+      {"type", "object"},
+      {"required", {"episode", "step", "voxel_size_m", "vertices_m", "normals", "triangles"}},
+      {"additionalProperties", false},
+      {"properties",
+       {{"episode", {{"type", "string"}}},
+        {"step", {{"type", "integer"}, {"minimum", 0}}},
+        {"voxel_size_m", {{"type", "number"}}},
+        {"vertices_m", numberArrayDoc("number", "x, y, z per vertex, world frame, to 0.1 mm")},
+        {"normals", numberArrayDoc("number", "unit nx, ny, nz per vertex, toward free space")},
+        {"triangles", numberArrayDoc("integer", "3 vertex indices per triangle, counter-clockwise "
+                                                "seen from outside")}}}};
+  paths["/api/episodes/{id}/surface.json"]["get"] = {
+      {"summary", "The target TSDF's zero-level surface after one step (a triangle mesh)"},
+      {"description", "The TSDF rebuilt from the episode's logged camera poses, as the tsdf render "
+                      "draws it; its surface by surface nets over observed voxels (empty while "
+                      "nothing of the target is observed)."},
+      {"parameters", parameters},
+      {"responses",
+       {{"200",
+         {{"description", "the surface"},
+          {"content", {{"application/json", {{"schema", surface}}}}}}},
+        {"400", errorResponseDoc("step not an integer")},
+        {"404", errorResponseDoc("no such episode")},
+        {"409", errorResponseDoc("the episode has no step yet")},
+        {"422", errorResponseDoc("step past the last")},
+        {"501", errorResponseDoc("this server has no renderer")},
+        {"503", errorResponseDoc("the renderer is busy (too many renders waiting)")}}}};
 }
 
 }  // namespace
@@ -55,6 +121,10 @@ void addRenderRoutes(Router& router, std::shared_ptr<EpisodeManager> episodes,
   router.add("GET", "/api/episodes/{id}/render/{view}", [episodes, renderer](const Request& r) {
     if (!renderer) throw ApiError(501, "not_implemented", "this server has no renderer");
     return renderStep(r, *episodes, *renderer);
+  });
+  router.add("GET", "/api/episodes/{id}/surface.json", [episodes, renderer](const Request& r) {
+    if (!renderer) throw ApiError(501, "not_implemented", "this server has no renderer");
+    return surfaceOfStep(r, *episodes, *renderer);
   });
 }
 
@@ -105,6 +175,7 @@ void documentRenderRoutes(nlohmann::json& paths) {
         {"409", errorResponseDoc("the episode has no step yet")},
         {"422", errorResponseDoc("unknown view, size out of range or step past the last")},
         {"503", errorResponseDoc("the renderer is busy (too many renders waiting)")}}}};
+  documentSurfaceRoute(paths);
 }
 
 }  // namespace apm::server

@@ -3,6 +3,7 @@
 #include "apm/server/render_topic.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include <vector>
 
@@ -30,14 +31,23 @@ const char* eventName(EpisodeEvent::Kind kind) {
   return "unknown";
 }
 
+// The server's wall clock in ms since the epoch, to the microsecond: a browser subtracts it from
+// its own clock to measure how long a step took to reach the screen.
+double unixMilliseconds() {
+  const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
+  return static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(since_epoch).count()) / 1000.0;
+}
+
 // Concatenated, not parsed and dumped again: the snapshot is already JSON text.
 std::shared_ptr<const std::string> stepMessage(const EpisodeEvent& event) {
   const std::string id = nlohmann::json(event.id).dump();
   const std::string index = std::to_string(event.step_index);
+  const std::string sent = nlohmann::json(unixMilliseconds()).dump();
   std::string text;
-  text.reserve(64 + id.size() + event.snapshot->size());
+  text.reserve(96 + id.size() + event.snapshot->size());
   text.append(R"({"type":"step","episode":)").append(id);
   text.append(R"(,"index":)").append(index);
+  text.append(R"(,"sent_unix_ms":)").append(sent);
   text.append(R"(,"snapshot":)").append(*event.snapshot).append("}");
   return std::make_shared<const std::string>(std::move(text));
 }

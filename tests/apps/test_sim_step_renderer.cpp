@@ -2,13 +2,17 @@
 // stepped by the server's manager): every view is a PNG of the asked size; the overview shows the
 // target's colour where the target projects; the depth view follows the camera; the same input
 // gives the same bytes, whether the TSDF was rebuilt step by step or at once; renders asked from
-// many threads all run on the one render thread; a full queue is 503; bad input is 422.
+// many threads all run on the one render thread; a full queue is 503; bad input is 422. The
+// surface of a step lies on the scene and covers the target, grows with the steps, is the same
+// whether the TSDF was rebuilt step by step or at once, is cached, and is served by its route.
 #include <gtest/gtest.h>
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 
@@ -17,6 +21,7 @@
 #include "../episode/episode_test_util.hpp"
 #include "apm/app/sim_episode_backend.hpp"
 #include "apm/app/sim_step_renderer.hpp"
+#include "apm/core/mesh_distance.hpp"
 #include "apm/server/api_error.hpp"
 #include "apm/server/episode_manager.hpp"
 #include "apm/sim/scene_generator.hpp"
@@ -78,7 +83,7 @@ Image decodeRgbPng(const std::vector<std::uint8_t>& png) {
 // A short real episode, stepped by hand through the server's manager: its request, record and
 // snapshots as the render route hands them over.
 struct RealEpisode {
-  RealEpisode() {
+  explicit RealEpisode(sim::SceneKind kind = sim::SceneKind::Complex, std::uint64_t seed = 3) {
     server::EpisodeManagerConfig config;
     config.max_active = 4;
     config.max_kept = 10;
@@ -89,11 +94,11 @@ struct RealEpisode {
         }),
         config);
     sim::SceneGenConfig scene = experiments::test::runner().config().scene;
-    scene.kind = sim::SceneKind::Complex;
-    scene.seed = 3;
+    scene.kind = kind;
+    scene.seed = seed;
     server::EpisodeRequest request;
     request.scene = sim::sceneToJson(sim::generateScene(scene));
-    request.seed = 3;
+    request.seed = seed;
     id = manager->create(request, {}, /*manual=*/true)["id"].get<std::string>();
     for (int i = 0; i < 4; ++i)
       if (manager->step(id)["status"] != "paused") break;
@@ -118,6 +123,12 @@ struct RealEpisode {
 
 const RealEpisode& episode() {
   static const RealEpisode e;
+  return e;
+}
+
+// A simple scene: no occluder hides the target from the first views.
+const RealEpisode& simpleEpisode() {
+  static const RealEpisode e(sim::SceneKind::Simple, 1);
   return e;
 }
 
@@ -316,6 +327,168 @@ TEST(SimStepRenderer, TheRouteServesItsPictures) {
   EXPECT_EQ(img.height, 200);
   EXPECT_EQ(std::vector<std::uint8_t>(res.body.begin(), res.body.end()),
             renderer->renderPng(episode().input("ig", 320, 200, 1)));
+}
+
+// The surface of one step, through the port.
+server::StepSurface surfaceAt(SimStepRenderer& r, std::size_t step) {
+  server::StepInput in = episode().input("tsdf", 160, 120, step);
+  return r.surface(in);
+}
+
+void expectWellFormed(const server::StepSurface& s) {
+  ASSERT_EQ(s.vertices_m.size() % 3, 0u);
+  ASSERT_EQ(s.normals.size(), s.vertices_m.size());
+  ASSERT_EQ(s.triangles.size() % 3, 0u);
+  std::vector<bool> used(s.vertexCount(), false);
+  for (const std::uint32_t i : s.triangles) {
+    ASSERT_LT(i, s.vertexCount());
+    used[i] = true;
+  }
+  EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << "every vertex is in a triangle";
+  for (std::size_t v = 0; v < s.vertexCount(); ++v) {
+    const Eigen::Vector3f n(s.normals[3 * v], s.normals[3 * v + 1], s.normals[3 * v + 2]);
+    EXPECT_NEAR(n.norm(), 1.0f, 1e-5f) << v;
+  }
+}
+
+// How the surface after an episode's last step lies against the simulator's truth.
+struct SurfaceFit {
+  std::size_t vertices = 0;
+  double farthest_from_scene_m = 0.0;
+  std::size_t within_a_voxel_of_scene = 0;
+  std::size_t within_2_voxels_of_target = 0;
+  std::size_t facing_a_camera = 0;  // the normal points toward some camera of the episode
+};
+
+SurfaceFit fitOf(const RealEpisode& ep, SimStepRenderer& r) {
+  const server::RenderInput in = ep.input("tsdf");
+  const render::EpisodeModel model = render::parseEpisode(in);
+  const server::StepSurface s = r.surface(in);
+  expectWellFormed(s);
+  EXPECT_DOUBLE_EQ(s.voxel_size_m, model.tsdf.voxelSize_m());
+  EXPECT_GT(s.triangleCount(), 100u);
+  const double voxel = s.voxel_size_m;
+  const core::TsdfVolume grid(model.tsdf, core::TsdfVolume::originForTarget(model.rough_W.center(), model.rough_W.min_m.z(),
+                                                                            model.tsdf.size_m));
+  const core::Aabb region{grid.origin_W(), grid.origin_W() + Eigen::Vector3d::Constant(model.tsdf.size_m)};
+  const core::MeshDistance scene(model.depth_mesh, region, 10 * voxel);
+  const core::MeshDistance target(sim::objectWorldMeshes(model.scene)[std::size_t(model.scene.target_index)], region,
+                                  10 * voxel);
+  std::vector<Eigen::Vector3d> cameras;
+  for (const auto& text : in.snapshots) cameras.push_back(render::parseStep(*text).T_W_C.translation());
+  SurfaceFit fit;
+  fit.vertices = s.vertexCount();
+  for (std::size_t v = 0; v < s.vertexCount(); ++v) {
+    const Eigen::Vector3d p(s.vertices_m[3 * v], s.vertices_m[3 * v + 1], s.vertices_m[3 * v + 2]);
+    const Eigen::Vector3d n(s.normals[3 * v], s.normals[3 * v + 1], s.normals[3 * v + 2]);
+    EXPECT_TRUE(region.contains(p)) << p.transpose();
+    const double d = scene.distance(p);
+    fit.farthest_from_scene_m = std::max(fit.farthest_from_scene_m, d);
+    fit.within_a_voxel_of_scene += d < voxel;
+    fit.within_2_voxels_of_target += target.distance(p) < 2 * voxel;
+    fit.facing_a_camera += std::any_of(cameras.begin(), cameras.end(), [&](const Eigen::Vector3d& c) { return n.dot(c - p) > 0.0; });
+  }
+  std::printf("surface: %zu vertices, %zu triangles; farthest from the scene %.4f m (%.2f voxels), %zu within a "
+              "voxel; %zu within 2 voxels of the target; %zu facing a camera\n",
+              fit.vertices, s.triangleCount(), fit.farthest_from_scene_m, fit.farthest_from_scene_m / voxel,
+              fit.within_a_voxel_of_scene, fit.within_2_voxels_of_target, fit.facing_a_camera);
+  // A zero crossing lies within the truncation band of a real surface.
+  EXPECT_LT(fit.farthest_from_scene_m, model.tsdf.truncation_m);
+  EXPECT_GT(fit.within_a_voxel_of_scene, fit.vertices * 9 / 10);
+  EXPECT_GT(fit.facing_a_camera, fit.vertices * 9 / 10);  // measured 94 % and 99 %; borders of the seen part curl
+  return fit;
+}
+
+TEST(SimStepRenderer, TheSurfaceAfterTheLastStepLiesOnTheSceneAndCoversTheTarget) {
+  SimStepRenderer r;
+  (void)fitOf(episode(), r);  // complex: an occluder may hide the target, the surface still lies on the scene
+  const SurfaceFit simple = fitOf(simpleEpisode(), r);
+  EXPECT_GT(simple.within_2_voxels_of_target, simple.vertices / 4);
+}
+
+TEST(SimStepRenderer, TheSurfaceGrowsWithTheStepsAndIsTheSameWhicheverWayItWasReached) {
+  const std::size_t last = episode().input("tsdf").step;
+  SimStepRenderer stepped;
+  std::vector<server::StepSurface> by_step;
+  for (std::size_t k = 0; k <= last; ++k) by_step.push_back(surfaceAt(stepped, k));
+  EXPECT_EQ(stepped.stats().tsdf_views_integrated, last + 1);  // one depth image per step
+  for (const auto& s : by_step) expectWellFormed(s);
+  EXPECT_GT(by_step.front().vertexCount(), 0u);
+  EXPECT_LE(by_step.front().vertexCount(), by_step.back().vertexCount());
+  EXPECT_NE(by_step.front().vertices_m, by_step.back().vertices_m);
+  SimStepRenderer fresh;
+  const server::StepSurface at_once = surfaceAt(fresh, last);
+  EXPECT_EQ(at_once.vertices_m, by_step.back().vertices_m);
+  EXPECT_EQ(at_once.normals, by_step.back().normals);
+  EXPECT_EQ(at_once.triangles, by_step.back().triangles);
+  // Asked again, or after the tsdf picture of the same step, nothing is integrated or extracted.
+  (void)fresh.renderPng(episode().input("tsdf", 64, 48, last));
+  EXPECT_EQ(surfaceAt(fresh, last).triangles, at_once.triangles);
+  const SimStepRendererStats st = fresh.stats();
+  EXPECT_EQ(st.surfaces, 2u);
+  EXPECT_EQ(st.surfaces_extracted, 1u);
+  EXPECT_EQ(st.rendered, 1u);
+  EXPECT_EQ(st.tsdf_views_integrated, last + 1);
+  ASSERT_EQ(st.ran_on.size(), 1u);
+  EXPECT_EQ(*st.ran_on.begin(), st.render_thread);
+}
+
+TEST(SimStepRenderer, ASurfacePastTheLastStepIs422AndAFullQueueRefusesSurfacesToo) {
+  SimStepRenderer r(SimStepRendererConfig{1, 1});
+  server::StepInput past = episode().input("tsdf");
+  past.step = past.snapshots.size();
+  try {
+    (void)r.surface(past);
+    ADD_FAILURE() << "no error";
+  } catch (const server::ApiError& e) {
+    EXPECT_EQ(e.status(), 422);
+    EXPECT_EQ(e.field(), "step");
+  }
+  bool saw_503 = false;
+  for (int attempt = 0; attempt < 5 && !saw_503; ++attempt) {
+    server::RenderInput slow = episode().input("tsdf", 1920, 1080);
+    slow.episode_id = "slow" + std::to_string(attempt);
+    std::atomic<bool> done{false};
+    std::thread holder([&] {
+      (void)r.renderPng(slow);
+      done = true;
+    });
+    while (r.pending() == 0 && !done) std::this_thread::yield();
+    try {
+      (void)r.surface(episode().input("tsdf"));
+    } catch (const server::ApiError& e) {
+      saw_503 = e.status() == 503;
+    }
+    holder.join();
+  }
+  EXPECT_TRUE(saw_503);
+}
+
+TEST(SimStepRenderer, TheSurfaceRouteAnswersTheRenderersMesh) {
+  server::Router router;
+  auto renderer = std::make_shared<SimStepRenderer>();
+  server::addRenderRoutes(router, episode().manager, renderer);
+  server::Request req;
+  req.method = "GET";
+  req.path = "/api/episodes/" + episode().id + "/surface.json";
+  const server::Response res = router.dispatch(req, "");
+  ASSERT_EQ(res.status, 200) << res.body;
+  const auto j = nlohmann::json::parse(res.body);
+  const server::StepSurface s = renderer->surface(episode().input("tsdf"));
+  EXPECT_EQ(j["episode"], episode().id);
+  EXPECT_EQ(j["step"], episode().input("tsdf").step);
+  EXPECT_EQ(j["triangles"].get<std::vector<std::uint32_t>>(), s.triangles);
+  ASSERT_EQ(j["vertices_m"].size(), s.vertices_m.size());
+  for (std::size_t i = 0; i < s.vertices_m.size(); ++i) {
+    EXPECT_NEAR(j["vertices_m"][i].get<double>(), s.vertices_m[i], 0.6e-4) << i;
+    EXPECT_NEAR(j["normals"][i].get<double>(), s.normals[i], 0.6e-4) << i;
+  }
+  req.query = {{"step", "99"}};
+  const server::Response past = router.dispatch(req, "");
+  EXPECT_EQ(past.status, 422);
+  EXPECT_EQ(nlohmann::json::parse(past.body)["error"]["field"], "step");
+  std::printf("surface.json of the last step: %zu bytes for %zu vertices, %zu triangles\n", res.body.size(),
+              s.vertexCount(), s.triangleCount());
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The render route over a scripted backend and a fake renderer: the renderer gets the episode's
 // request, record and snapshots with the asked view, size and step (defaults 640x480, the last
 // step); bad views, sizes and steps, unknown episodes and episodes without a step are JSON errors
-// naming the field; the PNG comes back as image/png; the route is in its OpenAPI fragment.
+// naming the field; the PNG comes back as image/png; the surface route answers the renderer's
+// mesh as flat arrays with the same errors; both routes are in their OpenAPI fragment.
 #include <gtest/gtest.h>
 
 #include <mutex>
@@ -27,9 +28,26 @@ struct FakeStepRenderer final : StepRenderer {
                              std::to_string(input.height_px) + " step " + std::to_string(input.step);
     return {text.begin(), text.end()};
   }
+  // One triangle whose x says which step it was asked for.
+  StepSurface surface(const StepInput& input) override {
+    if (busy) throw ApiError(503, "busy", "renderer busy");
+    checkStepInput(input);
+    {
+      std::lock_guard lock(mutex);
+      last_surface = input;
+    }
+    StepSurface s;
+    s.voxel_size_m = 0.0075;
+    const float x = static_cast<float>(input.step);
+    s.vertices_m = {x, 0.0f, 0.5f, x + 0.0123456f, 0.0f, 0.5f, x, 0.01f, 0.5f};
+    s.normals = {0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.6f, 0.8f};
+    s.triangles = {0, 1, 2};
+    return s;
+  }
   bool busy = false;
   std::mutex mutex;
   RenderInput last;
+  StepInput last_surface;
 };
 
 struct RenderRoutes {
@@ -159,6 +177,51 @@ TEST(RenderRoutes, TheDocumentListsTheRoute) {
   ASSERT_EQ(params.size(), 5u);
   EXPECT_EQ(params[1]["schema"]["enum"].size(), renderViews().size());
   EXPECT_EQ(params[2]["schema"]["default"], 640);
+  const auto& surface = paths["/api/episodes/{id}/surface.json"]["get"];
+  EXPECT_EQ(surface["parameters"].size(), 2u);
+  EXPECT_EQ(surface["responses"]["200"]["content"]["application/json"]["schema"]["required"].size(), 6u);
+  for (const char* status : {"404", "409", "422", "501", "503"}) EXPECT_TRUE(surface["responses"].contains(status)) << status;
+}
+
+TEST(RenderRoutes, TheSurfaceOfTheLastStepByDefaultAsFlatArrays) {
+  RenderRoutes s;
+  const std::string id = s.episode(3);
+  const Response r = s.get("/api/episodes/" + id + "/surface.json");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.content_type, "application/json");
+  const auto j = nlohmann::json::parse(r.body);
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"episode", "normals", "step", "triangles", "vertices_m", "voxel_size_m"}));
+  EXPECT_EQ(j["episode"], id);
+  EXPECT_EQ(j["step"], 2);
+  EXPECT_DOUBLE_EQ(j["voxel_size_m"].get<double>(), 0.0075);
+  EXPECT_EQ(j["triangles"], nlohmann::json::parse("[0, 1, 2]"));
+  ASSERT_EQ(j["vertices_m"].size(), 9u);
+  EXPECT_DOUBLE_EQ(j["vertices_m"][0].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(j["vertices_m"][3].get<double>(), 2.0123);  // to 0.1 mm
+  EXPECT_DOUBLE_EQ(j["normals"][7].get<double>(), 0.6);
+  const StepInput& in = s.renderer->last_surface;
+  EXPECT_EQ(in.episode_id, id);
+  EXPECT_EQ(in.snapshots.size(), 3u);
+  EXPECT_EQ(in.request["seed"], 9);
+  EXPECT_EQ(in.result["steps"], 3);
+  const Response first = s.get("/api/episodes/" + id + "/surface.json", {{"step", "0"}});
+  ASSERT_EQ(first.status, 200) << first.body;
+  EXPECT_EQ(nlohmann::json::parse(first.body)["step"], 0);
+  EXPECT_EQ(s.renderer->last_surface.step, 0u);
+}
+
+TEST(RenderRoutes, SurfaceErrorsAreTheRendersErrors) {
+  RenderRoutes s;
+  const std::string p = "/api/episodes/" + s.episode(2) + "/surface.json";
+  expectError(s.get(p, {{"step", "2"}}), 422, "step");
+  expectError(s.get(p, {{"step", "-1"}}), 422, "step");
+  expectError(s.get(p, {{"step", "last"}}), 400, "step");
+  expectError(s.get("/api/episodes/nope/surface.json"), 404, "id");
+  expectError(s.get("/api/episodes/" + s.episode(0) + "/surface.json"), 409, "step");
+  s.renderer->busy = true;
+  EXPECT_EQ(s.get(p).status, 503);
 }
 
 TEST(RenderRoutes, WithoutARendererTheRouteIs501AndWithoutEpisodesItIsRefused) {
@@ -170,6 +233,8 @@ TEST(RenderRoutes, WithoutARendererTheRouteIs501AndWithoutEpisodesItIsRefused) {
   Request r;
   r.method = "GET";
   r.path = "/api/episodes/episode-1/render/overview.png";
+  EXPECT_EQ(router.dispatch(r, "").status, 501);
+  r.path = "/api/episodes/episode-1/surface.json";
   EXPECT_EQ(router.dispatch(r, "").status, 501);
 }
 

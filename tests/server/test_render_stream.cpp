@@ -30,6 +30,10 @@ struct NamingRenderer final : StepRenderer {
                           std::to_string(in.width_px) + "x" + std::to_string(in.height_px);
     return {s.begin(), s.end()};
   }
+  StepSurface surface(const StepInput& in) override {  // not streamed
+    checkStepInput(in);
+    return {};
+  }
 };
 
 struct StreamServer {

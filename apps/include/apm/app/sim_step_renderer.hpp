@@ -3,13 +3,16 @@
 // OSMesa contexts belong to a thread and requests arrive on any I/O thread, so every render runs
 // on one render thread that owns all GL state; callers wait for their job. At most max_pending
 // renders wait or run at once; one more is refused with ApiError 503 "renderer busy" at once
-// (never queued without bound). Per episode the thread keeps the parsed scene and the TSDF
-// rebuilt so far (the last few episodes), so stepping through an episode's tsdf view integrates
-// one depth image per step.
+// (never queued without bound). Surfaces run on the same thread and count against the same
+// limit. Per episode the thread keeps the parsed scene, the TSDF rebuilt so far and the last
+// surface extracted from it (the last few episodes), so stepping through an episode's tsdf view
+// or surface integrates one depth image per step, and asking again for the same surface
+// extracts nothing.
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -28,7 +31,9 @@ struct SimStepRendererConfig {
 
 struct SimStepRendererStats {
   std::size_t rendered = 0;      // renders that returned a picture
-  std::size_t refused = 0;       // refused with 503
+  std::size_t surfaces = 0;      // surface requests answered
+  std::size_t surfaces_extracted = 0;     // of those, the ones not answered from the cache
+  std::size_t refused = 0;       // refused with 503 (renders and surfaces)
   std::size_t tsdf_views_integrated = 0;  // depth images integrated into rebuilt TSDFs
   std::thread::id render_thread;          // the one thread that touches GL
   std::set<std::thread::id> ran_on;       // every thread a render ran on (just render_thread)
@@ -46,6 +51,9 @@ class SimStepRenderer final : public server::StepRenderer {
   // Blocks until the picture is drawn. ApiError 422 (view, w, h, step, or an episode it cannot
   // read), 503 when max_pending renders are under way.
   [[nodiscard]] std::vector<std::uint8_t> renderPng(const server::RenderInput& input) override;
+  // Blocks until the surface is extracted. ApiError 422 (step, or an episode it cannot read),
+  // 503 when max_pending renders are under way.
+  [[nodiscard]] server::StepSurface surface(const server::StepInput& input) override;
 
   [[nodiscard]] std::size_t pending() const;
   [[nodiscard]] SimStepRendererStats stats() const;
@@ -53,6 +61,8 @@ class SimStepRenderer final : public server::StepRenderer {
  private:
   struct Job;
   struct Worker;
+  // Queues `work` for the render thread and waits for it (503 when the queue is full).
+  void run(std::function<void(Worker&)> work, bool surface);
   void loop();
 
   SimStepRendererConfig config_;

@@ -7,7 +7,10 @@
 // client (O(subscribers), no I/O).
 //
 // Server -> client messages (text, JSON):
-//   {"type":"step","episode":id,"index":k,"snapshot":<the step's snapshot>}     droppable
+//   {"type":"step","episode":id,"index":k,"sent_unix_ms":t,"snapshot":<the step's snapshot>}
+//       droppable; t: the server's wall clock when the message was built (ms since the epoch,
+//       fractional), so a client can measure how long the step took to reach it
+//   {"type":"sweep","view":<the sweep's view>}  on "sweep:<id>", after every change
 //   {"type":"episode","event":"created"|"ended"|"removed","episode":id,"view":<view|null>}
 //   {"type":"subscribed"|"unsubscribed","topic":t}, {"type":"pong"}
 //   {"type":"error","message":m,"field"?:f}     a bad client message; the session goes on
