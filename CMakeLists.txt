@@ -40,6 +40,9 @@ endif()
 
 # The browser UI, bundled into ${CMAKE_BINARY_DIR}/web by npm's toolchain (web/CMakeLists.txt).
 option(APM_BUILD_WEB "Build the browser UI (needs node >= 18 and scripts/setup-deps' npm packages)" ON)
+if(APM_BUILD_TESTS)
+  enable_testing()  # before web/, whose tests/ adds the browser tests
+endif()
 if(APM_BUILD_WEB)
   # Its CMake files go to web-cmake/, so that web/ holds only what the server serves.
   add_subdirectory(web ${CMAKE_BINARY_DIR}/web-cmake)
