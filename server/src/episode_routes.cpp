@@ -108,9 +108,10 @@ Response createEpisode(const Request& r, const ApiContext& c) {
     if (!it->is_boolean()) throw ApiError(400, "bad_request", "manual must be a boolean", "manual");
     manual = it->get<bool>();
   }
-  const nlohmann::json labels{{"policy", request.policy}, {"criterion", request.criterion},
-                              {"scene_id", scene.id},     {"scene_kind", scene.kind},
-                              {"scene_seed", scene.seed}, {"seed", request.seed}};
+  nlohmann::json labels{{"policy", request.policy}, {"criterion", request.criterion},
+                        {"scene_id", scene.id},     {"scene_kind", scene.kind},
+                        {"scene_seed", scene.seed}, {"seed", request.seed}};
+  if (request.target) labels["target"] = body["target"];  // as given, checked by targetOf
   return jsonReply(201, c.episodes->create(request, labels, manual));
 }
 

@@ -103,13 +103,17 @@ TEST(ServerSchema, RealAnswersAndMessagesValidate) {
       ran.push_back(post(port, "/api/episodes", body)["id"]);
       statuses.insert(checkEpisode(port, ran.back()));  // queued or running, most likely
     }
-    const std::string stopped = post(port, "/api/episodes",
-                                     R"({"scene": {"kind": "simple", "seed": 4}, "policy": "random", "manual": true})")["id"];
+    // This one names its target (the scene's own box), which its view's labels then carry.
+    const Json scene4 = post(port, "/api/scenes", R"({"kind": "simple", "seed": 4})");
+    const Json targeted{{"scene_id", scene4["id"]}, {"policy", "random"}, {"manual", true},
+                        {"target", scene4["scene"]["target_rough_box"]}};
+    const std::string stopped = post(port, "/api/episodes", targeted.dump())["id"];
     failed_id = post(port, "/api/episodes",
                      R"({"scene": {"kind": "complex", "seed": 5}, "policy": "breyer", "manual": true})")["id"];
     for (int i = 0; i < 2; ++i) (void)post(port, "/api/episodes/" + stopped + "/step", "");
     (void)post(port, "/api/episodes/" + failed_id + "/step", "");
     statuses.insert(checkEpisode(port, stopped));    // paused
+    EXPECT_EQ(get(port, "/api/episodes/" + stopped)["labels"]["target"], targeted["target"]);
     (void)post(port, "/api/episodes/" + stopped + "/stop", "");
     std::size_t ended = 0;
     ASSERT_TRUE(l.readUntil([&](const Json& j) { return j["type"] == "episode" && j["event"] == "ended" && ++ended == 3; }));

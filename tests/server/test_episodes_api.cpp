@@ -208,6 +208,9 @@ TEST(EpisodesApi, OverridesAndAPointTargetReachTheBackendAndAreStored) {
   EXPECT_EQ(stored["params"], nlohmann::json::parse(R"({"perception": {"stability": {"quality_threshold": 0.9}}})"));
   EXPECT_EQ(stored["judge"], nlohmann::json::parse(R"({"lift_m": 0.1})"));
   EXPECT_EQ(stored["target"], nlohmann::json::parse(R"({"point_m": [1.5, -0.25, 0.55]})"));
+  // The episode's view shows the target it was given (the browser's replay names it).
+  const auto view = nlohmann::json::parse(request(http.port(), "GET", "/api/episodes/" + idOf(created)).body);
+  EXPECT_EQ(view["labels"]["target"], stored["target"]);
 
   // Without overrides the stored request has no params or judge: it reads as it always did.
   const auto plain = request(http.port(), "POST", "/api/episodes",
@@ -217,6 +220,10 @@ TEST(EpisodesApi, OverridesAndAPointTargetReachTheBackendAndAreStored) {
   const auto plain_stored = context.episodes->log(idOf(plain)).request;
   EXPECT_FALSE(plain_stored.contains("params"));
   EXPECT_FALSE(plain_stored.contains("judge"));
+  const auto untargeted = idOf(request(http.port(), "POST", "/api/episodes",
+                                       R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})"));
+  EXPECT_FALSE(nlohmann::json::parse(request(http.port(), "GET", "/api/episodes/" + untargeted).body)["labels"]
+                   .contains("target"));
   EXPECT_EQ(plain_stored["target"], nlohmann::json::parse(R"({"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]})"));
 }
 

@@ -2,7 +2,9 @@
 // surface, the robot and its head camera, the candidate paths, views and grasps, over a floor grid
 // with the world axes. Orbit with the mouse; the camera the user chose survives every setStep.
 // It renders continuously while on screen (recordFrame feeds the replay benchmark) and stops
-// when the canvas leaves the screen or the view is disposed.
+// when the canvas leaves the screen or the view is disposed. With { continuous: false } it draws
+// only frames in which something changed (a step, the camera, the size): on software WebGL a
+// continuously drawn frame costs the GPU process about a core, which the rest of the page lacks.
 import {
   AxesHelper, Box3, Color, LineSegments, PerspectiveCamera, Scene,
   Vector3, WebGLRenderer,
@@ -25,6 +27,10 @@ const ELEVATION_RAD = 0.8;    // the first view looks down at about 46 degrees
 const FRAME_MARGIN = 1.6;     // the framed region fills about 1 / FRAME_MARGIN of the view
 const GRID = { size_m: 10, cell_m: 0.5, segment_m: 1, major_every: 2 };
 
+export interface View3DOptions {
+  continuous?: boolean;  // default true: draw every animation frame; false: only changed ones
+}
+
 export class View3D {
   private readonly container: HTMLElement;
   private readonly canvas: HTMLCanvasElement;
@@ -37,14 +43,18 @@ export class View3D {
   private readonly step = new StepModel();
   private sceneModel: SceneModel | null = null;
   private framed = false;  // the camera was placed once; from then on it is the user's
+  private framedScene = '';  // which scene the camera was placed for (a new scene frames anew)
   private raf = 0;
+  private readonly continuous: boolean;
+  private dirty = true;  // something changed since the last frame drawn
   private onScreen = true;
   private disposed = false;
   private readonly resizeObserver: ResizeObserver;
   private readonly intersectionObserver: IntersectionObserver;
 
-  constructor(container: HTMLElement) {
+  constructor(container: HTMLElement, options: View3DOptions = {}) {
     this.container = container;
+    this.continuous = options.continuous ?? true;
     this.canvas = document.createElement('canvas');
     this.canvas.className = 'view3d-canvas';
     const gl = this.canvas.getContext('webgl2', { antialias: false, alpha: false, powerPreference: 'high-performance' });
@@ -65,6 +75,7 @@ export class View3D {
     this.controls.enableDamping = true;
     this.controls.dampingFactor = 0.15;
     this.controls.maxPolarAngle = Math.PI / 2 - 0.02;  // stay above the floor
+    this.controls.addEventListener('change', this.changed);
 
     this.grid = floorGrid(GRID);
     this.axes.position.z = 0.002;
@@ -79,29 +90,34 @@ export class View3D {
     });
     this.intersectionObserver.observe(this.canvas);
     this.resize();
-    this.precompile();
+    this.warmUp();
     this.start();
   }
 
-  // The true scene; a new scene frames its table and target box (the camera is the user's after).
+  // The true scene; a scene other than the last frames its table and target box (the same scene
+  // again, as after a reconnect, keeps the user's camera).
   setScene(geometry: SceneGeometry | null): void {
     this.sceneModel?.dispose();
     this.sceneModel = null;
     if (!geometry) return;
     this.sceneModel = new SceneModel(geometry);
     this.scene.add(this.sceneModel.group);
+    this.dirty = true;
     this.step.setIntrinsics(geometry.camera.intrinsics);
     // Centred between the robot's start and the target: where an episode moves.
     const t = geometry.target_rough_box;
     this.grid.position.set(Math.round((geometry.robot_start.x_m + (t.min_m[0] + t.max_m[0]) / 2) / 2),
       Math.round((geometry.robot_start.y_m + (t.min_m[1] + t.max_m[1]) / 2) / 2), 0);
-    this.frameScene(geometry);
-    this.precompile();
+    const key = JSON.stringify([geometry.table, geometry.target_rough_box, geometry.robot_start]);
+    if (key !== this.framedScene) this.frameScene(geometry);
+    this.framedScene = key;
+    this.warmUp();
   }
 
   // One step replaces the last; surface null keeps the last surface shown.
   setStep(snapshot: StepSnapshot, surface: Surface | null): void {
     this.step.update(snapshot, surface);
+    this.dirty = true;
     if (!this.framed) this.frameStep(snapshot);
   }
 
@@ -122,12 +138,14 @@ export class View3D {
     this.container.classList.remove('view3d-host');
   }
 
-  private precompile(): void {
-    this.step.withAllVisible(() => this.renderer.compile(this.scene, this.camera));
+  private warmUp(): void {
+    this.step.warmUp(() => this.renderer.render(this.scene, this.camera));
   }
 
   private start(): void {
-    if (!this.raf && !this.disposed) this.raf = requestAnimationFrame(this.frame);
+    if (this.raf || this.disposed) return;
+    this.dirty = true;
+    this.raf = requestAnimationFrame(this.tick);
   }
 
   private stop(): void {
@@ -135,14 +153,19 @@ export class View3D {
     this.raf = 0;
   }
 
-  private readonly frame = (timestampMs: number): void => {
+  private readonly tick = (timestampMs: number): void => {
     this.raf = 0;
     // Off screen or detached: stop; the intersection observer restarts the loop.
     if (this.disposed || !this.onScreen || !this.canvas.isConnected) return;
-    this.raf = requestAnimationFrame(this.frame);
-    this.controls.update();
-    this.renderer.render(this.scene, this.camera);
+    this.raf = requestAnimationFrame(this.tick);
+    this.controls.update();  // damping moves the camera on after the pointer stops
+    if (this.continuous || this.dirty) this.renderer.render(this.scene, this.camera);
+    this.dirty = false;
     recordFrame(timestampMs);
+  };
+
+  private readonly changed = (): void => {
+    this.dirty = true;
   };
 
   private resize(): void {
@@ -152,6 +175,7 @@ export class View3D {
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    this.dirty = true;
   }
 
   private frameScene(g: SceneGeometry): void {

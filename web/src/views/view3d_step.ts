@@ -114,6 +114,9 @@ export class StepModel {
     this.group.add(ribbon);
 
     this.surface = new Mesh(new BufferGeometry(), this.keep(new MeshBasicMaterial({ vertexColors: true, side: DoubleSide })));
+    // A degenerate placeholder with the attributes a real surface has: the shader program compiled
+    // up front (withAllVisible) is then the one the first real surface uses.
+    this.setSurface({ vertices_m: [0, 0, 0, 0, 0, 0, 0, 0, 0], normals: [0, 0, 1, 0, 0, 1, 0, 0, 1], triangles: [0, 1, 2] });
     this.surface.visible = false;
     this.group.add(this.surface);
 
@@ -143,13 +146,30 @@ export class StepModel {
     this.drawGrasps(s);
   }
 
-  // Makes every mesh drawable so renderer.compile() builds all shader programs up front: a
-  // program compiled mid-replay (the first grasp, the first surface) stalls software WebGL.
-  withAllVisible(f: () => void): void {
+  // Draws one frame with every part holding a degenerate primitive (no pixels): software WebGL
+  // builds a shader program and a pipeline for each kind of draw the first time it sees it, which
+  // stalls that frame for a long while, so this happens before a replay, not at its first grasp.
+  warmUp(render: () => void): void {
     const [group, surface] = [this.group.visible, this.surface.visible];
     this.group.visible = this.surface.visible = true;
-    f();
+    for (const b of [this.paths, this.views, this.graspLines, this.head, this.chosen]) {
+      b.begin();
+      for (let i = 0; i < 6; i++) b.vertex(0, 0, 0);
+      b.end();
+    }
+    this.stable.setMatrixAt(0, tmpLocal.makeScale(0, 0, 0));
+    this.stable.count = 1;
+    this.stable.instanceMatrix.needsUpdate = true;
+    render();
+    for (const b of [this.paths, this.views, this.graspLines, this.head, this.chosen]) {
+      b.begin();
+      b.end();
+    }
+    this.stable.count = 0;
     [this.group.visible, this.surface.visible] = [group, surface];
+    const shown = this.shown;  // the buffers were emptied: draw the step shown again
+    this.shown = null;
+    if (shown) this.update(shown, null);
   }
 
   dispose(): void {
@@ -271,22 +291,21 @@ export class StepModel {
   // Solid glyph: two finger boxes and the palm as three instances of one unit box.
   private gripperBoxes(instance: number, m: Matrix4, width: number, c: Rgb): number {
     const G = GRIPPER;
-    const fz = G.tip_m - G.finger_depth_m / 2;
-    const fy = width / 2 + G.finger_thickness_m / 2;
+    const fingerZ = G.tip_m - G.finger_depth_m / 2;
+    const fingerY = width / 2 + G.finger_thickness_m / 2;
     const palmZ = G.tip_m - G.finger_depth_m - G.palm_depth_m / 2;
-    const boxes: [number, number, number, number, number, number][] = [
-      [0, -fy, fz, G.finger_width_m, G.finger_thickness_m, G.finger_depth_m],
-      [0, fy, fz, G.finger_width_m, G.finger_thickness_m, G.finger_depth_m],
-      [0, 0, palmZ, G.finger_width_m, width + 2 * G.finger_thickness_m, G.palm_depth_m],
-    ];
     tmpColor.setRGB(c[0], c[1], c[2], SRGBColorSpace);
-    for (const [x, y, z, sx, sy, sz] of boxes) {
-      tmpLocal.makeScale(sx, sy, sz).setPosition(x, y, z);
-      this.stable.setMatrixAt(instance, tmpLocal.premultiply(m));
-      this.stable.setColorAt(instance, tmpColor);
-      instance++;
-    }
-    return instance;
+    this.box(instance, m, -fingerY, fingerZ, G.finger_width_m, G.finger_thickness_m, G.finger_depth_m);
+    this.box(instance + 1, m, fingerY, fingerZ, G.finger_width_m, G.finger_thickness_m, G.finger_depth_m);
+    this.box(instance + 2, m, 0, palmZ, G.finger_width_m, width + 2 * G.finger_thickness_m, G.palm_depth_m);
+    return instance + 3;
+  }
+
+  // Instance i: the unit box scaled to (sx, sy, sz) and centred at (0, y, z) of the grasp frame.
+  private box(i: number, m: Matrix4, y: number, z: number, sx: number, sy: number, sz: number): void {
+    tmpLocal.makeScale(sx, sy, sz).setPosition(0, y, z);
+    this.stable.setMatrixAt(i, tmpLocal.premultiply(m));
+    this.stable.setColorAt(i, tmpColor);
   }
 
   private instancedGrasps(capacity: number): InstancedMesh {
