@@ -1,9 +1,10 @@
 // The simulator's scene preview on generated scenes: the geometry's footprints hold each object's
 // true position and its meshes are world-frame, bounded and well formed; the camera is exactly an
-// episode's first view; a pick where the target's centre projects (through the returned camera)
-// returns the target, and the colour picture shows the target's red there; a pixel looking up
-// is nothing; pictures are PNGs of the asked size and the same scene gives the same bytes, from
-// any thread; bad input is 422, a missing robot model 503. Prints the timings it measured.
+// episode's first view, of the runner it is configured with; a pick where the target's centre
+// projects (through the returned camera) returns the target, and the colour picture shows the
+// target's red there; a pixel looking up is nothing; pictures are PNGs of the asked size and the
+// same scene gives the same bytes, from any thread; bad input is 422, a missing robot model 503.
+// Prints the timings it measured.
 #include <gtest/gtest.h>
 
 #include <zlib.h>
@@ -209,6 +210,31 @@ TEST(SimScenePreview, TheCameraIsAnEpisodesFirstView) {
   EXPECT_LT((T.linear() - first.T_W_C.linear()).norm(), 1e-9);
   EXPECT_NEAR(g["camera"]["base"]["x_m"].get<double>(), first.base_W.x_m, 1e-12);
   EXPECT_NEAR(g["camera"]["base"]["yaw_rad"].get<double>(), first.base_W.yaw_rad, 1e-12);
+}
+
+TEST(SimScenePreview, TheCameraIsTheFirstViewOfTheRunnerItIsConfiguredWith) {
+  SimScenePreviewConfig config;
+  config.runner.start_distance_m = 3.1;
+  SimScenePreview far(testModel(), config);
+  const sim::Scene scene = sceneOf(sim::SceneKind::Simple, 6);
+  const nlohmann::json g = nlohmann::json::parse(far.geometryJson(sim::sceneToJson(scene)));
+  experiments::EpisodeSpec spec;
+  spec.policy = "naive";
+  spec.seed = 6;
+  const experiments::EpisodeRunner runner(experiments::test::model(), nullptr, config.runner);
+  const auto session = runner.open(scene, spec);
+  core::StepSnapshot first;
+  ASSERT_TRUE(session->step(&first));
+  const Eigen::Isometry3d T = poseOf(g["camera"]["T_W_C"]);
+  EXPECT_LT((T.translation() - first.T_W_C.translation()).norm(), 1e-9);
+  EXPECT_LT((T.linear() - first.T_W_C.linear()).norm(), 1e-9);
+  const Eigen::Vector2d base(g["camera"]["base"]["x_m"].get<double>(), g["camera"]["base"]["y_m"].get<double>());
+  EXPECT_NEAR((base - scene.target_rough_box.center().head<2>()).norm(), 3.1, 1e-9);
+  // The default preview stands elsewhere: the setting reaches the camera.
+  const nlohmann::json near = nlohmann::json::parse(preview().geometryJson(sim::sceneToJson(scene)));
+  EXPECT_GT((poseOf(near["camera"]["T_W_C"]).translation() - T.translation()).norm(), 1.0);
+  config.runner.start_distance_m = 0.2;
+  EXPECT_THROW(SimScenePreview(testModel(), config), std::invalid_argument);
 }
 
 struct TargetPixel {

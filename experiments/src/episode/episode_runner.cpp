@@ -10,6 +10,7 @@
 
 #include "apm/experiments/build_commit.hpp"
 #include "apm/experiments/episode_loop.hpp"
+#include "apm/experiments/first_view.hpp"
 #include "apm/experiments/judge_config_json.hpp"
 #include "apm/io/config_json.hpp"
 #include "apm/robot/reachability_map.hpp"
@@ -19,6 +20,7 @@
 #include "apm/sim/scene_generator.hpp"
 #include "episode_config_json.hpp"
 #include "policy_factory.hpp"
+#include "robot_motion.hpp"
 #include "sim_robot.hpp"
 
 namespace apm::experiments {
@@ -37,6 +39,32 @@ core::Pose2 startPose(const core::Aabb& rough_W, const sim::Scene& scene, double
   if (away.norm() < 1e-9) away = Eigen::Vector2d::UnitX();
   const Eigen::Vector2d p = target + distance_m * away.normalized();
   return {p.x(), p.y(), std::atan2(-away.y(), -away.x())};
+}
+
+// A rough target an episode can start from (the start pose and the head aim at its centre).
+void checkRoughTarget(const core::Aabb& rough_W) {
+  if (!rough_W.min_m.allFinite() || !rough_W.max_m.allFinite() ||
+      !(rough_W.min_m.array() <= rough_W.max_m.array()).all())
+    throw std::invalid_argument("rough target: min_m must be finite and <= max_m on every axis");
+}
+
+// The simulated robot of an episode of a runner with `config`, before the judge's overrides.
+SimRobotConfig robotConfigOf(const EpisodeRunnerConfig& config) {
+  SimRobotConfig robot;
+  robot.grasp.arm_planner.time_budget_s = config.arm_plan_budget_s;
+  robot.depth_noise = config.depth_noise;
+  return robot;
+}
+
+// At rest at the start pose with the head on the rough target, as `motion` rests.
+FirstView firstViewOf(const robot::TiagoModel& model, const sim::Scene& scene,
+                      const core::Aabb& rough_W, double start_distance_m,
+                      const RobotMotionConfig& motion_config) {
+  const RobotMotion motion(model, motion_config);
+  FirstView view;
+  view.head = motion.restingState(startPose(rough_W, scene, start_distance_m), rough_W.center());
+  view.T_W_C = motion.cameraPose(view.head);
+  return view;
 }
 
 // The judge's overrides over its configuration; errors name "judge.<field>".
@@ -85,6 +113,14 @@ std::string EpisodeRunnerConfig::validate() const {
   if (!(arm_plan_budget_s > 0.0 && arm_plan_budget_s <= 60.0))
     err += "arm_plan_budget_s must be in (0, 60]; ";
   return err;
+}
+
+FirstView firstView(const robot::TiagoModel& model, const sim::Scene& scene,
+                    const core::Aabb& rough_W, const EpisodeRunnerConfig& config) {
+  if (const auto err = config.validate(); !err.empty())
+    throw std::invalid_argument("EpisodeRunnerConfig: " + err);
+  checkRoughTarget(rough_W);
+  return firstViewOf(model, scene, rough_W, config.start_distance_m, robotConfigOf(config).motion);
 }
 
 EpisodeRunner::EpisodeRunner(std::shared_ptr<const robot::TiagoModel> model,
@@ -159,9 +195,7 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
   auto s = std::make_unique<EpisodeSession::Impl>();
   s->spec = spec;
   s->rough_W = rough_target_W.value_or(scene.target_rough_box);
-  if (!s->rough_W.min_m.allFinite() || !s->rough_W.max_m.allFinite() ||
-      !(s->rough_W.min_m.array() <= s->rough_W.max_m.array()).all())
-    throw std::invalid_argument("rough target: min_m must be finite and <= max_m on every axis");
+  checkRoughTarget(s->rough_W);
   const Eigen::Vector3d target_W = s->rough_W.center();
 
   std::shared_ptr<const core::ReachabilitySource> reach;
@@ -171,9 +205,7 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
   s->built = makePolicy(spec, s->rough_W, reach, config_.max_views, exec, overrides.policy);
   const EpisodeRunnerConfig episode_config = withViewBudget(config_, s->built.max_views);
 
-  SimRobotConfig robot_config;
-  robot_config.grasp.arm_planner.time_budget_s = config_.arm_plan_budget_s;
-  robot_config.depth_noise = config_.depth_noise;
+  SimRobotConfig robot_config = robotConfigOf(config_);
   applyJudgeOverrides(overrides.judge, robot_config.grasp.judge);
   s->config_json = nlohmann::json{{"commit", buildCommit()},
                                   {"runner", toJson(episode_config)},
@@ -182,9 +214,10 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
                                   {"grasp_execution", toJson(robot_config.grasp)},
                                   {"policy", s->built.config}}
                        .dump();
-  s->robot = std::make_unique<SimRobot>(model_, reachability_, scene,
-                                        startPose(s->rough_W, scene, config_.start_distance_m),
-                                        target_W, spec.seed, robot_config);
+  const FirstView first = firstViewOf(*model_, scene, s->rough_W, config_.start_distance_m,
+                                      robot_config.motion);
+  s->robot = std::make_unique<SimRobot>(model_, reachability_, scene, first.head, spec.seed,
+                                        robot_config);
   s->loop = std::make_unique<EpisodeLoop>(
       *s->robot, *s->built.policy, target_W,
       EpisodeLoopConfig{episode_config.max_views, config_.back_off_m, spec.criterion});

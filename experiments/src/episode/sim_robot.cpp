@@ -16,21 +16,20 @@ const robot::TiagoModel& checkedModel(const std::shared_ptr<const robot::TiagoMo
 
 SimRobot::SimRobot(std::shared_ptr<const robot::TiagoModel> model,
                    std::shared_ptr<const robot::ReachabilityMap> reachability, sim::Scene scene,
-                   const core::Pose2& start_W, const Eigen::Vector3d& look_at_W,
-                   std::uint64_t seed, SimRobotConfig config)
+                   const robot::HeadBaseState& start, std::uint64_t seed, SimRobotConfig config)
     : model_(std::move(model)),
       reachability_(std::move(reachability)),
       scene_(std::move(scene)),
       config_(std::move(config)),
       renderer_(config_.camera),
       motion_(checkedModel(model_), config_.motion),
+      state_(start),
       // Own streams per purpose, derived from the episode seed.
       grasp_rng_(seed ^ 0x6772617370ULL),  // "grasp"
       noise_rng_(seed ^ 0x6e6f697365ULL) {  // "noise"
   if (const auto err = config_.grasp.validate(); !err.empty())
     throw std::invalid_argument("SimRobot: grasp: " + err);
   renderer_.setScene(sim::sceneWorldMesh(scene_));
-  state_ = motion_.restingState(start_W, look_at_W);
 }
 
 core::Observation SimRobot::observe() {

@@ -30,12 +30,11 @@ struct SimRobotConfig {
 
 class SimRobot final : public core::RobotPort {
  public:
-  // At rest at start_W with the head on look_at_W. The scene is copied. Throws
-  // std::invalid_argument for a missing model or an invalid config.
+  // At rest in `start` (an episode's first view: episode_runner.hpp's firstView). The scene is
+  // copied. Throws std::invalid_argument for a missing model or an invalid config.
   SimRobot(std::shared_ptr<const robot::TiagoModel> model,
            std::shared_ptr<const robot::ReachabilityMap> reachability, sim::Scene scene,
-           const core::Pose2& start_W, const Eigen::Vector3d& look_at_W, std::uint64_t seed,
-           SimRobotConfig config);
+           const robot::HeadBaseState& start, std::uint64_t seed, SimRobotConfig config);
 
   [[nodiscard]] core::Observation observe() override;
   core::MotionReport moveBase(const core::Pose2& base_W, const Eigen::Vector3d& look_at_W) override;

@@ -1,9 +1,10 @@
 #pragma once
 // The server's scene preview in the internal simulator (server::ScenePreview): a scene's geometry,
 // its head camera's colour and depth pictures (OSMesa) and what a pixel of them shows (a ray cast
-// against the true meshes). The camera is where an episode's first view puts it: the base
-// start_distance_m from the rough target along the scene's start bearing and facing it, the
-// nominal torso, the head pointed at the rough target's centre (pointHead on the TIAGo++ model).
+// against the true meshes). The camera is where an episode's first view puts it
+// (experiments::firstView, what the runner starts every episode from): the base at the runner's
+// start distance from the rough target along the scene's start bearing and facing it, the nominal
+// torso, the head pointed at the rough target's centre.
 //
 // Threads: OSMesa contexts belong to a thread, so pictures are drawn on one render thread that
 // owns all GL state (callers wait; at most max_pending pictures wait or run, one more is 503).
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "apm/core/camera.hpp"
+#include "apm/experiments/episode_runner.hpp"
 #include "apm/robot/tiago_model.hpp"
 #include "apm/server/scene_preview.hpp"
 
@@ -31,8 +33,9 @@ struct SimScenePreviewConfig {
   std::size_t max_pending = 8;            // pictures queued or drawn; one more -> 503
   std::size_t cached_scenes = 8;          // scenes whose meshes, camera and geometry are kept (LRU)
   std::size_t max_object_triangles = 3000;  // per object in the geometry; finer: vertex-clustered
-  double start_distance_m = 2.0;          // base from the rough target (the episode runner's)
-  double torso_m = 0.28;                  // the episode's nominal torso (camera at about 1.35 m)
+  // The runner whose first view the camera shows (experiments::firstView: its start distance,
+  // the robot's nominal torso); the server's runner has the default configuration.
+  experiments::EpisodeRunnerConfig runner;
   core::CameraConfig camera;              // the episodes' head camera (320x240, fx = fy = 230.5)
   double color_far_m = 30.0;              // the colour picture's far plane (depth keeps camera.far_m)
   [[nodiscard]] std::string validate() const;
