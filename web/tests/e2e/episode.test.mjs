@@ -1,10 +1,10 @@
 // Pick a target object in the run page's top view, start the episode, watch its steps arrive live
 // until it finishes, check the metrics shown against GET /api/episodes/{id}; then replay it with
 // the step slider and check each panel follows the step's log.
-import test, { after, before } from 'node:test';
+import test from 'node:test';
 import assert from 'node:assert/strict';
-import { Server } from '../support/server.mjs';
-import { launchBrowser, withPage } from '../support/browser.mjs';
+import { withPage } from '../support/browser.mjs';
+import { serverAndBrowser } from '../support/fixture.mjs';
 import {
   attr, clickWorld, insidePolygon, openRoute, poll, polygonCentre, readRecord, recordDom, setRange, text,
   tid, waitText,
@@ -14,18 +14,9 @@ const METRIC_KEYS = ['outcome', 'steps', 'views', 'base_distance_m', 'wall_s', '
 const ENDED = ['finished', 'stopped', 'error'];
 const MAX_VIEWS = 90;
 
-let server;
-let browser;
 let episodeId = null;  // the episode the first test ran, replayed by the second
 
-before(async () => {
-  server = await Server.start();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const env = serverAndBrowser();
 
 // A non-target object whose footprint centre is on it and on no other object (so a click there
 // picks it alone), the largest such.
@@ -76,11 +67,11 @@ function assertServerAimedAt(steps, geometry, object, centre) {
 }
 
 test('pick a target in the top view, run the episode live, metrics equal the API', { timeout: 120000 }, async () => {
-  await withPage(browser, server, 'episode-live', async (page) => {
+  await withPage(env.browser, env.server, 'episode-live', async (page) => {
     const responses = [];
     page.on('response', (r) => responses.push(r));
     await recordDom(page, { texts: ['episode-steps', 'episode-status'] });
-    await openRoute(page, server, '#/run');
+    await openRoute(page, env.server, '#/run');
 
     await tid(page, 'scene-kind').selectOption('complex');
     await tid(page, 'scene-seed').fill('7');
@@ -97,7 +88,7 @@ test('pick a target in the top view, run the episode live, metrics equal the API
     await poll('run-topview data-viewport', () => attr(page, 'run-topview', 'data-viewport'));
     await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 
-    const geometry = await server.get(geometryPath.slice(1));
+    const geometry = await env.server.get(geometryPath.slice(1));
     const { object, centre } = pickableObject(geometry);
     await clickWorld(page, 'run-topview', centre[0], centre[1]);
     await waitText(page, 'target-label', (t) => t === object.id, { timeoutMs: 10000 });
@@ -116,7 +107,7 @@ test('pick a target in the top view, run the episode live, metrics equal the API
     await page.waitForURL((url) => url.hash === `#/episode/${episodeId}`, { timeout: 15000 });
 
     await waitText(page, 'episode-status', (t) => ENDED.includes(t), { timeoutMs: 90000 });
-    const view = await server.get(`api/episodes/${episodeId}`);
+    const view = await env.server.get(`api/episodes/${episodeId}`);
     assert.equal(view.status, 'finished', `the episode ended ${view.status}: ${view.result?.detail}`);
     assert.ok(view.steps <= MAX_VIEWS, `${view.steps} steps, over the view budget ${MAX_VIEWS} sent`);
     assert.equal(await text(page, 'episode-status'), 'finished');
@@ -135,7 +126,7 @@ test('pick a target in the top view, run the episode live, metrics equal the API
     }
     assert.equal(await text(page, 'episode-outcome'), view.result.outcome);
 
-    const steps = await server.get(`api/episodes/${episodeId}/steps`);
+    const steps = await env.server.get(`api/episodes/${episodeId}/steps`);
     assertServerAimedAt(steps, geometry, object, centre);
   });
 });
@@ -161,12 +152,12 @@ async function assertStepShown(page, steps, index, offset) {
 
 test('replay the finished episode with the step slider', { timeout: 90000 }, async () => {
   assert.ok(episodeId, 'the live test did not create an episode');
-  await withPage(browser, server, 'episode-replay', async (page) => {
-    await openRoute(page, server, `#/episode/${episodeId}`);
+  await withPage(env.browser, env.server, 'episode-replay', async (page) => {
+    await openRoute(page, env.server, `#/episode/${episodeId}`);
     await page.reload();
     await tid(page, 'step-slider').waitFor();
     await waitText(page, 'episode-status', (t) => t === 'finished');
-    const steps = await server.get(`api/episodes/${episodeId}/steps`);
+    const steps = await env.server.get(`api/episodes/${episodeId}/steps`);
     assert.ok(steps.length >= 3, `only ${steps.length} steps to replay`);
     const slider = tid(page, 'step-slider');
     assert.equal(Number(await slider.getAttribute('max')), steps.length - 1, 'step-slider max is not the last step index');

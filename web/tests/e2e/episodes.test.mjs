@@ -1,9 +1,9 @@
 // The episodes list: episodes of several policies and outcomes (run over REST), the filters narrow
 // the rows to what GET /api/episodes answers for the same query, and a row opens its replay.
-import test, { after, before } from 'node:test';
+import test from 'node:test';
 import assert from 'node:assert/strict';
-import { Server } from '../support/server.mjs';
-import { launchBrowser, withPage } from '../support/browser.mjs';
+import { withPage } from '../support/browser.mjs';
+import { serverAndBrowser } from '../support/fixture.mjs';
 import { openRoute, poll, tid, waitText } from '../support/page.mjs';
 
 // Simple scenes: naive aborts and actpermoma succeeds on seed 0 (their sweep cells); the others
@@ -13,26 +13,20 @@ const RUNS = [
   { policy: 'breyer', seed: 2 }, { policy: 'naive', seed: 3 },
 ];
 
-let server;
-let browser;
 const ids = [];
 
-before(async () => {
-  server = await Server.start();
-  browser = await launchBrowser();
-  for (const { policy, seed } of RUNS)
-    ids.push((await server.post('api/episodes', { scene: { kind: 'simple', seed }, policy })).id);
-  for (const id of ids) await server.waitEpisode(id, ['finished', 'error'], 90000);
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
+const env = serverAndBrowser({
+  afterStart: async () => {
+    for (const { policy, seed } of RUNS)
+      ids.push((await env.server.post('api/episodes', { scene: { kind: 'simple', seed }, policy })).id);
+    for (const id of ids) await env.server.waitEpisode(id, ['finished', 'error'], 90000);
+  },
 });
 
 const rowIds = (page) => tid(page, 'episode-row').evaluateAll((rows) => rows.map((r) => r.dataset.id));
 
 async function expectedIds(query) {
-  const list = await server.get(`api/episodes?${new URLSearchParams({ ...query, limit: '500' })}`);
+  const list = await env.server.get(`api/episodes?${new URLSearchParams({ ...query, limit: '500' })}`);
   return list.episodes.map((e) => e.id).sort();
 }
 
@@ -65,11 +59,11 @@ async function setFilter(page, name, value) {
 
 test('filters narrow the rows to what the API returns; a row opens the replay', { timeout: 120000 }, async () => {
   const outcomes = new Set();
-  for (const id of ids) outcomes.add((await server.get(`api/episodes/${id}`)).result.outcome);
+  for (const id of ids) outcomes.add((await env.server.get(`api/episodes/${id}`)).result.outcome);
   assert.ok(outcomes.size >= 2, `the episodes have one outcome only: ${[...outcomes]}`);
 
-  await withPage(browser, server, 'episodes', async (page) => {
-    await openRoute(page, server, '#/episodes');
+  await withPage(env.browser, env.server, 'episodes', async (page) => {
+    await openRoute(page, env.server, '#/episodes');
     await assertRowsMatch(page, {});
     await waitText(page, 'episodes-total', (t) => new RegExp(`\\b${ids.length}\\b`).test(t));
 
@@ -95,7 +89,7 @@ test('filters narrow the rows to what the API returns; a row opens the replay', 
     const target = ids[1];
     await tid(page, 'episode-row').and(page.locator(`[data-id="${target}"]`)).click();
     await page.waitForURL((url) => url.hash === `#/episode/${target}`, { timeout: 15000 });
-    const view = await server.get(`api/episodes/${target}`);
+    const view = await env.server.get(`api/episodes/${target}`);
     await waitText(page, 'episode-status', (t) => t === view.status, { timeoutMs: 15000 });
     await tid(page, 'step-slider').waitFor({ timeout: 15000 });
   });

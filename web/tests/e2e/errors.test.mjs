@@ -1,22 +1,13 @@
 // Server errors show as messages naming what was wrong, and the page keeps working (no uncaught
 // page error: withPage fails on one).
-import test, { after, before } from 'node:test';
+import test from 'node:test';
 import assert from 'node:assert/strict';
-import { Server } from '../support/server.mjs';
-import { launchBrowser, withPage } from '../support/browser.mjs';
+import { withPage } from '../support/browser.mjs';
+import { serverAndBrowser } from '../support/fixture.mjs';
 import { openRoute, poll, tid } from '../support/page.mjs';
 
-let server;
-let browser;
 
-before(async () => {
-  server = await Server.start();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const env = serverAndBrowser();
 
 // Waits for an error-message whose text satisfies predicate; that text.
 async function waitError(page, what, predicate) {
@@ -40,8 +31,8 @@ async function assertPageWorks(page) {
 }
 
 test('a bad scene seed shows a message naming the seed, the server\'s error too', { timeout: 60000 }, async () => {
-  await withPage(browser, server, 'errors-scene-seed', async (page) => {
-    await openRoute(page, server, '#/run');
+  await withPage(env.browser, env.server, 'errors-scene-seed', async (page) => {
+    await openRoute(page, env.server, '#/run');
     // -1: the page may refuse it itself or pass the server's 422 on; either way the seed is named.
     await tid(page, 'scene-seed').fill('-1');
     await tid(page, 'scene-load').click();
@@ -62,8 +53,8 @@ test('a bad scene seed shows a message naming the seed, the server\'s error too'
 });
 
 test('an unknown episode shows a 404 message', { timeout: 60000 }, async () => {
-  await withPage(browser, server, 'errors-unknown-episode', async (page) => {
-    await openRoute(page, server, '#/episode/episode-999999');
+  await withPage(env.browser, env.server, 'errors-unknown-episode', async (page) => {
+    await openRoute(page, env.server, '#/episode/episode-999999');
     const message = await waitError(page, 'about episode-999999', (t) => t.includes('episode-999999'));
     assert.match(message, /404|not.found/i);
     await assertPageWorks(page);
@@ -71,8 +62,8 @@ test('an unknown episode shows a 404 message', { timeout: 60000 }, async () => {
 });
 
 test('a bad sweep override shows the 422 naming its field', { timeout: 60000 }, async () => {
-  await withPage(browser, server, 'errors-sweep-override', async (page) => {
-    await openRoute(page, server, '#/sweeps');
+  await withPage(env.browser, env.server, 'errors-sweep-override', async (page) => {
+    await openRoute(page, env.server, '#/sweeps');
     await tid(page, 'sweep-episodes').fill('1');
     await tid(page, 'sweep-overrides').fill('[{"quality_threshold": 7}]');
     const responsePromise = page.waitForResponse((r) => r.request().method() === 'POST' && new URL(r.url()).pathname === '/api/sweeps');
@@ -82,15 +73,15 @@ test('a bad sweep override shows the 422 naming its field', { timeout: 60000 }, 
     const message = await waitError(page, 'about quality_threshold', (t) => t.includes('quality_threshold'));
     assert.match(message, /422/);
     assert.equal(new URL(page.url()).hash, '#/sweeps', 'the page left the form after a refused sweep');
-    const sweeps = await server.get('api/sweeps');
+    const sweeps = await env.server.get('api/sweeps');
     assert.equal(sweeps.sweeps.length, 0, 'a refused sweep was queued');
     await assertPageWorks(page);
   });
 });
 
 test('malformed override JSON shows a message, not a crash', { timeout: 60000 }, async () => {
-  await withPage(browser, server, 'errors-sweep-json', async (page) => {
-    await openRoute(page, server, '#/sweeps');
+  await withPage(env.browser, env.server, 'errors-sweep-json', async (page) => {
+    await openRoute(page, env.server, '#/sweeps');
     await tid(page, 'sweep-overrides').fill('[{"quality_threshold": ');
     await tid(page, 'sweep-start').click();
     // Either way is a clear message: a shell error box, or the form's note beside the field.
@@ -100,7 +91,7 @@ test('malformed override JSON shows a message, not a crash', { timeout: 60000 },
       const note = (await field.count()) > 0 && (await field.isVisible()) ? await field.textContent() : '';
       return [...boxes, note].some((t) => /overrides|JSON/i.test(t ?? ''));
     }, { timeoutMs: 15000 });
-    assert.equal((await server.get('api/sweeps')).sweeps.length, 0, 'a sweep was queued from malformed overrides');
+    assert.equal((await env.server.get('api/sweeps')).sweeps.length, 0, 'a sweep was queued from malformed overrides');
     await assertPageWorks(page);
   });
 });

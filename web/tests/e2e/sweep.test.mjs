@@ -1,28 +1,18 @@
 // A sweep launched from the sweeps page (2 policies x 1 scene kind x 1 episode): its progress
 // reaches done == total, the results table has a row per policy, the charts are drawn, and the
 // CSV link downloads the results with their header.
-import test, { after, before } from 'node:test';
+import test from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { Server } from '../support/server.mjs';
-import { launchBrowser, withPage } from '../support/browser.mjs';
+import { withPage } from '../support/browser.mjs';
+import { serverAndBrowser } from '../support/fixture.mjs';
 import { attr, openRoute, poll, tid, waitText } from '../support/page.mjs';
 
 const POLICIES = ['naive', 'actpermoma'];
 const KIND = 'simple';
 
-let server;
-let browser;
 
-before(async () => {
-  server = await Server.start();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await server?.call('POST', 'api/stop');
-  await browser?.close();
-  await server?.stop();
-});
+const env = serverAndBrowser();
 
 // Checks exactly the wanted boxes among those whose data-testid starts with prefix.
 async function checkOnly(page, prefix, wanted) {
@@ -33,8 +23,8 @@ async function checkOnly(page, prefix, wanted) {
 }
 
 test('launch a sweep, watch it finish, read its table, charts and CSV', { timeout: 120000 }, async () => {
-  await withPage(browser, server, 'sweep', async (page) => {
-    await openRoute(page, server, '#/sweeps');
+  await withPage(env.browser, env.server, 'sweep', async (page) => {
+    await openRoute(page, env.server, '#/sweeps');
     await tid(page, 'sweep-start').waitFor();
     await checkOnly(page, 'sweep-policy-', POLICIES);
     await checkOnly(page, 'sweep-kind-', [KIND]);
@@ -60,7 +50,7 @@ test('launch a sweep, watch it finish, read its table, charts and CSV', { timeou
       return shownTotal === total && done === total;
     }, { timeoutMs: 90000, intervalMs: 200 });
     await waitText(page, 'sweep-status', (t) => t === 'finished', { timeoutMs: 15000 });
-    const view = await server.get(`api/sweeps/${sweepId}`);
+    const view = await env.server.get(`api/sweeps/${sweepId}`);
     assert.equal(view.status, 'finished');
     assert.equal(view.progress.done, total);
 
@@ -77,7 +67,7 @@ test('launch a sweep, watch it finish, read its table, charts and CSV', { timeou
     const drawn = await charts.evaluateAll((list) => list.map((e) => e.querySelectorAll('rect, path, line').length));
     assert.ok(drawn.every((n) => n > 0), `an empty chart: ${drawn}`);
 
-    const expectedCsv = await server.get(`api/sweeps/${sweepId}/results?format=csv`);
+    const expectedCsv = await env.server.get(`api/sweeps/${sweepId}/results?format=csv`);
     const [download] = await Promise.all([page.waitForEvent('download', { timeout: 15000 }), tid(page, 'sweep-csv').click()]);
     const csv = readFileSync(await download.path(), 'utf8');
     const header = csv.split('\n')[0];
