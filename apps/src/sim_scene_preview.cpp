@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
 #include <stdexcept>
 #include <utility>
 
@@ -12,6 +11,7 @@
 #include "apm/io/snapshot_json.hpp"
 #include "apm/server/api_error.hpp"
 #include "apm/sim/mesh_primitives.hpp"
+#include "gl_job_thread.hpp"
 #include "scene_mesh_ops.hpp"
 #include "sim_step_renderer_views.hpp"
 
@@ -186,29 +186,20 @@ std::string SimScenePreviewConfig::validate() const {
   return err;
 }
 
-struct SimScenePreview::Job {
-  std::shared_ptr<const Model> model;
-  std::string image;
-  int width_px = 0;
-  int height_px = 0;
-  std::promise<sim::RgbImage> done;
-};
-
 // What lives on the render thread: the colour renderer and the head camera's depth renderer.
 struct SimScenePreview::Worker {
   explicit Worker(const SimScenePreviewConfig& config) : config_(config) {}
 
-  sim::RgbImage draw(const Job& job) {
-    const Model& m = *job.model;
-    if (job.image == "depth") {
+  sim::RgbImage draw(const Model& m, const std::string& image, int width_px, int height_px) {
+    if (image == "depth") {
       render::Step first;
       first.T_W_C = m.first.T_W_C;
       first.base_W = m.first.head.base;
-      return render::drawDepth(r_, m.episode, first, job.width_px, job.height_px);
+      return render::drawDepth(r_, m.episode, first, width_px, height_px);
     }
     sim::DrawList d;
     d.triangles.push_back(m.episode.world);
-    return r_.color.render(scaledCamera(m.episode.camera, job.width_px, job.height_px, config_.color_far_m), m.first.T_W_C, d);
+    return r_.color.render(scaledCamera(m.episode.camera, width_px, height_px, config_.color_far_m), m.first.T_W_C, d);
   }
 
  private:
@@ -221,67 +212,15 @@ SimScenePreview::SimScenePreview(RobotModelSource model, SimScenePreviewConfig c
   if (!model_source_) throw std::invalid_argument("SimScenePreview: no robot model source");
   if (const std::string err = config_.validate(); !err.empty())
     throw std::invalid_argument(std::string("SimScenePreviewConfig: ").append(err));
-  std::promise<void> started;
-  std::future<void> ready = started.get_future();
-  thread_ = std::thread([this, &started] {
-    try {
-      worker_ = std::make_unique<Worker>(config_);
-    } catch (...) {
-      started.set_exception(std::current_exception());
-      return;
-    }
-    started.set_value();
-    loop();
-  });
-  try {
-    ready.get();
-  } catch (...) {
-    thread_.join();
-    throw;
-  }
+  thread_ = std::make_unique<GlJobThread>(GlJobThreadConfig{config_.max_pending, "preview", "pictures"},
+                                          [this] { worker_ = std::make_unique<Worker>(config_); },
+                                          [this] { worker_.reset(); });
 }
 
-SimScenePreview::~SimScenePreview() {
-  std::deque<std::shared_ptr<Job>> refused;
-  {
-    std::lock_guard lock(mutex_);
-    stopping_ = true;
-    refused.swap(queue_);
-  }
-  for (const auto& job : refused)
-    job->done.set_exception(std::make_exception_ptr(server::ApiError(503, "unavailable", "the preview is shutting down")));
-  cv_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
+// The thread goes first: it refuses what waits and destroys the worker on the render thread.
+SimScenePreview::~SimScenePreview() { thread_.reset(); }
 
-void SimScenePreview::loop() {
-  for (;;) {
-    std::shared_ptr<Job> job;
-    {
-      std::unique_lock lock(mutex_);
-      cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
-      if (queue_.empty()) break;  // stopping, nothing left
-      job = std::move(queue_.front());
-      queue_.pop_front();
-    }
-    sim::RgbImage img;
-    std::exception_ptr error;
-    try {
-      img = worker_->draw(*job);
-    } catch (...) {
-      error = std::current_exception();
-    }
-    {
-      std::lock_guard lock(mutex_);
-      --pending_;
-    }
-    if (error)
-      job->done.set_exception(error);
-    else
-      job->done.set_value(std::move(img));
-  }
-  worker_.reset();  // GL contexts are destroyed on the thread that made them
-}
+std::size_t SimScenePreview::pending() const { return thread_->pending(); }
 
 std::shared_ptr<const robot::TiagoModel> SimScenePreview::robotModel() {
   std::lock_guard lock(model_mutex_);
@@ -328,22 +267,9 @@ std::vector<std::uint8_t> SimScenePreview::cameraPng(const nlohmann::json& scene
                                                      int width_px, int height_px) {
   server::checkPreviewImage(image);
   server::checkPreviewSize(width_px, height_px);
-  auto job = std::make_shared<Job>();
-  job->model = model(scene);
-  job->image = image;
-  job->width_px = width_px;
-  job->height_px = height_px;
-  std::future<sim::RgbImage> result = job->done.get_future();
-  {
-    std::lock_guard lock(mutex_);
-    if (stopping_ || pending_ >= config_.max_pending)
-      throw server::ApiError(503, "unavailable",
-                             std::string("preview busy: ").append(std::to_string(pending_)).append(" pictures under way; try again"));
-    queue_.push_back(job);
-    ++pending_;
-  }
-  cv_.notify_one();
-  const sim::RgbImage img = result.get();  // rethrows the drawing's error
+  const std::shared_ptr<const Model> m = model(scene);
+  sim::RgbImage img;
+  thread_->run([&] { img = worker_->draw(*m, image, width_px, height_px); });
   return io::encodePng(img.width_px, img.height_px, io::PngColor::Rgb8, img.rgb);  // off the GL thread
 }
 

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <functional>
-#include <future>
 #include <list>
 #include <stdexcept>
 #include <string>
 
 #include "apm/io/png.hpp"
 #include "apm/server/api_error.hpp"
+#include "gl_job_thread.hpp"
 #include "sim_step_renderer_views.hpp"
 
 namespace apm::app {
@@ -19,13 +19,6 @@ std::string SimStepRendererConfig::validate() const {
   if (cached_episodes < 1 || cached_episodes > 64) err += "cached_episodes must be in [1, 64]; ";
   return err;
 }
-
-// The caller waits for `done`, so what `work` refers to outlives the job.
-struct SimStepRenderer::Job {
-  std::function<void(Worker&)> work;  // leaves its answer where the caller reads it
-  bool surface = false;               // counted as a surface, not a render
-  std::promise<void> done;
-};
 
 // Everything that lives on the render thread: the renderers (GL) and the episodes drawn lately.
 struct SimStepRenderer::Worker {
@@ -135,43 +128,13 @@ struct SimStepRenderer::Worker {
 SimStepRenderer::SimStepRenderer(SimStepRendererConfig config) : config_(config) {
   if (const std::string err = config_.validate(); !err.empty())
     throw std::invalid_argument(std::string("SimStepRendererConfig: ").append(err));
-  std::promise<void> started;
-  std::future<void> ready = started.get_future();
-  thread_ = std::thread([this, &started] {
-    try {
-      worker_ = std::make_unique<Worker>(config_.cached_episodes);
-    } catch (...) {
-      started.set_exception(std::current_exception());
-      return;
-    }
-    {
-      std::lock_guard lock(mutex_);
-      stats_.render_thread = std::this_thread::get_id();
-    }
-    started.set_value();
-    loop();
-  });
-  try {
-    ready.get();
-  } catch (...) {
-    thread_.join();
-    throw;
-  }
+  thread_ = std::make_unique<GlJobThread>(
+      GlJobThreadConfig{config_.max_pending, "renderer", "renders"},
+      [this] { worker_ = std::make_unique<Worker>(config_.cached_episodes); }, [this] { worker_.reset(); });
 }
 
-SimStepRenderer::~SimStepRenderer() {
-  std::deque<std::shared_ptr<Job>> refused;
-  {
-    std::lock_guard lock(mutex_);
-    stopping_ = true;
-    refused.swap(queue_);
-  }
-  for (const auto& job : refused)
-    job->done.set_exception(std::make_exception_ptr(
-        server::ApiError(503, "unavailable", "the renderer is shutting down")));
-  cv_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
+// The thread goes first: it refuses what waits and destroys the worker on the render thread.
+SimStepRenderer::~SimStepRenderer() { thread_.reset(); }
 
 std::vector<std::uint8_t> SimStepRenderer::renderPng(const server::RenderInput& input) {
   server::checkRenderInput(input);
@@ -187,67 +150,35 @@ server::StepSurface SimStepRenderer::surface(const server::StepInput& input) {
   return out;
 }
 
-void SimStepRenderer::run(std::function<void(Worker&)> work, bool surface) {
-  auto job = std::make_shared<Job>();
-  job->work = std::move(work);
-  job->surface = surface;
-  std::future<void> finished = job->done.get_future();
-  {
-    std::lock_guard lock(mutex_);
-    if (stopping_ || pending_ >= config_.max_pending) {
-      ++stats_.refused;
-      throw server::ApiError(503, "unavailable",
-                             std::string("renderer busy: ").append(std::to_string(pending_)).append(
-                                 " renders under way; try again"));
-    }
-    queue_.push_back(job);
-    ++pending_;
-  }
-  cv_.notify_one();
-  finished.get();  // rethrows the job's error (ApiError passes through)
-}
-
-void SimStepRenderer::loop() {
-  for (;;) {
-    std::shared_ptr<Job> job;
-    {
-      std::unique_lock lock(mutex_);
-      cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
-      if (queue_.empty()) break;  // stopping, nothing left
-      job = std::move(queue_.front());
-      queue_.pop_front();
-    }
-    std::exception_ptr error;
+void SimStepRenderer::run(const std::function<void(Worker&)>& work, bool surface) {
+  thread_->run([&] {
     try {
-      job->work(*worker_);
+      work(*worker_);
     } catch (...) {
-      error = std::current_exception();
+      count(surface, false);
+      throw;
     }
-    {
-      // Counted before the caller wakes, so its stats() sees this job.
-      std::lock_guard lock(mutex_);
-      --pending_;
-      if (!error) ++(job->surface ? stats_.surfaces : stats_.rendered);
-      stats_.tsdf_views_integrated = worker_->integrated_views;
-      stats_.surfaces_extracted = worker_->surfaces_extracted;
-      stats_.ran_on.insert(std::this_thread::get_id());
-    }
-    if (error)
-      job->done.set_exception(error);
-    else
-      job->done.set_value();
-  }
-  worker_.reset();  // GL contexts are destroyed on the thread that made them
+    count(surface, true);
+  });
 }
 
-std::size_t SimStepRenderer::pending() const {
-  std::lock_guard lock(mutex_);
-  return pending_;
+void SimStepRenderer::count(bool surface, bool ok) {
+  std::lock_guard lock(stats_mutex_);
+  if (ok) ++(surface ? stats_.surfaces : stats_.rendered);
+  stats_.tsdf_views_integrated = worker_->integrated_views;
+  stats_.surfaces_extracted = worker_->surfaces_extracted;
+  stats_.ran_on.insert(std::this_thread::get_id());
 }
+
+std::size_t SimStepRenderer::pending() const { return thread_->pending(); }
 
 SimStepRendererStats SimStepRenderer::stats() const {
-  std::lock_guard lock(mutex_);
-  return stats_;
+  const GlJobThreadStats t = thread_->stats();
+  std::lock_guard lock(stats_mutex_);
+  SimStepRendererStats out = stats_;
+  out.refused = t.refused;
+  out.render_thread = t.thread;
+  return out;
 }
 
 }  // namespace apm::app

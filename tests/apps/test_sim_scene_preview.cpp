@@ -3,20 +3,20 @@
 // episode's first view, of the runner it is configured with; a pick where the target's centre
 // projects (through the returned camera) returns the target, and the colour picture shows the
 // target's red there; a pixel looking up is nothing; pictures are PNGs of the asked size and the
-// same scene gives the same bytes, from any thread; bad input is 422, a missing robot model 503.
+// same scene gives the same bytes, from any thread; bad input is 422, a missing robot model and a
+// full picture queue 503.
 // Prints the timings it measured.
 #include <gtest/gtest.h>
 
-#include <zlib.h>
-
 #include <chrono>
-#include <cstring>
 #include <functional>
 #include <set>
 #include <iostream>
 #include <thread>
 
 #include "../episode/episode_test_util.hpp"
+#include "full_queue.hpp"
+#include "rgb_png.hpp"
 #include "apm/app/sim_scene_preview.hpp"
 #include "apm/io/snapshot_json.hpp"
 #include "apm/server/api_error.hpp"
@@ -26,52 +26,9 @@
 namespace apm::app {
 namespace {
 
-struct Image {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> rgb;
-  [[nodiscard]] Eigen::Vector3i at(int u, int v) const {
-    const std::size_t i = (std::size_t(v) * std::size_t(width) + std::size_t(u)) * 3u;
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
-
-std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
-  return (std::uint32_t(b[at]) << 24) | (std::uint32_t(b[at + 1]) << 16) | (std::uint32_t(b[at + 2]) << 8) |
-         std::uint32_t(b[at + 3]);
-}
-
-// Decodes the RGB8, filter-0 PNGs io::encodePng writes; fails the test on anything else.
-Image decodeRgbPng(const std::vector<std::uint8_t>& png) {
-  Image img;
-  const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (png.size() < 8 || std::memcmp(png.data(), signature, 8) != 0) {
-    ADD_FAILURE() << "not a PNG";
-    return img;
-  }
-  std::vector<std::uint8_t> idat;
-  for (std::size_t pos = 8; pos + 12 <= png.size();) {
-    const std::uint32_t len = be32(png, pos);
-    const std::string type(png.begin() + std::ptrdiff_t(pos + 4), png.begin() + std::ptrdiff_t(pos + 8));
-    const std::size_t data = pos + 8;
-    if (type == "IHDR") {
-      img.width = int(be32(png, data));
-      img.height = int(be32(png, data + 4));
-      EXPECT_EQ(png[data + 9], 2) << "colour type RGB";
-    } else if (type == "IDAT") {
-      idat.insert(idat.end(), png.begin() + std::ptrdiff_t(data), png.begin() + std::ptrdiff_t(data + len));
-    }
-    pos = data + len + 4;
-  }
-  const std::size_t row = std::size_t(img.width) * 3u;
-  std::vector<std::uint8_t> raw((row + 1) * std::size_t(img.height));
-  uLongf raw_len = raw.size();
-  EXPECT_EQ(uncompress(raw.data(), &raw_len, idat.data(), uLong(idat.size())), Z_OK);
-  for (int y = 0; y < img.height; ++y)
-    img.rgb.insert(img.rgb.end(), raw.begin() + std::ptrdiff_t(std::size_t(y) * (row + 1) + 1),
-                   raw.begin() + std::ptrdiff_t(std::size_t(y + 1) * (row + 1)));
-  return img;
-}
+using test::decodeRgbPng;
+using Image = test::RgbImage;
+using test::refusalWhileBusy;
 
 sim::Scene sceneOf(sim::SceneKind kind, std::uint64_t seed) {
   sim::SceneGenConfig c = experiments::EpisodeRunnerConfig{}.scene;  // the server's scenes
@@ -98,6 +55,25 @@ Eigen::Isometry3d poseOf(const nlohmann::json& j) {
                    .normalized().toRotationMatrix();
   T.translation() = vec3(j.at("position_m"));
   return T;
+}
+
+// The first step of an episode on `scene` (naive policy, no reachability map: the first view
+// does not depend on it).
+core::StepSnapshot firstStepOf(const sim::Scene& scene, std::uint64_t seed,
+                               const experiments::EpisodeRunnerConfig& runner_config = {}) {
+  experiments::EpisodeSpec spec;
+  spec.policy = "naive";
+  spec.seed = seed;
+  const experiments::EpisodeRunner runner(experiments::test::model(), nullptr, runner_config);
+  const auto session = runner.open(scene, spec);
+  core::StepSnapshot first;
+  EXPECT_TRUE(session->step(&first)) << "no first step";
+  return first;
+}
+
+void expectSamePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  EXPECT_LT((a.translation() - b.translation()).norm(), 1e-9);
+  EXPECT_LT((a.linear() - b.linear()).norm(), 1e-9);
 }
 
 // Where a world point lands in a w x h picture of the returned camera (scene_preview.hpp's rule).
@@ -197,17 +173,8 @@ TEST(SimScenePreview, FineMeshesAreClusteredUnderTheCap) {
 TEST(SimScenePreview, TheCameraIsAnEpisodesFirstView) {
   const sim::Scene scene = sceneOf(sim::SceneKind::Complex, 3);
   const nlohmann::json g = nlohmann::json::parse(preview().geometryJson(sim::sceneToJson(scene)));
-  experiments::EpisodeSpec spec;
-  spec.policy = "naive";
-  spec.seed = 3;
-  // No reachability map: the first view does not depend on it.
-  const experiments::EpisodeRunner runner(experiments::test::model(), nullptr);
-  const auto session = runner.open(scene, spec);
-  core::StepSnapshot first;
-  ASSERT_TRUE(session->step(&first));
-  const Eigen::Isometry3d T = poseOf(g["camera"]["T_W_C"]);
-  EXPECT_LT((T.translation() - first.T_W_C.translation()).norm(), 1e-9);
-  EXPECT_LT((T.linear() - first.T_W_C.linear()).norm(), 1e-9);
+  const core::StepSnapshot first = firstStepOf(scene, 3);
+  expectSamePose(poseOf(g["camera"]["T_W_C"]), first.T_W_C);
   EXPECT_NEAR(g["camera"]["base"]["x_m"].get<double>(), first.base_W.x_m, 1e-12);
   EXPECT_NEAR(g["camera"]["base"]["yaw_rad"].get<double>(), first.base_W.yaw_rad, 1e-12);
 }
@@ -218,16 +185,8 @@ TEST(SimScenePreview, TheCameraIsTheFirstViewOfTheRunnerItIsConfiguredWith) {
   SimScenePreview far(testModel(), config);
   const sim::Scene scene = sceneOf(sim::SceneKind::Simple, 6);
   const nlohmann::json g = nlohmann::json::parse(far.geometryJson(sim::sceneToJson(scene)));
-  experiments::EpisodeSpec spec;
-  spec.policy = "naive";
-  spec.seed = 6;
-  const experiments::EpisodeRunner runner(experiments::test::model(), nullptr, config.runner);
-  const auto session = runner.open(scene, spec);
-  core::StepSnapshot first;
-  ASSERT_TRUE(session->step(&first));
   const Eigen::Isometry3d T = poseOf(g["camera"]["T_W_C"]);
-  EXPECT_LT((T.translation() - first.T_W_C.translation()).norm(), 1e-9);
-  EXPECT_LT((T.linear() - first.T_W_C.linear()).norm(), 1e-9);
+  expectSamePose(T, firstStepOf(scene, 6, config.runner).T_W_C);
   const Eigen::Vector2d base(g["camera"]["base"]["x_m"].get<double>(), g["camera"]["base"]["y_m"].get<double>());
   EXPECT_NEAR((base - scene.target_rough_box.center().head<2>()).norm(), 3.1, 1e-9);
   // The default preview stands elsewhere: the setting reaches the camera.
@@ -378,6 +337,19 @@ TEST(SimScenePreview, BadInputIs422NamingTheFieldAndNoRobotModelIs503) {
   SimScenePreviewConfig bad;
   bad.max_pending = 0;
   EXPECT_THROW(SimScenePreview(testModel(), bad), std::invalid_argument);
+}
+
+TEST(SimScenePreview, AFullQueueOfPicturesIs503) {
+  SimScenePreviewConfig config;
+  config.max_pending = 1;
+  SimScenePreview p(testModel(), config);
+  const nlohmann::json s = sim::sceneToJson(sceneOf(sim::SceneKind::Complex, 5));
+  (void)p.geometryJson(s);  // the scene is kept: what holds the slot is drawing
+  const std::string refusal = refusalWhileBusy(
+      [&] { return p.pending(); }, [&](int) { (void)p.cameraPng(s, "color", 1920, 1080); },
+      [&] { (void)p.cameraPng(s, "depth", 64, 48); });
+  EXPECT_EQ(refusal, "preview busy: 1 pictures under way; try again");
+  EXPECT_EQ(p.pending(), 0u);
 }
 
 TEST(SimScenePreview, Timings) {

@@ -7,18 +7,19 @@
 // whether the TSDF was rebuilt step by step or at once, is cached, and is served by its route.
 #include <gtest/gtest.h>
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
+#include <functional>
 #include <thread>
 
 #include "../../apps/src/sim_step_renderer_views.hpp"
 #include "../../server/src/render_routes.hpp"
 #include "../episode/episode_test_util.hpp"
+#include "../server/route_checks.hpp"
+#include "full_queue.hpp"
+#include "rgb_png.hpp"
 #include "apm/app/sim_episode_backend.hpp"
 #include "apm/app/sim_step_renderer.hpp"
 #include "apm/core/mesh_distance.hpp"
@@ -30,55 +31,9 @@
 namespace apm::app {
 namespace {
 
-struct Image {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> rgb;
-  [[nodiscard]] Eigen::Vector3i at(int u, int v) const {
-    const std::size_t i = (std::size_t(v) * std::size_t(width) + std::size_t(u)) * 3u;
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
-
-std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
-  return (std::uint32_t(b[at]) << 24) | (std::uint32_t(b[at + 1]) << 16) | (std::uint32_t(b[at + 2]) << 8) |
-         std::uint32_t(b[at + 3]);
-}
-
-// Decodes the RGB8 PNGs io::encodePng writes (filter 0 rows); fails the test on anything else.
-Image decodeRgbPng(const std::vector<std::uint8_t>& png) {
-  Image img;
-  const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  EXPECT_GE(png.size(), 8u);
-  if (png.size() < 8 || std::memcmp(png.data(), signature, 8) != 0) {
-    ADD_FAILURE() << "not a PNG";
-    return img;
-  }
-  std::vector<std::uint8_t> idat;
-  for (std::size_t pos = 8; pos + 12 <= png.size();) {
-    const std::uint32_t len = be32(png, pos);
-    const std::string type(png.begin() + std::ptrdiff_t(pos + 4), png.begin() + std::ptrdiff_t(pos + 8));
-    const std::size_t data = pos + 8;
-    if (type == "IHDR") {
-      img.width = int(be32(png, data));
-      img.height = int(be32(png, data + 4));
-      EXPECT_EQ(png[data + 8], 8) << "bit depth";
-      EXPECT_EQ(png[data + 9], 2) << "colour type RGB";
-    } else if (type == "IDAT") {
-      idat.insert(idat.end(), png.begin() + std::ptrdiff_t(data), png.begin() + std::ptrdiff_t(data + len));
-    }
-    pos = data + len + 4;
-  }
-  const std::size_t row = std::size_t(img.width) * 3u;
-  std::vector<std::uint8_t> raw((row + 1) * std::size_t(img.height));
-  uLongf raw_len = raw.size();
-  EXPECT_EQ(uncompress(raw.data(), &raw_len, idat.data(), uLong(idat.size())), Z_OK);
-  EXPECT_EQ(raw_len, raw.size());
-  for (int y = 0; y < img.height; ++y)
-    img.rgb.insert(img.rgb.end(), raw.begin() + std::ptrdiff_t(std::size_t(y) * (row + 1) + 1),
-                   raw.begin() + std::ptrdiff_t(std::size_t(y + 1) * (row + 1)));
-  return img;
-}
+using test::decodeRgbPng;
+using Image = test::RgbImage;
+using test::refusalWhileBusy;
 
 // A short real episode, stepped by hand through the server's manager: its request, record and
 // snapshots as the render route hands them over.
@@ -244,29 +199,22 @@ TEST(SimStepRenderer, RequestsFromManyThreadsAllRunOnTheRenderThread) {
   EXPECT_NE(s.render_thread, std::this_thread::get_id());
 }
 
+// A slow render that holds a renderer's slot: the whole TSDF rebuilt at full size, for a fresh
+// cache entry every attempt.
+std::function<void(int)> slowRender(SimStepRenderer& r) {
+  return [&r](int attempt) {
+    server::RenderInput slow = episode().input("tsdf", 1920, 1080);
+    slow.episode_id = "slow" + std::to_string(attempt);
+    (void)r.renderPng(slow);
+  };
+}
+
 TEST(SimStepRenderer, AFullQueueIs503) {
   SimStepRenderer r(SimStepRendererConfig{1, 1});
-  bool saw_503 = false;
-  // A slow render (the whole TSDF rebuilt at full size) holds the one slot; a second is refused.
-  for (int attempt = 0; attempt < 5 && !saw_503; ++attempt) {
-    server::RenderInput slow = episode().input("tsdf", 1920, 1080);
-    slow.episode_id = "slow" + std::to_string(attempt);  // a fresh cache entry every time
-    const server::RenderInput other = episode().input("overview");
-    std::atomic<bool> done{false};
-    std::thread holder([&] {
-      (void)r.renderPng(slow);
-      done = true;
-    });
-    while (r.pending() == 0 && !done) std::this_thread::yield();
-    try {
-      (void)r.renderPng(other);
-    } catch (const server::ApiError& e) {
-      saw_503 = e.status() == 503;
-      EXPECT_NE(std::string(e.what()).find("renderer busy"), std::string::npos) << e.what();
-    }
-    holder.join();
-  }
-  EXPECT_TRUE(saw_503);
+  const server::RenderInput other = episode().input("overview");
+  const std::string refusal = refusalWhileBusy([&] { return r.pending(); }, slowRender(r),
+                                               [&] { (void)r.renderPng(other); });
+  EXPECT_EQ(refusal, "renderer busy: 1 renders under way; try again");
   EXPECT_GE(r.stats().refused, 1u);
   EXPECT_EQ(r.pending(), 0u);
   EXPECT_NO_THROW((void)r.renderPng(episode().input("overview")));  // free again
@@ -311,15 +259,18 @@ TEST(SimStepRenderer, BadInputIs422NamingTheField) {
   EXPECT_EQ(statusOf(r, episode().input("overview")), 200);  // the renderer goes on
 }
 
-TEST(SimStepRenderer, TheRouteServesItsPictures) {
+// The server's render routes over the real episode's manager and `renderer`.
+server::Router renderRoutesOver(const std::shared_ptr<SimStepRenderer>& renderer) {
   server::Router router;
-  auto renderer = std::make_shared<SimStepRenderer>();
   server::addRenderRoutes(router, episode().manager, renderer);
-  server::Request req;
-  req.method = "GET";
-  req.path = "/api/episodes/" + episode().id + "/render/ig.png";
-  req.query = {{"w", "320"}, {"h", "200"}, {"step", "1"}};
-  const server::Response res = router.dispatch(req, "");
+  return router;
+}
+
+TEST(SimStepRenderer, TheRouteServesItsPictures) {
+  auto renderer = std::make_shared<SimStepRenderer>();
+  const server::Router router = renderRoutesOver(renderer);
+  const server::Response res = server::test::dispatchGet(router, "/api/episodes/" + episode().id + "/render/ig.png",
+                                                         {{"w", "320"}, {"h", "200"}, {"step", "1"}});
   ASSERT_EQ(res.status, 200) << res.body;
   EXPECT_EQ(res.content_type, "image/png");
   const Image img = decodeRgbPng({res.body.begin(), res.body.end()});
@@ -444,34 +395,17 @@ TEST(SimStepRenderer, ASurfacePastTheLastStepIs422AndAFullQueueRefusesSurfacesTo
     EXPECT_EQ(e.status(), 422);
     EXPECT_EQ(e.field(), "step");
   }
-  bool saw_503 = false;
-  for (int attempt = 0; attempt < 5 && !saw_503; ++attempt) {
-    server::RenderInput slow = episode().input("tsdf", 1920, 1080);
-    slow.episode_id = "slow" + std::to_string(attempt);
-    std::atomic<bool> done{false};
-    std::thread holder([&] {
-      (void)r.renderPng(slow);
-      done = true;
-    });
-    while (r.pending() == 0 && !done) std::this_thread::yield();
-    try {
-      (void)r.surface(episode().input("tsdf"));
-    } catch (const server::ApiError& e) {
-      saw_503 = e.status() == 503;
-    }
-    holder.join();
-  }
-  EXPECT_TRUE(saw_503);
+  const server::StepInput other = episode().input("tsdf");
+  const std::string refusal = refusalWhileBusy([&] { return r.pending(); }, slowRender(r),
+                                               [&] { (void)r.surface(other); });
+  EXPECT_EQ(refusal, "renderer busy: 1 renders under way; try again");
 }
 
 TEST(SimStepRenderer, TheSurfaceRouteAnswersTheRenderersMesh) {
-  server::Router router;
   auto renderer = std::make_shared<SimStepRenderer>();
-  server::addRenderRoutes(router, episode().manager, renderer);
-  server::Request req;
-  req.method = "GET";
-  req.path = "/api/episodes/" + episode().id + "/surface.json";
-  const server::Response res = router.dispatch(req, "");
+  const server::Router router = renderRoutesOver(renderer);
+  const std::string path = "/api/episodes/" + episode().id + "/surface.json";
+  const server::Response res = server::test::dispatchGet(router, path);
   ASSERT_EQ(res.status, 200) << res.body;
   const auto j = nlohmann::json::parse(res.body);
   const server::StepSurface s = renderer->surface(episode().input("tsdf"));
@@ -483,10 +417,7 @@ TEST(SimStepRenderer, TheSurfaceRouteAnswersTheRenderersMesh) {
     EXPECT_NEAR(j["vertices_m"][i].get<double>(), s.vertices_m[i], 0.6e-4) << i;
     EXPECT_NEAR(j["normals"][i].get<double>(), s.normals[i], 0.6e-4) << i;
   }
-  req.query = {{"step", "99"}};
-  const server::Response past = router.dispatch(req, "");
-  EXPECT_EQ(past.status, 422);
-  EXPECT_EQ(nlohmann::json::parse(past.body)["error"]["field"], "step");
+  server::test::expectError(server::test::dispatchGet(router, path, {{"step", "99"}}), 422, "step");
   std::printf("surface.json of the last step: %zu bytes for %zu vertices, %zu triangles\n", res.body.size(),
               s.vertexCount(), s.triangleCount());
 }

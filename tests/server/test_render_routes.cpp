@@ -11,6 +11,7 @@
 
 #include "../../server/src/render_routes.hpp"
 #include "fake_backends.hpp"
+#include "route_checks.hpp"
 
 namespace apm::server {
 namespace {
@@ -65,23 +66,14 @@ struct RenderRoutes {
     return id;
   }
   Response get(const std::string& path, std::map<std::string, std::string> query = {}) const {
-    Request r;
-    r.method = "GET";
-    r.path = path;
-    r.query = std::move(query);
-    return router.dispatch(r, "");
+    return test::dispatchGet(router, path, std::move(query));
   }
   ApiContext context;
   std::shared_ptr<FakeStepRenderer> renderer;
   Router router;
 };
 
-void expectError(const Response& r, int status, const std::string& field) {
-  EXPECT_EQ(r.status, status) << r.body;
-  EXPECT_EQ(r.content_type, "application/json");
-  const auto j = nlohmann::json::parse(r.body);
-  EXPECT_EQ(j["error"].value("field", ""), field) << r.body;
-}
+using test::expectError;
 
 TEST(RenderRoutes, DrawsTheLastStepAt640x480ByDefault) {
   RenderRoutes s;
@@ -164,15 +156,7 @@ TEST(RenderRoutes, TheDocumentListsTheRoute) {
   RenderRoutes s;
   nlohmann::json paths = nlohmann::json::object();
   documentRenderRoutes(paths);
-  std::vector<std::pair<std::string, std::string>> documented;
-  for (const auto& [path, methods] : paths.items())
-    for (const auto& [method, op] : methods.items()) {
-      std::string upper = method;
-      for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-      documented.emplace_back(upper, path);
-      EXPECT_TRUE(op.contains("responses"));
-    }
-  EXPECT_EQ(documented, s.router.routes());
+  EXPECT_EQ(test::documentedRoutes(paths), s.router.routes());
   const auto& params = paths["/api/episodes/{id}/render/{view}"]["get"]["parameters"];
   ASSERT_EQ(params.size(), 5u);
   EXPECT_EQ(params[1]["schema"]["enum"].size(), renderViews().size());
@@ -230,12 +214,8 @@ TEST(RenderRoutes, WithoutARendererTheRouteIs501AndWithoutEpisodesItIsRefused) {
   EXPECT_THROW(addRenderRoutes(router, nullptr, std::make_shared<FakeStepRenderer>()),
                std::invalid_argument);
   addRenderRoutes(router, c.episodes, nullptr);
-  Request r;
-  r.method = "GET";
-  r.path = "/api/episodes/episode-1/render/overview.png";
-  EXPECT_EQ(router.dispatch(r, "").status, 501);
-  r.path = "/api/episodes/episode-1/surface.json";
-  EXPECT_EQ(router.dispatch(r, "").status, 501);
+  EXPECT_EQ(test::dispatchGet(router, "/api/episodes/episode-1/render/overview.png").status, 501);
+  EXPECT_EQ(test::dispatchGet(router, "/api/episodes/episode-1/surface.json").status, 501);
 }
 
 }  // namespace

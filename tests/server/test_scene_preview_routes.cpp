@@ -12,6 +12,7 @@
 
 #include "../../server/src/scene_preview_routes.hpp"
 #include "fake_backends.hpp"
+#include "route_checks.hpp"
 
 namespace apm::server {
 namespace {
@@ -52,11 +53,7 @@ struct PreviewRoutes {
     scene_id = context.scenes->create("complex", 7).id;
   }
   Response get(const std::string& path, std::map<std::string, std::string> query = {}) const {
-    Request r;
-    r.method = "GET";
-    r.path = path;
-    r.query = std::move(query);
-    return router.dispatch(r, "");
+    return test::dispatchGet(router, path, std::move(query));
   }
   ApiContext context;
   std::shared_ptr<FakeScenePreview> preview;
@@ -64,12 +61,7 @@ struct PreviewRoutes {
   std::string scene_id;
 };
 
-void expectError(const Response& r, int status, const std::string& field) {
-  EXPECT_EQ(r.status, status) << r.body;
-  EXPECT_EQ(r.content_type, "application/json");
-  const auto j = nlohmann::json::parse(r.body);
-  EXPECT_EQ(j["error"].value("field", ""), field) << r.body;
-}
+using test::expectError;
 
 TEST(ScenePreviewRoutes, GeometryPassesTheScenesJsonThrough) {
   PreviewRoutes s;
@@ -148,29 +140,18 @@ TEST(ScenePreviewRoutes, WithoutAPreviewEveryRouteIs501AndWithoutScenesTheyAreRe
                std::invalid_argument);
   addScenePreviewRoutes(router, c.scenes, nullptr);
   const std::string id = c.scenes->create("simple", 1).id;
-  for (const std::string path : {"/geometry", "/camera/color.png", "/pick"}) {
-    Request r;
-    r.method = "GET";
-    r.path = "/api/scenes/" + id + path;
-    expectError(router.dispatch(r, ""), 501, "");
-  }
+  for (const std::string path : {"/geometry", "/camera/color.png", "/pick"})
+    expectError(test::dispatchGet(router, "/api/scenes/" + id + path), 501, "");
 }
 
 TEST(ScenePreviewRoutes, TheDocumentListsTheRoutes) {
   PreviewRoutes s;
   nlohmann::json paths = nlohmann::json::object();
   documentScenePreviewRoutes(paths);
-  std::set<std::pair<std::string, std::string>> documented;
-  for (const auto& [path, methods] : paths.items())
-    for (const auto& [method, op] : methods.items()) {
-      std::string upper = method;
-      for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      documented.emplace(upper, path);
-      EXPECT_TRUE(op.contains("responses"));
-      EXPECT_TRUE(op["responses"].contains("501")) << path;
-    }
+  using Routes = std::set<std::pair<std::string, std::string>>;
+  const auto documented = test::documentedRoutes(paths, {"501"});
   const auto served = s.router.routes();
-  EXPECT_EQ(documented, (std::set<std::pair<std::string, std::string>>(served.begin(), served.end())));
+  EXPECT_EQ(Routes(documented.begin(), documented.end()), Routes(served.begin(), served.end()));
   const auto& camera = paths["/api/scenes/{id}/camera/{image}"]["get"]["parameters"];
   ASSERT_EQ(camera.size(), 4u);
   EXPECT_EQ(camera[1]["schema"]["enum"], (nlohmann::json{"color.png", "depth.png"}));

@@ -10,16 +10,13 @@
 // owns all GL state (callers wait; at most max_pending pictures wait or run, one more is 503).
 // Geometry and picks need no GL and run on the caller's thread. Per scene (the last few, keyed by
 // the scene's JSON text) the preview keeps the world meshes, the camera and the geometry text.
-#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <list>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "apm/core/camera.hpp"
@@ -28,6 +25,8 @@
 #include "apm/server/scene_preview.hpp"
 
 namespace apm::app {
+
+class GlJobThread;
 
 struct SimScenePreviewConfig {
   std::size_t max_pending = 8;            // pictures queued or drawn; one more -> 503
@@ -59,27 +58,22 @@ class SimScenePreview final : public server::ScenePreview {
                                                     int width_px, int height_px) override;
   [[nodiscard]] nlohmann::json pick(const nlohmann::json& scene, const server::PreviewPixel& pixel) override;
 
+  [[nodiscard]] std::size_t pending() const;  // pictures queued or drawing
+
   struct Model;  // one scene as the preview keeps it (sim_scene_preview.cpp)
 
  private:
-  struct Job;
   struct Worker;
   [[nodiscard]] std::shared_ptr<const robot::TiagoModel> robotModel();
   [[nodiscard]] std::shared_ptr<const Model> model(const nlohmann::json& scene);
-  void loop();
 
   RobotModelSource model_source_;
   SimScenePreviewConfig config_;
   std::mutex model_mutex_;  // the robot model and the scene cache
   std::shared_ptr<const robot::TiagoModel> robot_;
   std::list<std::shared_ptr<const Model>> cache_;  // most recent first
-  std::mutex mutex_;        // the render queue
-  std::condition_variable cv_;
-  std::deque<std::shared_ptr<Job>> queue_;
-  std::size_t pending_ = 0;  // queued + drawing
-  bool stopping_ = false;
-  std::unique_ptr<Worker> worker_;  // made and used on the render thread only
-  std::thread thread_;
+  std::unique_ptr<Worker> worker_;  // made, used and destroyed on the render thread only
+  std::unique_ptr<GlJobThread> thread_;
 };
 
 }  // namespace apm::app

@@ -8,10 +8,8 @@
 // surface extracted from it (the last few episodes), so stepping through an episode's tsdf view
 // or surface integrates one depth image per step, and asking again for the same surface
 // extracts nothing.
-#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -22,6 +20,8 @@
 #include "apm/server/step_renderer.hpp"
 
 namespace apm::app {
+
+class GlJobThread;
 
 struct SimStepRendererConfig {
   std::size_t max_pending = 8;      // renders queued or running; one more -> 503
@@ -59,21 +59,17 @@ class SimStepRenderer final : public server::StepRenderer {
   [[nodiscard]] SimStepRendererStats stats() const;
 
  private:
-  struct Job;
   struct Worker;
-  // Queues `work` for the render thread and waits for it (503 when the queue is full).
-  void run(std::function<void(Worker&)> work, bool surface);
-  void loop();
+  // Runs `work` on the render thread and waits for it (503 when the queue is full).
+  void run(const std::function<void(Worker&)>& work, bool surface);
+  // Counts a job that ended (on the render thread, before its caller wakes).
+  void count(bool surface, bool ok);
 
   SimStepRendererConfig config_;
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<std::shared_ptr<Job>> queue_;
-  std::size_t pending_ = 0;  // queued + running
-  bool stopping_ = false;
-  SimStepRendererStats stats_;
-  std::unique_ptr<Worker> worker_;  // made and used on the render thread only
-  std::thread thread_;
+  mutable std::mutex stats_mutex_;
+  SimStepRendererStats stats_;      // all but refused and render_thread, which thread_ keeps
+  std::unique_ptr<Worker> worker_;  // made, used and destroyed on the render thread only
+  std::unique_ptr<GlJobThread> thread_;
 };
 
 }  // namespace apm::app
