@@ -12,6 +12,7 @@
 #include "apm/server/api.hpp"
 #include "apm/server/http_server.hpp"
 #include "fake_backends.hpp"
+#include "route_checks.hpp"
 #include "http_client.hpp"
 
 namespace apm::server {
@@ -232,14 +233,9 @@ TEST(ApiDocument, ListsExactlyTheRoutesTheRouterServes) {
   const ApiContext context = test::testContext();
   const auto router = makeApiRouter(context);
   const nlohmann::json doc = openApiDocument(context.info);
-  std::set<std::pair<std::string, std::string>> documented, served;
-  for (const auto& [path, ops] : doc["paths"].items())
-    for (const auto& [method, op] : ops.items()) {
-      std::string upper = method;
-      for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      documented.insert({upper, path});
-      EXPECT_TRUE(op.contains("responses")) << method << " " << path;
-    }
+  const auto listed = test::documentedRoutes(doc["paths"]);
+  const std::set<std::pair<std::string, std::string>> documented(listed.begin(), listed.end());
+  std::set<std::pair<std::string, std::string>> served;
   for (const auto& route : router->routes()) served.insert(route);
   EXPECT_EQ(documented, served);
 }
