@@ -1,7 +1,7 @@
 // The episode page (#/episode/<id>): a running episode drawn step by step as the server sends
 // it, a finished one replayed with the step slider; every panel shows the slider's step.
 import './episode.css';
-import { api, type EpisodeView, type StepSnapshot } from '../api';
+import { api, type StepSnapshot } from '../api';
 import { el } from '../dom';
 import type { Route, Unmount } from '../main';
 import { showError } from '../notify';
@@ -11,6 +11,7 @@ import { Episode3D } from '../views/episode_3d';
 import { EpisodeFeed } from '../views/episode_feed';
 import { EpisodeHeader } from '../views/episode_header';
 import { EpisodeTopView } from '../views/episode_topview';
+import { setData, setText } from '../views/episode_dom';
 import { decisionText, isActive } from '../views/episode_words';
 import { MetricsPanel } from '../views/metrics_panel';
 import { RendersPanel } from '../views/renders_panel';
@@ -23,13 +24,19 @@ export function mount(root: HTMLElement, route: Route): Unmount {
     root.append(el('p', { class: 'muted' }, 'No episode given: open one from ', el('a', { href: '#/episodes' }, 'Episodes'), '.'));
     return () => {};
   }
-  // ?view3d=off opens without the 3D view (a machine without a GPU draws it in software).
-  const page = new EpisodePage(id, route.query.get('view3d') !== 'off');
+  // ?view3d=off opens without the 3D view (a machine without a GPU draws it in software);
+  // ?view3d=continuous draws it every frame rather than on change (the benchmark compares them).
+  const view3d = route.query.get('view3d');
+  const page = new EpisodePage(id, view3d !== 'off', view3d === 'continuous');
   root.append(page.element);
   page.start();
   return () => page.dispose();
 }
 
+// Every change (a live step, a refetch, a new view, a slider move) only marks what changed; the
+// panels are drawn at most once per animation frame, at the step the slider says (the newest one
+// while it follows). Live steps that come faster than frames are kept (the steps, the count) but
+// not drawn: only the newest of them is, and only it counts as drawn for the latency probe.
 class EpisodePage {
   readonly element: HTMLElement;
   private readonly header: EpisodeHeader;
@@ -42,16 +49,24 @@ class EpisodePage {
   private readonly decision = el('div', { class: 'ep-decision', 'data-testid': 'step-decision' }, 'no step yet');
   private readonly feed: EpisodeFeed;
   private sceneId: string | null = null;
-  private index = -1;
+  private index = -1;          // the step drawn last
+  private stepsShown: StepSnapshot[] | null = null;  // the array drawn last (a refetch replaces it)
+  private viewChanged = true;  // a view came since the last draw
+  private newestLive: { index: number; sentUnixMs?: number } | null = null;  // not drawn yet
+  private frame = 0;
   private disposed = false;
 
-  constructor(id: string, with3d: boolean) {
-    this.header = new EpisodeHeader(id, (view) => this.feed.applyView(view), () => this.feed.fetchSteps());
-    this.view3d = new Episode3D(id, with3d);
+  constructor(id: string, with3d: boolean, continuous3d: boolean) {
+    this.header = new EpisodeHeader(id, {
+      onView: (view) => this.feed.applyView(view),
+      onStepped: () => this.feed.fetchSteps(),
+      onStopped: () => this.feed.awaitEnd(),
+    });
+    this.view3d = new Episode3D(id, with3d, continuous3d);
     this.renders = new RendersPanel(id);
-    this.slider = new StepSlider((i) => this.showStep(i));
+    this.slider = new StepSlider(() => this.requestDraw());
     this.feed = new EpisodeFeed(id, {
-      onView: (view) => this.viewChanged(view),
+      onView: () => { this.viewChanged = true; this.requestDraw(); },
       onSteps: (steps, appended) => this.stepsChanged(steps, appended),
     });
     this.element = this.layout();
@@ -63,6 +78,7 @@ class EpisodePage {
 
   dispose(): void {
     this.disposed = true;
+    if (this.frame) cancelAnimationFrame(this.frame);
     this.feed.dispose();
     this.slider.dispose();
     this.renders.dispose();
@@ -83,47 +99,56 @@ class EpisodePage {
       panel('ep-renders', null, this.renders.element));
   }
 
-  private viewChanged(view: EpisodeView): void {
-    this.header.show(view, this.feed.steps.length);
-    this.metrics.show(view);
-    const sceneId = view.labels?.scene_id;
-    if (sceneId && sceneId !== this.sceneId) void this.loadScene(sceneId);
-    // The end (or a stop) turns live frames into fetched renders of the step shown.
-    if (this.index >= 0) this.renders.show(this.index, this.liveFollowing());
-  }
-
   private stepsChanged(steps: StepSnapshot[], appended: { sentUnixMs?: number } | null): void {
-    // The slider still knows the old count: at its end means the person did not move it back.
-    const follow = this.slider.atEnd();
-    const index = follow ? steps.length - 1 : Math.min(this.index, steps.length - 1);
-    if (appended && !follow) {
-      this.slider.set(steps.length, index);  // the slider grows; the step shown stays
-      this.header.show(this.feed.view, steps.length);
-      return;
-    }
-    this.slider.set(steps.length, index);
-    this.showStep(index);
-    if (appended) recordStepDrawn(appended.sentUnixMs);
+    this.newestLive = appended ? { index: steps.length - 1, sentUnixMs: appended.sentUnixMs } : null;
+    this.requestDraw();
   }
 
-  // Every panel to step `index` (the 3D surface and the renders follow when they arrive).
-  private showStep(index: number): void {
+  private requestDraw(): void {
+    if (this.frame || this.disposed) return;
+    this.frame = requestAnimationFrame(() => {
+      this.frame = 0;
+      if (!this.disposed) this.draw();
+    });
+  }
+
+  private draw(): void {
     const steps = this.feed.steps;
+    const view = this.feed.view;
+    if (this.viewChanged && view) {
+      this.viewChanged = false;
+      this.metrics.show(view);
+      const sceneId = view.labels?.scene_id;
+      if (sceneId && sceneId !== this.sceneId) void this.loadScene(sceneId);
+    }
+    // The slider still knows the count drawn last: at its end means the person did not move it back.
+    const index = this.slider.atEnd() ? steps.length - 1 : Math.min(this.slider.current(), steps.length - 1);
+    this.slider.set(steps.length, index);
+    this.header.show(view, steps.length);
+    if (index !== this.index || steps !== this.stepsShown) this.showStep(steps, index);
+    this.renders.show(index, this.liveFollowing(index));
+    // The probe counts a live step as drawn only when it is the one on screen now; the ones that
+    // came and went between two frames (or while the person looked at an older step) are not.
+    const live = this.newestLive;
+    this.newestLive = null;
+    if (live && live.index === index) recordStepDrawn(live.sentUnixMs);
+  }
+
+  // The step's panels (the 3D surface and the renders follow when they arrive).
+  private showStep(steps: StepSnapshot[], index: number): void {
     this.index = index;
+    this.stepsShown = steps;
     const s: StepSnapshot | undefined = steps[index];
     this.topview.show(steps, index);
     this.timing.show(s);
-    this.decision.textContent = decisionText(s);
-    this.decision.dataset.kind = s?.decision.kind ?? '';
-    this.header.show(this.feed.view, steps.length);
-    if (!s) return;
-    this.view3d.show(index, s);
-    this.renders.show(index, this.liveFollowing());
+    setText(this.decision, decisionText(s));
+    setData(this.decision, 'kind', s?.decision.kind ?? '');
+    if (s) this.view3d.show(index, s);
   }
 
   // The episode runs and its newest step is on screen: renders come as live frames.
-  private liveFollowing(): boolean {
-    return isActive(this.feed.view?.status) && this.index === this.feed.steps.length - 1;
+  private liveFollowing(index: number): boolean {
+    return isActive(this.feed.view?.status) && index === this.feed.steps.length - 1;
   }
 
   private async loadScene(sceneId: string): Promise<void> {

@@ -1,7 +1,8 @@
 // The episode's 3D view: the View3D with the TSDF surface of the step shown, fetched per step
-// (cached; one request at a time, the newest wanted step next) so the step's paths, views and
-// grasps draw at once and the surface follows when it arrives. It can be switched off (a
-// software-rendered WebGL frame can hold the page for a while); without WebGL it is a note.
+// drawn (cached; one request at a time, the newest wanted step next) so the step's paths, views and
+// grasps draw at once and the surface follows when it arrives. It draws only frames in which
+// something changed. It can be switched off (a software-rendered WebGL frame can hold the page
+// for a while); without WebGL it is a note.
 import { api } from '../api';
 import { el } from '../dom';
 import { showError } from '../notify';
@@ -10,6 +11,8 @@ import type { StepSnapshot } from '../api';
 import { View3D, type Surface } from './view3d';
 
 const MAX_CACHED_SURFACES = 64;  // a long episode's meshes would otherwise pile up
+const MIN_STEP_INTERVAL_MS = 200;  // the 3D view draws at most 5 new steps per second (the player: 4)
+const HOLD_SHARE = 0.25;           // ... and holds the page up at most this share of the time
 
 export class Episode3D {
   readonly element: HTMLElement;
@@ -23,13 +26,17 @@ export class Episode3D {
   private loading = false;
   private surfacesOff = false;  // the server has no renderer: stop asking
   private lastError = '';
+  private lastDrawMs = -Infinity;      // performance.now() of the last step drawn
+  private drawnStep = -1;
+  private timer: number | null = null;  // a step waiting for MIN_STEP_INTERVAL_MS
   private disposed = false;
 
-  constructor(private readonly episodeId: string, on: boolean) {
+  // continuous: draw every frame (for comparison) rather than only frames with a change.
+  constructor(private readonly episodeId: string, on: boolean, private readonly continuous = false) {
     this.toggle.checked = on;
     this.toggle.addEventListener('change', () => this.enable(this.toggle.checked));
     this.element = el('div', { class: 'ep-3d-body' },
-      el('label', { class: 'ep-3d-toggle', title: 'the 3D view draws continuously; without a GPU that costs the page time' },
+      el('label', { class: 'ep-3d-toggle', title: 'without a GPU the 3D view is drawn in software, which costs the page time' },
         this.toggle, 'show the 3D view'),
       this.host);
     this.enable(on);
@@ -40,9 +47,31 @@ export class Episode3D {
     this.view?.setScene(geometry);
   }
 
+  // A step sooner than MIN_STEP_INTERVAL_MS after the last (longer when the last 3D frame held
+  // the page up: HOLD_SHARE) waits for the rest of that time, the newest winning: without GPU
+  // compositing each WebGL frame is read back at the page's next commit, which waits for the
+  // (software) GPU process to finish it, so every 3D frame holds up the whole page; and a person
+  // cannot follow 60 steps a second in 3D anyway. The surface of the step drawn is drawn as
+  // soon as it comes.
   show(step: number, snapshot: StepSnapshot): void {
     this.shown = { step, snapshot };
     if (!this.view) return;
+    const intervalMs = Math.max(MIN_STEP_INTERVAL_MS, this.view.lastFrameHoldMs / HOLD_SHARE);
+    const waitMs = this.lastDrawMs + intervalMs - performance.now();
+    if (waitMs <= 0) this.drawShown();
+    else this.timer ??= window.setTimeout(() => {
+      this.timer = null;
+      this.drawShown();
+    }, waitMs);
+  }
+
+  // The View3D draws it on its next animation frame: not in the page's frame that draws the 2D
+  // panels, whose commit would otherwise wait for the 3D frame (they show a step first, it follows).
+  private drawShown(): void {
+    if (!this.view || !this.shown || this.disposed) return;
+    const { step, snapshot } = this.shown;
+    this.lastDrawMs = performance.now();
+    this.drawnStep = step;
     const surface = this.surfaces.get(step) ?? null;
     this.view.setStep(snapshot, surface);
     if (!surface && !this.surfacesOff) {
@@ -53,6 +82,7 @@ export class Episode3D {
 
   dispose(): void {
     this.disposed = true;
+    if (this.timer !== null) clearTimeout(this.timer);
     this.view?.dispose();
     this.view = null;
   }
@@ -67,7 +97,7 @@ export class Episode3D {
       return;
     }
     try {
-      this.view = new View3D(this.host);
+      this.view = new View3D(this.host, { continuous: this.continuous });
     } catch (err) {
       this.host.classList.add('off');
       this.host.append(el('p', { class: 'muted ep-view3d-note' }, err instanceof Error ? err.message : String(err)));
@@ -88,7 +118,7 @@ export class Episode3D {
         this.surfaces.set(step, s);
         if (this.surfaces.size > MAX_CACHED_SURFACES) this.surfaces.delete(this.surfaces.keys().next().value!);
         this.lastError = '';
-        if (this.shown?.step === step && this.view) this.view.setStep(this.shown.snapshot, s);
+        if (this.shown?.step === step && this.drawnStep === step) this.view?.setStep(this.shown.snapshot, s);
       } catch (err) {
         this.reportOnce(err, step);
       }

@@ -14,6 +14,8 @@ export interface FeedHandlers {
 }
 
 const VIEW_REFRESH_MS = 1000;  // while running, the view (status, growing result) at most this often
+const END_POLL_MS = 250;        // after a stop: the view is refetched this often until it has ended
+const END_POLL_MAX_MS = 30000;  // ... for at most this long (a stuck worker: the page stops asking)
 
 export class EpisodeFeed {
   steps: StepSnapshot[] = [];
@@ -63,6 +65,11 @@ export class EpisodeFeed {
     return this.stepsFetch;
   }
 
+  // The steps after the end: a refetch that was under way may have been answered before it.
+  private fetchFinalSteps(): Promise<void> {
+    return this.stepsFetch ? this.stepsFetch.then(() => this.fetchSteps()) : this.fetchSteps();
+  }
+
   private async loadSteps(): Promise<void> {
     this.fetching = true;
     try {
@@ -86,10 +93,27 @@ export class EpisodeFeed {
     if (!this.disposed) this.setView(view, ++this.viewSeq);
   }
 
+  // An ended episode never becomes active again: a view saying queued, running or paused that
+  // arrives after one saying finished, stopped or error was sent before the end (the answer to a
+  // stop, a refresh under way) and is dropped. The first ended view makes the steps final.
   private setView(view: EpisodeView, seq: number): void {
+    const wasEnded = this.view !== null && !isActive(this.view.status);
+    if (wasEnded && isActive(view.status)) return;
     this.viewShownSeq = seq;
     this.view = view;
     this.handlers.onView(view);
+    if (!wasEnded && !isActive(view.status)) void this.fetchFinalSteps();
+  }
+
+  // After a stop the server's answer may still say running: refetch the view until it has ended
+  // (the 'ended' message usually comes first; then this asks once).
+  async awaitEnd(): Promise<void> {
+    const deadline = Date.now() + END_POLL_MAX_MS;
+    while (!this.disposed && isActive(this.view?.status) && Date.now() < deadline) {
+      await this.fetchView();
+      if (!isActive(this.view?.status)) return;
+      await new Promise((resolve) => setTimeout(resolve, END_POLL_MS));
+    }
   }
 
   private message(m: WsMessages): void {
@@ -98,8 +122,8 @@ export class EpisodeFeed {
     else if (m.type === 'episode' && m.event === 'removed') showMessage(`episode ${this.id} was deleted`, 'info');
     else if (m.type === 'episode' && m.view) {
       this.setView(m.view, ++this.viewSeq);
-      // The end's view has the final result; the steps too are final now (none missed).
-      if (m.event === 'ended') void this.fetchAll();
+      // The end's view has the final result (a refresh under way may still bring an older one).
+      if (m.event === 'ended') void this.fetchView();
     }
   }
 

@@ -4,9 +4,16 @@ import type { EpisodeView } from '../api';
 import { api } from '../api';
 import { el } from '../dom';
 import { showError } from '../notify';
+import { setData, setText } from './episode_dom';
 import { isActive, outcomeReason } from './episode_words';
 
 const STEP_CATCH_UP_MS = 400;  // after Step: if no live message brought the step, fetch it
+
+export interface HeaderHandlers {
+  onView(view: EpisodeView): void;  // a view the server answered with
+  onStepped(): Promise<void>;       // a manual step was taken
+  onStopped(): void;                // the server took the stop (its answer may still say running)
+}
 
 export class EpisodeHeader {
   readonly element: HTMLElement;
@@ -20,11 +27,9 @@ export class EpisodeHeader {
   private readonly stepOnce = el('button', { type: 'button', class: 'primary', 'data-testid': 'step-once', hidden: true }, 'Step');
   private shownSteps = 0;
 
-  // onView: a view the server answered with; onStepped: a manual step was taken.
-  constructor(private readonly id: string, private readonly onView: (v: EpisodeView) => void,
-              private readonly onStepped: () => Promise<void>) {
+  constructor(private readonly id: string, private readonly handlers: HeaderHandlers) {
     this.title.textContent = id;
-    this.stop.addEventListener('click', () => void this.act(this.stop, () => api.stopEpisode(this.id), 'stop episode'));
+    this.stop.addEventListener('click', () => void this.stopEpisode());
     this.stepOnce.addEventListener('click', () => void this.stepManually());
     const field = (name: string, value: HTMLElement) => el('span', { class: 'ep-field' }, el('span', { class: 'muted' }, name), value);
     this.element = el('section', { class: 'panel ep-header' },
@@ -33,37 +38,46 @@ export class EpisodeHeader {
       this.reason);
   }
 
+  // Called up to once per frame: writes only what changed.
   show(view: EpisodeView | null, stepsShown: number): void {
     this.shownSteps = stepsShown;
-    this.steps.textContent = String(stepsShown);
+    setText(this.steps, String(stepsShown));
     if (!view) return;
     const l = view.labels;
-    this.labels.textContent = l ? [l.policy, `${l.criterion} criterion`,
+    setText(this.labels, l ? [l.policy, `${l.criterion} criterion`,
       `scene ${l.scene_id} (${l.scene_kind}, seed ${l.scene_seed})`, `seed ${l.seed}`, view.manual && 'manual']
-      .filter(Boolean).join(' · ') : '';
-    this.status.textContent = view.status;
-    this.status.dataset.status = view.status;
+      .filter(Boolean).join(' · ') : '');
+    setText(this.status, view.status);
+    setData(this.status, 'status', view.status);
     const ended = !isActive(view.status);
-    const outcome = view.result?.outcome;
-    this.outcome.textContent = ended && outcome ? outcome : '';
-    this.outcome.dataset.outcome = ended && outcome ? outcome : '';
-    this.reason.textContent = outcomeReason(view, stepsShown);
-    this.stop.hidden = ended;
-    this.stepOnce.hidden = !(view.manual && !ended);
+    const outcome = ended ? view.result?.outcome ?? '' : '';
+    setText(this.outcome, outcome);
+    setData(this.outcome, 'outcome', outcome);
+    setText(this.reason, outcomeReason(view, stepsShown));
+    if (this.stop.hidden !== ended) this.stop.hidden = ended;
+    const stepHidden = !(view.manual && !ended);
+    if (this.stepOnce.hidden !== stepHidden) this.stepOnce.hidden = stepHidden;
+  }
+
+  // The server answers the stop before its worker halts: the answer may still say running, so
+  // the page waits for the end (the feed never lets an active view replace an ended one).
+  private async stopEpisode(): Promise<void> {
+    const view = await this.act(this.stop, () => api.stopEpisode(this.id), 'stop episode');
+    if (view) this.handlers.onStopped();
   }
 
   private async stepManually(): Promise<void> {
     const before = this.shownSteps;
     const view = await this.act(this.stepOnce, () => api.step(this.id), 'step');
     if (!view) return;
-    setTimeout(() => { if (this.shownSteps <= before && view.steps > before) void this.onStepped(); }, STEP_CATCH_UP_MS);
+    setTimeout(() => { if (this.shownSteps <= before && view.steps > before) void this.handlers.onStepped(); }, STEP_CATCH_UP_MS);
   }
 
   private async act(button: HTMLButtonElement, call: () => Promise<EpisodeView>, what: string): Promise<EpisodeView | null> {
     button.disabled = true;
     try {
       const view = await call();
-      this.onView(view);
+      this.handlers.onView(view);
       return view;
     } catch (err) {
       showError(err, what);

@@ -4,9 +4,10 @@ import './episode_topview.css';
 import type { StepSnapshot } from '../api';
 import { el, fmt } from '../dom';
 import type { SceneGeometry, Xy } from '../scene_geometry';
-import { rampGradientCss } from './episode_colors';
-import { installSnapshotLayers, pathAt, scalesOf, type SnapshotLayerState } from './snapshot_layers';
+import { setText } from './episode_dom';
+import { installSnapshotLayers, pathAt, scalesOf, type SnapshotLayerState, type SnapshotScales } from './snapshot_layers';
 import { TopView } from './topview';
+import { CHOSEN_PATH_COLOR, igGradientCss, qualityGradientCss, utilityGradientCss } from './view3d_colors';
 
 const WIDTH_PX = 620;
 const HEIGHT_PX = 500;
@@ -16,7 +17,7 @@ export class EpisodeTopView {
   readonly element: HTMLElement;
   private readonly view = new TopView(WIDTH_PX, HEIGHT_PX);
   private readonly tooltip = el('div', { class: 'ep-tooltip', 'data-testid': 'path-tooltip', hidden: true });
-  private readonly legend = el('div', { class: 'ep-legend' });
+  private readonly legend: Legend = new Legend();
   private readonly state: SnapshotLayerState = { steps: [], index: 0, hoveredPath: null };
   private fitted = false;
 
@@ -24,7 +25,7 @@ export class EpisodeTopView {
     this.view.canvas.dataset.testid = 'episode-topview';
     installSnapshotLayers(this.view, () => this.state);
     const stage = el('div', { class: 'ep-topview-stage' }, this.view.canvas, this.tooltip);
-    this.element = el('div', { class: 'ep-topview' }, stage, this.legend);
+    this.element = el('div', { class: 'ep-topview' }, stage, this.legend.element);
     this.view.canvas.addEventListener('mousemove', (e) => this.hover(e));
     this.view.canvas.addEventListener('mouseleave', () => this.setHover(null, null));
   }
@@ -35,7 +36,8 @@ export class EpisodeTopView {
     this.refit();
   }
 
-  // Draws step `index` of `steps` (the trail is steps 0..index).
+  // Draws step `index` of `steps` (the trail is steps 0..index) now: the page calls it from its
+  // animation frame, and waiting for the top view's own frame would show it a frame later.
   show(steps: StepSnapshot[], index: number): void {
     this.state.steps = steps;
     this.state.index = index;
@@ -43,8 +45,8 @@ export class EpisodeTopView {
     if (this.state.hoveredPath !== null && !s?.paths[this.state.hoveredPath]) this.setHover(null, null);
     if (s) this.view.robot = s.base;
     if (!this.fitted || this.outside(s)) this.refit();
-    this.drawLegend(s);
-    this.view.requestDraw();
+    this.legend.show(s);
+    this.view.draw();
   }
 
   // Frames the table, the start, every base and goal known so far (refit only when one leaves).
@@ -106,26 +108,43 @@ export class EpisodeTopView {
     }
     if (changed) this.view.requestDraw();
   }
-
-  private drawLegend(s: StepSnapshot | undefined): void {
-    const { utility, ig } = scalesOf(s);
-    this.legend.replaceChildren(
-      scale('utility', utility), scale('view IG', ig),
-      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-chosen' }), 'τ* (chosen)'),
-      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-goal ok' }), 'goal'),
-      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-goal nopath' }), 'no path'),
-      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-goal bad' }), 'infeasible'),
-      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-grasp' }), 'grasp (fill: quality, edge: reach)'),
-      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-trail' }), 'bases so far'));
-  }
 }
 
 const line = (name: string, value: string): HTMLElement =>
   el('div', { class: 'ep-tooltip-line' }, el('span', {}, name), el('span', {}, value));
 
-function scale(name: string, [lo, hi]: [number, number]): HTMLElement {
-  const bar = el('span', { class: 'ep-scale-bar' });
-  bar.style.background = rampGradientCss();
-  return el('span', { class: 'ep-scale' }, `${name} `, el('span', { class: 'muted' }, fmt(lo, 1)), bar,
-    el('span', { class: 'muted' }, fmt(hi, 1)));
+// The colour scales with the step's ranges, and the glyphs' keys: built once, the ranges updated.
+class Legend {
+  readonly element = el('div', { class: 'ep-legend' });
+  private readonly ranges: { name: keyof SnapshotScales; lo: HTMLElement; hi: HTMLElement }[] = [];
+
+  constructor() {
+    const chosen = el('i', { class: 'ep-key-chosen' });
+    chosen.style.background = CHOSEN_PATH_COLOR;
+    const grasp = el('i', { class: 'ep-key-grasp' });
+    grasp.style.background = qualityGradientCss();
+    this.element.append(this.scale('utility', 'utility', utilityGradientCss()), this.scale('ig', 'view IG', igGradientCss()),
+      el('span', { class: 'ep-key' }, chosen, 'τ* (chosen)'),
+      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-goal ok' }), 'goal'),
+      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-goal nopath' }), 'no path'),
+      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-goal bad' }), 'infeasible'),
+      el('span', { class: 'ep-key' }, grasp, 'grasp (fill: quality 0 to 1, edge: reach)'),
+      el('span', { class: 'ep-key' }, el('i', { class: 'ep-key-trail' }), 'bases so far'));
+  }
+
+  show(s: StepSnapshot | undefined): void {
+    const scales = scalesOf(s);
+    for (const r of this.ranges) {
+      setText(r.lo, fmt(scales[r.name][0], 1));
+      setText(r.hi, fmt(scales[r.name][1], 1));
+    }
+  }
+
+  private scale(name: keyof SnapshotScales, label: string, gradient: string): HTMLElement {
+    const bar = el('span', { class: 'ep-scale-bar' });
+    bar.style.background = gradient;
+    const range = { name, lo: el('span', { class: 'muted' }, '–'), hi: el('span', { class: 'muted' }, '–') };
+    this.ranges.push(range);
+    return el('span', { class: 'ep-scale' }, `${label} `, range.lo, bar, range.hi);
+  }
 }

@@ -3,6 +3,7 @@
 import './metrics_panel.css';
 import type { EpisodeView } from '../api';
 import { el, fmt } from '../dom';
+import { setData, setText } from './episode_dom';
 import { isActive } from './episode_words';
 
 type Result = Record<string, unknown>;  // read by key: the metrics are listed by name
@@ -27,6 +28,7 @@ export class MetricsPanel {
   readonly element: HTMLElement;
   private readonly values = new Map<string, HTMLElement>();
   private readonly attempts = el('div', { class: 'mp-attempts', 'data-testid': 'grasp-attempts' });
+  private attemptsShown: string | null = null;  // the list drawn last, as JSON (redrawn only when it changes)
 
   constructor() {
     const rows = METRICS.map((m) => {
@@ -46,14 +48,18 @@ export class MetricsPanel {
       const node = this.values.get(m.key)!;
       const v = result[m.key];
       if (v === undefined) delete node.dataset.value;
-      else node.dataset.value = String(v);
-      node.textContent = undecided && (m.key === 'outcome' || m.key === 'detail') ? 'not decided yet' : m.show(v);
-      node.title = typeof v === 'string' ? v : '';
+      else setData(node, 'value', String(v));
+      setText(node, undecided && (m.key === 'outcome' || m.key === 'detail') ? 'not decided yet' : m.show(v));
+      const title = typeof v === 'string' ? v : '';
+      if (node.title !== title) node.title = title;
     }
     this.showAttempts(Array.isArray(result.attempts) ? (result.attempts as Attempt[]) : []);
   }
 
   private showAttempts(list: Attempt[]): void {
+    const json = JSON.stringify(list);
+    if (json === this.attemptsShown) return;
+    this.attemptsShown = json;
     if (list.length === 0) {
       this.attempts.replaceChildren(el('span', { class: 'muted' }, 'none'));
       return;

@@ -1,7 +1,9 @@
-// The server's renders of one step (overview, TSDF, IG, paths, depth), the ones the person ticks.
-// While an episode runs and the newest step is shown they come as WebSocket frames (the server
-// draws each step once for every watcher); otherwise each is fetched for the step shown, one
-// request per view at a time (the newest wanted step wins, so scrubbing never queues renders).
+// The server's renders of one step (overview, TSDF, IG, paths, depth), the ones the person ticks
+// and only while they are on screen (below the fold they cost the server a render and the page a
+// PNG decode per step for nothing). While an episode runs and the newest step is shown they come
+// as WebSocket frames (the server draws each step once for every watcher), the newest per
+// animation frame shown; otherwise each is fetched for the step shown, one request per view at a
+// time (the newest wanted step wins, so scrubbing or playing never queues renders).
 import './renders_panel.css';
 import { ApiError, api } from '../api';
 import { el } from '../dom';
@@ -9,6 +11,7 @@ import { showError } from '../notify';
 import { live } from '../ws';
 
 export const RENDER_VIEWS = ['overview', 'tsdf', 'ig', 'paths', 'depth'] as const;
+const VISIBLE_FRACTION = 0.25;  // an image counts as on screen from this much of it shown
 const WIDTH_PX = 320;
 const HEIGHT_PX = 240;
 const TITLES: Record<string, string> = {
@@ -20,30 +23,49 @@ class RenderSlot {
   readonly img = el('img', { width: WIDTH_PX, height: HEIGHT_PX, alt: '' });
   private url: string | null = null;
   private loading = false;
+  private loadingStep: number | null = null;
   private wanted: number | null = null;
   private lastError = '';
   private unsubscribe: (() => void) | null = null;
+  private arrived: { blob: Blob; step: number } | null = null;  // the newest live frame, not shown yet
+  private frame = 0;
   enabled = true;
+  visible = false;  // on screen (the panel's intersection observer says)
   disposed = false;
 
   constructor(readonly episodeId: string, readonly view: string) {
     this.img.dataset.testid = `render-${view}`;
-    this.img.alt = TITLES[view];
     this.figure = el('figure', { class: 'rp-figure' }, this.img, el('figcaption', {}, TITLES[view]));
   }
 
   // Live frames for as long as `on`; the server first sends the episode's current step.
   live(on: boolean): void {
-    if (on && this.enabled && !this.unsubscribe) {
+    if (on && this.worthRendering() && !this.unsubscribe) {
       this.unsubscribe = live.subscribe(`render:${this.episodeId}:${this.view}:${WIDTH_PX}x${HEIGHT_PX}`, {
         onFrame: (header, blob) => {
-          if (this.unsubscribe) this.setImage(blob, Number(header.step));
+          if (this.unsubscribe) this.showLater(blob, Number(header.step));
         },
       });
-    } else if (!on && this.unsubscribe) {
+    } else if (!(on && this.worthRendering()) && this.unsubscribe) {
       this.unsubscribe();
       this.unsubscribe = null;
     }
+  }
+
+  // Ticked and on screen: worth a render.
+  worthRendering(): boolean {
+    return this.enabled && this.visible && !this.disposed;
+  }
+
+  // Frames can come faster than frames are drawn: the newest wins.
+  private showLater(blob: Blob, step: number): void {
+    this.arrived = { blob, step };
+    this.frame ||= requestAnimationFrame(() => {
+      this.frame = 0;
+      const a = this.arrived;
+      this.arrived = null;
+      if (a) this.setImage(a.blob, a.step);
+    });
   }
 
   isLive(): boolean {
@@ -55,7 +77,7 @@ class RenderSlot {
   }
 
   request(step: number): void {
-    if (!this.enabled || this.shows(step)) return;
+    if (!this.worthRendering() || this.shows(step) || this.wanted === step || this.loadingStep === step) return;
     this.wanted = step;
     if (!this.loading) void this.load();
   }
@@ -65,6 +87,7 @@ class RenderSlot {
       const step = this.wanted;
       this.wanted = null;
       this.loading = true;
+      this.loadingStep = step;
       try {
         this.setImage(await fetchPng(api.renderUrl(this.episodeId, this.view, step, WIDTH_PX, HEIGHT_PX)), step);
         this.lastError = '';
@@ -72,6 +95,7 @@ class RenderSlot {
         this.reportOnce(err);
       } finally {
         this.loading = false;
+        this.loadingStep = null;
       }
     }
   }
@@ -81,6 +105,7 @@ class RenderSlot {
     if (this.url) URL.revokeObjectURL(this.url);
     this.url = URL.createObjectURL(blob);
     this.img.src = this.url;
+    this.img.alt = `${TITLES[this.view]}, step ${step}`;  // none before: an empty box, not a broken image
     this.img.dataset.step = String(step);
   }
 
@@ -93,6 +118,7 @@ class RenderSlot {
 
   dispose(): void {
     this.disposed = true;
+    if (this.frame) cancelAnimationFrame(this.frame);
     this.live(false);
     if (this.url) URL.revokeObjectURL(this.url);
     this.url = null;
@@ -120,6 +146,7 @@ async function fetchPng(url: string): Promise<Blob> {
 export class RendersPanel {
   readonly element: HTMLElement;
   private readonly slots: RenderSlot[];
+  private readonly observer: IntersectionObserver;
   private step = -1;
   private liveMode = false;
 
@@ -132,26 +159,40 @@ export class RendersPanel {
     });
     this.element = el('div', { class: 'rp' }, el('div', { class: 'rp-toggles' }, el('b', {}, 'renders'), ...toggles),
       el('div', { class: 'rp-grid' }, ...this.slots.map((s) => s.figure)));
+    this.observer = new IntersectionObserver((entries) => {
+      for (const e of entries) {
+        const slot = this.slots.find((s) => s.figure === e.target);
+        if (slot) slot.visible = e.isIntersecting && e.intersectionRatio >= VISIBLE_FRACTION;
+      }
+      this.update();
+    }, { threshold: [0, VISIBLE_FRACTION] });
+    for (const s of this.slots) this.observer.observe(s.figure);
   }
 
-  // live: the episode runs and the newest step is shown, so frames arrive by themselves.
+  // live: the episode runs and the newest step is shown, so frames arrive by themselves. Called
+  // up to once per frame: acts only on a change.
   show(step: number, liveMode: boolean): void {
+    if (step === this.step && liveMode === this.liveMode) return;
     this.step = step;
     this.liveMode = liveMode;
-    for (const s of this.slots) {
-      s.live(liveMode);
-      if (!liveMode && step >= 0) s.request(step);
-    }
+    this.update();
   }
 
   dispose(): void {
+    this.observer.disconnect();
     for (const s of this.slots) s.dispose();
+  }
+
+  private update(): void {
+    for (const s of this.slots) {
+      s.live(this.liveMode);
+      if (!this.liveMode && this.step >= 0) s.request(this.step);
+    }
   }
 
   private toggle(slot: RenderSlot, on: boolean): void {
     slot.enabled = on;
     slot.figure.hidden = !on;
-    if (!on) slot.live(false);
-    else this.show(this.step, this.liveMode);
+    this.update();
   }
 }

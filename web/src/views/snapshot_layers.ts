@@ -5,7 +5,7 @@ import type { StepSnapshot } from '../api';
 import type { Path, Pose } from '../generated/step_snapshot';
 import type { Xy } from '../scene_geometry';
 import type { TopView } from './topview';
-import { normalized, rampColor, rangeOf } from './episode_colors';
+import { CHOSEN_PATH_COLOR, igColor, qualityColor, unitScale, utilityColor } from './view3d_colors';
 
 export interface SnapshotLayerState {
   steps: StepSnapshot[];
@@ -13,9 +13,10 @@ export interface SnapshotLayerState {
   hoveredPath: number | null;  // into steps[index].paths
 }
 
+// The scales (utility, IG, quality, tau*) are the 3D view's (view3d_colors.ts): both views agree.
 const COLORS = {
   trail: '#2a6f97', feasible: '#2e8b57', noPath: '#d9822b', infeasible: '#999', chosenEdge: '#111',
-  hover: '#c0392b', camera: '#1d232a', next: '#2a6f97', unstable: '#aaa',
+  hover: '#111', decidedGrasp: '#ff3b30', camera: '#1d232a', next: '#2a6f97', unstable: '#aaa',
 };
 const PATH_WIDTH_PX = 2;
 const CHOSEN_WIDTH_PX = 5;
@@ -24,13 +25,16 @@ const CAMERA_GLYPH_PX = 7;
 
 export interface SnapshotScales { utility: [number, number]; ig: [number, number] }
 
-// The ranges the colours of one step span (the legend prints them).
+const rangeOf = (values: number[]): [number, number] => {
+  const finite = values.filter(Number.isFinite);
+  return finite.length === 0 ? [0, 0] : [Math.min(...finite), Math.max(...finite)];
+};
+const viewIgs = (s: StepSnapshot): number[] => s.paths.flatMap((p) => p.views.map((v) => v.ig));
+
+// The ranges the colours of one step span, min to max as unitScale maps them (the legend prints them).
 export function scalesOf(s: StepSnapshot | undefined): SnapshotScales {
   if (!s) return { utility: [0, 0], ig: [0, 0] };
-  return {
-    utility: rangeOf(s.paths.map((p) => p.utility)),
-    ig: [0, Math.max(0, ...s.paths.flatMap((p) => p.views.map((v) => v.ig)))],
-  };
+  return { utility: rangeOf(s.paths.map((p) => p.utility)), ig: rangeOf(viewIgs(s)) };
 }
 
 // Registers the layers once; each reads the state when the view redraws.
@@ -92,26 +96,26 @@ function drawGoals(view: TopView, s: StepSnapshot): void {
 }
 
 function drawPaths(view: TopView, s: StepSnapshot, hovered: number | null): void {
-  const [lo, hi] = scalesOf(s).utility;
-  const color = (p: Path) => rampColor(normalized(p.utility, lo, hi));
+  const scale = unitScale(s.paths.map((p) => p.utility));
+  const color = (p: Path, i: number) => (i === s.chosen_path ? CHOSEN_PATH_COLOR : utilityColor(scale(p.utility)));
   s.paths.forEach((p, i) => {
-    if (i !== s.chosen_path && i !== hovered) view.polyline(p.points_m as Xy[], color(p), PATH_WIDTH_PX);
+    if (i !== s.chosen_path && i !== hovered) view.polyline(p.points_m as Xy[], color(p, i), PATH_WIDTH_PX);
   });
   const chosen = s.paths[s.chosen_path];
   if (chosen) {
     view.polyline(chosen.points_m as Xy[], COLORS.chosenEdge, CHOSEN_WIDTH_PX + 2);
-    view.polyline(chosen.points_m as Xy[], color(chosen), CHOSEN_WIDTH_PX);
+    view.polyline(chosen.points_m as Xy[], CHOSEN_PATH_COLOR, CHOSEN_WIDTH_PX);
   }
   const hover = hovered === null ? undefined : s.paths[hovered];
-  if (hover) {
+  if (hover && hovered !== null) {
     view.polyline(hover.points_m as Xy[], COLORS.hover, PATH_WIDTH_PX + 4);
-    view.polyline(hover.points_m as Xy[], color(hover), PATH_WIDTH_PX + 1);
+    view.polyline(hover.points_m as Xy[], color(hover, hovered), PATH_WIDTH_PX + 1);
   }
 }
 
 // A wedge at the camera's position opening along its optical axis (seen from above).
 function drawViews(view: TopView, s: StepSnapshot): void {
-  const igMax = scalesOf(s).ig[1];
+  const scale = unitScale(viewIgs(s));
   const { ctx } = view;
   for (const p of s.paths) {
     for (const cam of p.views) {
@@ -122,7 +126,7 @@ function drawViews(view: TopView, s: StepSnapshot): void {
       ctx.moveTo(u, v);
       ctx.arc(u, v, CAMERA_GLYPH_PX, angle - 0.5, angle + 0.5);
       ctx.closePath();
-      ctx.fillStyle = rampColor(igMax > 0 ? cam.ig / igMax : 0);
+      ctx.fillStyle = igColor(scale(cam.ig));
       ctx.fill();
       ctx.strokeStyle = COLORS.camera;
       ctx.lineWidth = 0.75;
@@ -146,10 +150,10 @@ function drawGrasps(view: TopView, s: StepSnapshot): void {
     ctx.stroke();
     ctx.beginPath();
     ctx.rect(u - 4, v - 4, 8, 8);
-    ctx.fillStyle = g.stable ? rampColor(g.quality) : COLORS.unstable;
+    ctx.fillStyle = g.stable ? qualityColor(g.quality) : COLORS.unstable;
     ctx.fill();
     ctx.lineWidth = g.stable ? 1 + 3 * Math.max(0, Math.min(1, g.best_reach)) : 0.5;
-    ctx.strokeStyle = i === decided ? COLORS.hover : '#000';
+    ctx.strokeStyle = i === decided ? COLORS.decidedGrasp : '#000';
     ctx.stroke();
   });
 }

@@ -3,6 +3,7 @@
 // person (or the player) makes; follow() says whether the newest step should be shown as it arrives.
 import './step_slider.css';
 import { el } from '../dom';
+import { setData, setText } from './episode_dom';
 
 const PLAY_STEPS_PER_S = 4;
 
@@ -16,7 +17,7 @@ export class StepSlider {
   private timer: number | null = null;
   private readonly onKey = (e: KeyboardEvent) => this.key(e);
 
-  // onMove(index): the person or the player chose a step.
+  // onMove(index): the person or the player chose a step (the page draws it on its next frame).
   constructor(private readonly onMove: (index: number) => void) {
     this.input.addEventListener('input', () => this.move(Number(this.input.value), false));
     this.play.addEventListener('click', () => (this.timer === null ? this.startPlaying() : this.stopPlaying()));
@@ -25,16 +26,24 @@ export class StepSlider {
   }
 
   // The steps known and the one shown (without reporting a move).
+  // Called up to once per frame: writes only what changed (max before value: the range clamps).
   set(count: number, index: number): void {
+    const shown = Math.max(0, Math.min(index, count - 1));
+    if (count === this.count && shown === this.index && this.input.value === String(shown)) return;
     this.count = count;
-    this.index = Math.max(0, Math.min(index, count - 1));
-    this.input.max = String(Math.max(0, count - 1));
-    this.input.value = String(this.index);
+    this.index = shown;
+    if (this.input.max !== String(Math.max(0, count - 1))) this.input.max = String(Math.max(0, count - 1));
+    if (this.input.value !== String(this.index)) this.input.value = String(this.index);
     this.input.disabled = count === 0;
     this.play.disabled = count < 2;
-    this.label.textContent = count === 0 ? 'no step yet' : `step ${this.index} / ${count}`;
-    this.label.dataset.step = String(this.index);
-    this.label.dataset.steps = String(count);
+    setText(this.label, count === 0 ? 'no step yet' : `step ${this.index} / ${count}`);
+    setData(this.label, 'step', String(this.index));
+    setData(this.label, 'steps', String(count));
+  }
+
+  // The step the slider is at (the person's or the player's choice).
+  current(): number {
+    return this.index;
   }
 
   // At the newest step: new steps are shown as they come.

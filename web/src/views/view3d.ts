@@ -1,16 +1,18 @@
 // The 3D view of an episode (three.js, world frame, z up): the true scene, and per step the TSDF
 // surface, the robot and its head camera, the candidate paths, views and grasps, over a floor grid
 // with the world axes. Orbit with the mouse; the camera the user chose survives every setStep.
-// It renders continuously while on screen (recordFrame feeds the replay benchmark) and stops
-// when the canvas leaves the screen or the view is disposed. With { continuous: false } it draws
-// only frames in which something changed (a step, the camera, the size): on software WebGL a
-// continuously drawn frame costs the GPU process about a core, which the rest of the page lacks.
+// By default it renders every animation frame while on screen; with { continuous: false } it
+// draws only frames in which something changed (a step, the camera, the size) and runs no frame
+// loop in between: on software WebGL a continuously drawn frame costs the GPU process about a
+// core, which the rest of the page lacks. Either way it stops when the canvas leaves the screen
+// or the view is disposed. Each frame drawn feeds the probes: recordFrame (its timestamp) and
+// recordView3dRender (main-thread ms of the setStep calls since the last frame plus the render).
 import {
   AxesHelper, Box3, Color, LineSegments, PerspectiveCamera, Scene,
   Vector3, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { recordFrame } from '../probes';
+import { recordFrame, recordView3dRender } from '../probes';
 import type { SceneGeometry } from '../scene_geometry';
 import type { StepSnapshot } from '../generated/step_snapshot';
 import { disposeGrid, floorGrid } from './view3d_grid';
@@ -47,6 +49,11 @@ export class View3D {
   private raf = 0;
   private readonly continuous: boolean;
   private dirty = true;  // something changed since the last frame drawn
+  private updateMs = 0;  // setStep time since the last frame drawn (the probe adds it to the render's)
+  // How long the last frame drawn held the page up: from its render to the start of the next
+  // frame. Without GPU compositing the page's commit reads the canvas back and so waits for the
+  // GPU process to finish the frame; on software WebGL that is tens to hundreds of ms.
+  lastFrameHoldMs = 0;
   private onScreen = true;
   private disposed = false;
   private readonly resizeObserver: ResizeObserver;
@@ -75,7 +82,7 @@ export class View3D {
     this.controls.enableDamping = true;
     this.controls.dampingFactor = 0.15;
     this.controls.maxPolarAngle = Math.PI / 2 - 0.02;  // stay above the floor
-    this.controls.addEventListener('change', this.changed);
+    this.controls.addEventListener('change', this.changed);  // a drag, a zoom, damping going on
 
     this.grid = floorGrid(GRID);
     this.axes.position.z = 0.002;
@@ -102,7 +109,7 @@ export class View3D {
     if (!geometry) return;
     this.sceneModel = new SceneModel(geometry);
     this.scene.add(this.sceneModel.group);
-    this.dirty = true;
+    this.changed();
     this.step.setIntrinsics(geometry.camera.intrinsics);
     // Centred between the robot's start and the target: where an episode moves.
     const t = geometry.target_rough_box;
@@ -116,9 +123,11 @@ export class View3D {
 
   // One step replaces the last; surface null keeps the last surface shown.
   setStep(snapshot: StepSnapshot, surface: Surface | null): void {
+    const t0 = performance.now();
     this.step.update(snapshot, surface);
-    this.dirty = true;
     if (!this.framed) this.frameStep(snapshot);
+    this.updateMs += performance.now() - t0;
+    this.changed();
   }
 
   dispose(): void {
@@ -143,8 +152,12 @@ export class View3D {
   }
 
   private start(): void {
-    if (this.raf || this.disposed) return;
     this.dirty = true;
+    this.requestFrame();
+  }
+
+  private requestFrame(): void {
+    if (this.raf || this.disposed) return;
     this.raf = requestAnimationFrame(this.tick);
   }
 
@@ -153,19 +166,32 @@ export class View3D {
     this.raf = 0;
   }
 
+  private drawable(): boolean {
+    return !this.disposed && this.onScreen && this.canvas.isConnected;
+  }
+
+  // Off screen or detached: no frame and no loop (the intersection observer starts it again).
   private readonly tick = (timestampMs: number): void => {
     this.raf = 0;
-    // Off screen or detached: stop; the intersection observer restarts the loop.
-    if (this.disposed || !this.onScreen || !this.canvas.isConnected) return;
-    this.raf = requestAnimationFrame(this.tick);
-    this.controls.update();  // damping moves the camera on after the pointer stops
-    if (this.continuous || this.dirty) this.renderer.render(this.scene, this.camera);
-    this.dirty = false;
-    recordFrame(timestampMs);
+    if (!this.drawable()) return;
+    this.controls.update();  // damping moves the camera on after the pointer stops ('change' asks for the next frame)
+    if (this.continuous || this.dirty) this.render(timestampMs);
+    if (this.continuous) this.requestFrame();
   };
+
+  private render(timestampMs: number): void {
+    const t0 = performance.now();
+    this.renderer.render(this.scene, this.camera);
+    recordView3dRender(this.updateMs + performance.now() - t0);
+    requestAnimationFrame((next) => { this.lastFrameHoldMs = Math.max(0, next - t0); });
+    recordFrame(timestampMs);
+    this.updateMs = 0;
+    this.dirty = false;
+  }
 
   private readonly changed = (): void => {
     this.dirty = true;
+    this.requestFrame();
   };
 
   private resize(): void {
@@ -175,7 +201,7 @@ export class View3D {
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
-    this.dirty = true;
+    this.changed();
   }
 
   private frameScene(g: SceneGeometry): void {

@@ -1,5 +1,5 @@
-// The colour scales the 3D view uses, shared with the 2D layers so a path, a view or a grasp has
-// the same colour in both. Each takes t in [0, 1] (clamped); unitScale() maps one step's values
+// The episode's one set of colour scales: the 3D view and the 2D top view's layers both use
+// these, so a path, a view or a grasp has the same colour in both. Each takes t in [0, 1] (clamped); unitScale() maps one step's values
 // onto [0, 1] the same way everywhere.
 
 type Rgb = [number, number, number];  // components in [0, 1]
@@ -39,6 +39,13 @@ export const qualityRgb = (t: number, out?: Rgb): Rgb => rampRgb(QUALITY_STOPS, 
 export const utilityColor = (t: number): string => hex(utilityRgb(t));
 export const igColor = (t: number): string => hex(igRgb(t));
 export const qualityColor = (t: number): string => hex(qualityRgb(t));
+
+// The same ramps as CSS gradients, left = 0, for the legends.
+const gradientCss = (stops: readonly Rgb[]): string =>
+  `linear-gradient(to right, ${stops.map((c, i) => `${hex(c)} ${(100 * i) / (stops.length - 1)}%`).join(', ')})`;
+export const utilityGradientCss = (): string => gradientCss(UTILITY_STOPS);
+export const igGradientCss = (): string => gradientCss(IG_STOPS);
+export const qualityGradientCss = (): string => gradientCss(QUALITY_STOPS);
 
 // The colour of tau* (the chosen path) in both views: it has to stand out of the utility ramp.
 export const CHOSEN_PATH_COLOR = '#ff3b30';
