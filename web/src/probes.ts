@@ -2,7 +2,7 @@
 // snapshot took from leaving the server to being drawn, and the 3D view's frame times.
 export interface Probes {
   drawLatenciesMs: number[];  // per drawn live step: drawn time - the server's sent_unix_ms
-  frameTimesMs: number[];     // the 3D view's requestAnimationFrame timestamps while it animates
+  frameTimesMs: number[];     // the 3D view's timestamps of the frames it drew
   view3dRenderMs: number[];   // per frame the 3D view drew: main-thread ms of its setStep(s) + render
   stepsDrawn: number;
 }

@@ -34,6 +34,8 @@ const SLIDER_PERIOD_MS = 250;
 const WITH_CONTINUOUS = !args.includes('--no-continuous');
 const WITH_LATENCY = !args.includes('--replay-only');
 const WITH_REPLAY = !args.includes('--latency-only');
+// --view3d-off: the live latency with the 3D view hidden (the 2D panels alone).
+const LIVE_QUERY = args.includes('--view3d-off') ? '?view3d=off' : '';
 
 function percentile(sorted, p) {
   if (sorted.length === 0) return NaN;
@@ -52,7 +54,7 @@ async function runWhileWatched(page, server, sceneId, seed) {
     blockers.push(await server.post('api/episodes', { scene: { kind: 'simple', seed: 100 + i }, policy: 'actpermoma', params: LONG_EPISODE_PARAMS }));
   const episode = await server.post('api/episodes', { scene_id: sceneId, policy: 'actpermoma', seed });
   const queued = episode.status === 'queued';
-  await page.evaluate((id) => { location.hash = `#/episode/${id}`; }, episode.id);
+  await page.evaluate(([id, query]) => { location.hash = `#/episode/${id}${query}`; }, [episode.id, LIVE_QUERY]);
   await waitText(page, 'episode-status', (t) => ['queued', 'running', 'finished'].includes(t), { timeoutMs: 30000 });
   await tid(page, 'step-slider').waitFor({ timeout: 30000 });
   await sleep(500);  // the page's own subscription (sent when it mounted) is through
@@ -140,7 +142,7 @@ async function measureLatency(page, server) {
       `${queued ? '' : ' (was not queued: early steps missed)'}, ${view.status} ${view.result.outcome}, wall ${f1(view.result.wall_s)} s`);
   }
   const samples = await page.evaluate(() => window.__apm.drawLatenciesMs.slice());
-  console.log('== (a) snapshot-to-drawn latency (complex seed 7, actpermoma, episode page open before the first step)');
+  console.log(`== (a) snapshot-to-drawn latency (complex seed 7, actpermoma, episode page open before the first step${LIVE_QUERY ? ', 3D view off' : ''})`);
   for (const line of perEpisode) console.log(`   ${line}`);
   console.log(`   live steps received ${totals.received}, drawn ${totals.drawn} (the others came between two frames: kept, not drawn)`);
   console.log(`   drawn (sent_unix_ms to the frame after drawing the 2D panels; the 3D view follows): ${summary(samples)}  (target p99 < 100 ms)`);
