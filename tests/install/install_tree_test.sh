@@ -2,7 +2,7 @@
 # Installs the build into a temporary prefix and checks the installed tree works on its own:
 # the commands find the robot description in the prefix, take the map from a flag or
 # APM_DATA_DIR, fail at once (with the build command) when there is none, and never touch the
-# working folder's cache/.
+# working folder's cache/, and the installed server serves the installed browser UI.
 #   install_tree_test.sh CMAKE BUILD_DIR MAP_FILE
 # Without MAP_FILE (a fresh checkout has none) the installed builder makes a small map first
 # (20,000 samples per arm, about 2 s): the test is about finding files, not reaching well.
@@ -24,7 +24,8 @@ start=$(now_ms)
 echo "install_tree: cmake --install took $(( $(now_ms) - start )) ms," \
      "installed tree $(du -sk "$prefix" | cut -f1) KiB"
 for f in bin/actpermoma bin/actpermoma-server bin/actpermoma-sweep bin/apm_reachability_build \
-         share/actpermoma/robot/tiago_dual.urdf; do
+         share/actpermoma/robot/tiago_dual.urdf share/actpermoma/web/index.html \
+         share/actpermoma/web/app.js share/actpermoma/web/app.css; do
   [ -e "$prefix/$f" ] || fail "$f not installed"
 done
 if find "$prefix" -name '*.bin' | grep -q .; then fail "the reachability map was installed"; fi
@@ -68,4 +69,30 @@ fi
 if grep -qF "building it now" "$tmp/run3.err"; then fail "started a build it could not save"; fi
 expect_in "$tmp/run3.err" "$prefix/bin/apm_reachability_build --out $tmp/not_a_folder/.cache/actpermoma/reachability_tiago_dual.bin"
 [ ! -e "$tmp/elsewhere/cache" ] || fail "wrote cache/ into the working folder"
+# The installed server serves the installed browser UI (plain bash: no HTTP client needed).
+http_get() {  # http_get PORT PATH: the whole answer, headers included
+  exec 3<>"/dev/tcp/127.0.0.1/$1"
+  printf 'GET %s HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n' "$2" >&3
+  cat <&3
+  exec 3<&-
+}
+run "$prefix/bin/actpermoma-server" --port 0 --db "$tmp/server.sqlite" --reachability "$map" \
+  >"$tmp/server.out" 2>"$tmp/server.err" &
+server_pid=$!
+port=""
+for _ in $(seq 100); do
+  port=$(sed -n 's|.*open http://127.0.0.1:\([0-9]*\).*|\1|p' "$tmp/server.out" | head -n1)
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || { kill "$server_pid"; cat "$tmp/server.err" >&2; fail "the installed server did not start"; }
+expect_in "$tmp/server.err" "web $prefix/share/actpermoma/web (install prefix)"
+http_get "$port" / >"$tmp/index.http"
+http_get "$port" /app.js >"$tmp/app.http"
+kill "$server_pid"
+wait "$server_pid" || true
+expect_in "$tmp/index.http" "200 OK"
+expect_in "$tmp/index.http" 'src="app.js"'
+expect_in "$tmp/app.http" "200 OK"
+echo "install_tree: the installed server serves the browser UI from the prefix"
 echo "install_tree: passed"
