@@ -16,12 +16,12 @@ const STOP_TIMEOUT_MS = 10000;
 const STDERR_KEEP_CHARS = 20000;
 
 // 20,000 samples per arm (about 2 s, the flags the C++ server tests use): the tests need a map to
-// run episodes, not a good one. Cached under the temp folder, keyed by the builder's mtime so a
-// rebuilt builder makes a new map; written to a temp name and renamed so a half-written file is
-// never read.
+// run episodes, not a good one. Cached in the build tree (whoever builds owns it: a folder under
+// /tmp may belong to another user), keyed by the builder's mtime so a rebuilt builder makes a new
+// map; written to a temp name and renamed so a half-written file is never read.
 export function smallMapPath() {
   const stamp = Math.round(statSync(mapBuilder).mtimeMs);
-  const dir = join(tmpdir(), 'apm-web-e2e-cache');
+  const dir = join(buildDir, 'web-test-cache');
   const file = join(dir, `reachability_20k_${stamp}.bin`);
   if (existsSync(file)) return file;
   mkdirSync(dir, { recursive: true });
