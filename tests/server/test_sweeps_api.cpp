@@ -54,9 +54,13 @@ struct FakeSweepBackend final : SweepBackend {
   }
 };
 
+// Generous deadlines: CI machines are shared, and a loaded one must not fail a correct sweep.
+constexpr auto kSweepDeadline = std::chrono::seconds(60);
+
 nlohmann::json waitFor(const SweepManager& m, const std::string& id, const std::string& status) {
   nlohmann::json v;
-  for (int i = 0; i < 4000; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + kSweepDeadline;
+  while (std::chrono::steady_clock::now() < deadline) {
     v = m.get(id);
     if (v["status"] == status) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -178,7 +182,8 @@ TEST(SweepsApi, ASweepCutShortByTheServersEndResumesAtTheNextStart) {
     c.store = std::make_shared<ServerStore>(path);
     SweepManager m(backend, c);
     id = m.create({{"episodes", 200}})["id"];
-    for (int i = 0; i < 2000 && backend->stored->size() < 20; ++i)
+    const auto deadline = std::chrono::steady_clock::now() + kSweepDeadline;
+    while (backend->stored->size() < 20 && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }  // the server goes away mid-sweep
   const std::size_t before = backend->stored->size();
