@@ -35,9 +35,16 @@ if(TARGET apm_app)
   target_link_libraries(actpermoma-server PRIVATE apm_app apm_warnings)
 endif()
 
+# actpermoma-vgn-data: VGN's training data labelled in our simulator (docs/vgn_data.md).
+if(TARGET apm_vgn_data)
+  add_executable(actpermoma-vgn-data actpermoma_vgn_data_main.cpp)
+  target_link_libraries(actpermoma-vgn-data PRIVATE apm_vgn_data apm_warnings)
+endif()
+
 # cmake --install: the commands to bin/ (their data go to share/actpermoma from robot/ and the
 # root CMakeLists; the reachability map is generated, never installed).
-foreach(command actpermoma actpermoma-server actpermoma-sweep actpermoma-ig apm_reachability_build)
+foreach(command actpermoma actpermoma-server actpermoma-sweep actpermoma-ig actpermoma-vgn-data
+        apm_reachability_build)
   if(TARGET ${command})
     install(TARGETS ${command} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()

@@ -46,3 +46,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_server_memory.cpp AND TARGET actperm
   target_link_libraries(bench_server_memory PRIVATE Boost::system nlohmann_json::nlohmann_json apm_warnings)
   target_compile_definitions(bench_server_memory PRIVATE APM_SERVER_BINARY="$<TARGET_FILE:actpermoma-server>")
 endif()
+# bench_vgn: VGN's grasp network, one forward pass (and detection) on 1 and 2 threads.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_vgn.cpp)
+  add_executable(bench_vgn bench_vgn.cpp)
+  target_link_libraries(bench_vgn PRIVATE apm_core benchmark::benchmark apm_warnings)
+endif()

@@ -13,8 +13,10 @@
 #include "apm/core/mesh_distance.hpp"
 #include "apm/core/random.hpp"
 #include "apm/core/surface_extraction.hpp"
+#include "apm/core/vgn_grid.hpp"
 #include "apm/io/config_json.hpp"
 #include "apm/io/json_field_reader.hpp"
+#include "apm/io/npz.hpp"
 #include "apm/io/ply.hpp"
 #include "apm/io/png.hpp"
 #include "apm/io/tsdf_io.hpp"
@@ -255,9 +257,12 @@ MappingDemoResult runMappingDemo(const MappingDemoConfig& config,
   io::writeJsonFile(write("views.json"),
                     {{"camera", io::toJson(config.camera)}, {"views", views_json}});
 
-  // Exports: the grid as the reference and VGN exchange it, its surface, the navigation map.
+  // Exports: our raw TSDF grid (tsdf.npy, [-1, 1], unobserved -1), VGN's network input
+  // (vgn_grid.npz, key "grid", (1, r, r, r), (tsdf + 1) / 2 or 0), the surface, the navigation map.
   io::saveTsdf(tsdf, write("tsdf.npy"));
   result.files.push_back("tsdf.json");
+  const auto r = static_cast<std::size_t>(tsdf.resolution());
+  io::writeNpz(write("vgn_grid.npz"), {{"grid", io::NpyArray{{1, r, r, r}, core::vgnGrid(tsdf)}}});
   const core::TriangleMesh surface = core::extractSurfaceMesh(tsdf);
   io::writePly(write("tsdf_mesh.ply"), surface);
   const core::PointCloud points = core::extractSurfacePoints(tsdf);
@@ -346,8 +351,8 @@ std::string formatSummary(const MappingDemoResult& r, const std::filesystem::pat
     << r.cells_unknown << " cells; obstacle recall " << 100.0 * r.obstacle_recall
     << " % of seen blocked cells, " << r.false_occupied_cells << " false occupied\n";
   o << "output       " << out_dir.string() << "/ (" << r.files.size() << " files: scene.json, "
-    << "depth_NN.png (16-bit mm), depth_NN_preview.png, tsdf.npy + tsdf.json, tsdf_mesh.ply, "
-    << "tsdf_points.ply, navmap.png, views.json, summary.json, config.json)\n";
+    << "depth_NN.png (16-bit mm), depth_NN_preview.png, tsdf.npy + tsdf.json, vgn_grid.npz, "
+    << "tsdf_mesh.ply, tsdf_points.ply, navmap.png, views.json, summary.json, config.json)\n";
   return o.str();
 }
 
