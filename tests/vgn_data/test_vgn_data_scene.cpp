@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "apm/core/random.hpp"
-#include "apm/experiments/vgn_grid.hpp"
+#include "apm/core/vgn_grid.hpp"
 #include "apm/experiments/vgn_observation.hpp"
 #include "apm/experiments/vgn_scene_data.hpp"
 #include "apm/experiments/vgn_workspace_scene.hpp"
@@ -91,7 +91,7 @@ TEST(VgnDataScene, GridFollowsVgnsConvention) {
   // Unobserved, far inside, the -0.98 edge (kept), mid, zero, just under 0.98, 0.98, far outside.
   v.setData({0.5f, -1.0f, -0.98f, -0.5f, 0.0f, 0.97f, 0.98f, 1.0f},
             {0.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f});
-  const std::vector<float> g = vgnGrid(v);
+  const std::vector<float> g = core::vgnGrid(v);
   const std::vector<float> expected{0.0f, 0.0f, 0.01f, 0.25f, 0.5f, 0.985f, 0.0f, 0.0f};
   ASSERT_EQ(g.size(), expected.size());
   for (std::size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(g[i], expected[i], 1e-6) << i;
@@ -104,7 +104,7 @@ TEST(VgnDataScene, ObservedGridIsInUnitRangeAndZeroWhereUnobserved) {
   sim::DepthRenderer renderer(config.camera);
   const VgnObservation obs = observeVgnScene(config, ws, drawVgnViews(config, ws.origin_W, rng),
                                              renderer);
-  const std::vector<float> g = vgnGrid(obs.grid);
+  const std::vector<float> g = core::vgnGrid(obs.grid);
   ASSERT_EQ(g.size(), 40u * 40u * 40u);
   std::size_t nonzero = 0;
   for (int i = 0; i < 40; ++i)

@@ -5,7 +5,7 @@
 
 #include "apm/core/surface_extraction.hpp"
 #include "apm/experiments/vgn_grasp_labelling.hpp"
-#include "apm/experiments/vgn_grid.hpp"
+#include "apm/core/vgn_grid.hpp"
 #include "apm/experiments/vgn_observation.hpp"
 
 namespace apm::experiments {
@@ -42,7 +42,7 @@ VgnSceneData generateVgnScene(const VgnDataConfig& config, VgnSceneKind kind,
     out.views_T_W_C = drawVgnViews(config, out.workspace.origin_W, rng);
     const VgnObservation obs =
         observeVgnScene(config, out.workspace, out.views_T_W_C, renderer, catalog);
-    out.grid = vgnGrid(obs.grid);
+    out.grid = core::vgnGrid(obs.grid);
     cloud = cropVgnCloud(config, out.workspace, core::extractSurfacePoints(obs.fine));
     if (out.workspace.scene.objects.empty()) cloud = {};  // nothing to grasp: draw again
   }
