@@ -197,7 +197,8 @@ TEST(SweepsApi, ASweepCutShortByTheServersEndResumesAtTheNextStart) {
   EXPECT_EQ(done["progress"]["skipped"], before);
   EXPECT_EQ(done["progress"]["done"], 200 - before);
   EXPECT_EQ(backend->stored->size(), 200U);
-  EXPECT_EQ(again.create({{"episodes", 1}})["id"], "sweep-2");
+  // Long enough (50 s of episodes) that the stop below always finds it running.
+  EXPECT_EQ(again.create({{"episodes", 10000}})["id"], "sweep-2");
   // A stopped sweep stays stopped over a restart.
   (void)again.stop("sweep-2");
   SweepManager third(backend, c);
