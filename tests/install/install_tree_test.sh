@@ -76,7 +76,10 @@ http_get() {  # http_get PORT PATH: the whole answer, headers included
   cat <&3
   exec 3<&-
 }
-run "$prefix/bin/actpermoma-server" --port 0 --db "$tmp/server.sqlite" --reachability "$map" \
+# Started through env, not run(): a backgrounded function would be a subshell, and killing it
+# would leave the server running.
+env -u APM_DATA_DIR -u APM_CACHE_DIR -u XDG_CACHE_HOME -u APM_REACHABILITY HOME="$tmp/home" \
+  "$prefix/bin/actpermoma-server" --port 0 --db "$tmp/server.sqlite" --reachability "$map" \
   >"$tmp/server.out" 2>"$tmp/server.err" &
 server_pid=$!
 port=""
