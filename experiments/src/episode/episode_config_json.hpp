@@ -11,6 +11,7 @@
 #include "apm/robot/ik_solver.hpp"
 #include "apm/sim/depth_noise.hpp"
 #include "apm/sim/grasp_judge.hpp"
+#include "apm/sim/grasp_judge_json.hpp"
 #include "apm/sim/scene_generator.hpp"
 #include "grasp_execution.hpp"
 #include "robot_motion.hpp"
@@ -22,7 +23,7 @@ namespace apm::experiments {
 [[nodiscard]] nlohmann::json toJson(const robot::ArmCollisionConfig& c);
 [[nodiscard]] nlohmann::json toJson(const robot::CameraVelocityControllerConfig& c);
 [[nodiscard]] nlohmann::json toJson(const RobotMotionConfig& c);
-[[nodiscard]] nlohmann::json toJson(const sim::GraspJudgeConfig& c);
+using sim::toJson;  // the judge's, beside its config (grasp_judge_json.hpp)
 [[nodiscard]] nlohmann::json toJson(const GraspExecutionConfig& c);
 [[nodiscard]] nlohmann::json toJson(const sim::DepthNoiseConfig& c);
 [[nodiscard]] nlohmann::json toJson(const sim::SceneGenConfig& c);

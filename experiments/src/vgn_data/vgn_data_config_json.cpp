@@ -1,32 +1,11 @@
 #include "apm/experiments/vgn_data_config_json.hpp"
 
+#include "apm/io/config_json.hpp"
 #include "apm/io/planner_config_json.hpp"
+#include "apm/sim/grasp_judge_json.hpp"
 
 namespace apm::experiments {
 namespace {
-
-nlohmann::json judgeJson(const sim::GraspJudgeConfig& c) {
-  return {{"static_friction", c.static_friction},
-          {"dynamic_friction", c.dynamic_friction},
-          {"collision_margin_m", c.collision_margin_m},
-          {"finger_force_n", c.finger_force_n},
-          {"finger_mass_kg", c.finger_mass_kg},
-          {"finger_close_speed_mps", c.finger_close_speed_mps},
-          {"close_timeout_s", c.close_timeout_s},
-          {"close_stall_speed_mps", c.close_stall_speed_mps},
-          {"close_stall_time_s", c.close_stall_time_s},
-          {"pre_grasp_offset_m", c.pre_grasp_offset_m},
-          {"lift_m", c.lift_m},
-          {"lift_speed_mps", c.lift_speed_mps},
-          {"hold_duration_s", c.hold_duration_s},
-          {"success_lift_fraction", c.success_lift_fraction},
-          {"min_opening_fraction", c.min_opening_fraction},
-          {"time_step_s", c.time_step_s},
-          {"solver_iterations", c.solver_iterations},
-          {"gravity_mps2", c.gravity_mps2},
-          {"settle_duration_s", c.settle_duration_s},
-          {"tube_wall_segments", c.tube_wall_segments}};
-}
 
 nlohmann::json settleJson(const sim::SettleConfig& c) {
   return {{"static_friction", c.static_friction},   {"collision_margin_m", c.collision_margin_m},
@@ -34,13 +13,6 @@ nlohmann::json settleJson(const sim::SettleConfig& c) {
           {"solver_iterations", c.solver_iterations}, {"gravity_mps2", c.gravity_mps2},
           {"check_interval_s", c.check_interval_s}, {"rest_speed_mps", c.rest_speed_mps},
           {"timeout_s", c.timeout_s}};
-}
-
-nlohmann::json cameraJson(const core::CameraConfig& c) {
-  const core::CameraIntrinsics& k = c.intrinsics;
-  return {{"width_px", k.width_px}, {"height_px", k.height_px}, {"fx_px", k.fx_px},
-          {"fy_px", k.fy_px},       {"cx_px", k.cx_px},         {"cy_px", k.cy_px},
-          {"near_m", c.near_m},     {"far_m", c.far_m}};
 }
 
 }  // namespace
@@ -71,7 +43,7 @@ nlohmann::json toJson(const VgnDataConfig& c) {
           {"view_radius_max_factor", c.view_radius_max_factor},
           {"view_max_polar_rad", c.view_max_polar_rad},
           {"view_min_polar_rad", c.view_min_polar_rad},
-          {"camera", cameraJson(c.camera)},
+          {"camera", io::toJson(c.camera)},
           {"max_scene_attempts", c.max_scene_attempts},
           {"grasps_per_scene", c.grasps_per_scene},
           {"yaws_per_point", c.yaws_per_point},
@@ -81,7 +53,7 @@ nlohmann::json toJson(const VgnDataConfig& c) {
           {"crop_above_plane_m", c.crop_above_plane_m},
           {"max_point_draws", c.max_point_draws},
           {"gripper", io::toJson(c.gripper)},
-          {"judge", judgeJson(c.judge)}};
+          {"judge", sim::toJson(c.judge)}};
 }
 
 }  // namespace apm::experiments

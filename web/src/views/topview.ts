@@ -200,15 +200,20 @@ export class TopView {
     ctx.fillText(length_m < 1 ? `${Math.round(length_m * 100)} cm` : `${length_m} m`, x, y - 8);
   }
 
+  // Starts a path through the world points (in pixels).
+  private trace(points: Xy[]): void {
+    this.ctx.beginPath();
+    points.forEach(([x, y], i) => {
+      const [u, v] = this.toPx(x, y);
+      if (i === 0) this.ctx.moveTo(u, v);
+      else this.ctx.lineTo(u, v);
+    });
+  }
+
   polygon(points: Xy[], fill: string | null, stroke: string | null = COLORS.outline, lineWidth = 1): void {
     if (points.length < 2) return;
     const { ctx } = this;
-    ctx.beginPath();
-    points.forEach(([x, y], i) => {
-      const [u, v] = this.toPx(x, y);
-      if (i === 0) ctx.moveTo(u, v);
-      else ctx.lineTo(u, v);
-    });
+    this.trace(points);
     ctx.closePath();
     if (fill) {
       ctx.fillStyle = fill;
@@ -224,12 +229,7 @@ export class TopView {
   polyline(points: Xy[], stroke: string, lineWidth = 2, dash: number[] = []): void {
     if (points.length < 2) return;
     const { ctx } = this;
-    ctx.beginPath();
-    points.forEach(([x, y], i) => {
-      const [u, v] = this.toPx(x, y);
-      if (i === 0) ctx.moveTo(u, v);
-      else ctx.lineTo(u, v);
-    });
+    this.trace(points);
     ctx.setLineDash(dash);
     ctx.strokeStyle = stroke;
     ctx.lineWidth = lineWidth;
