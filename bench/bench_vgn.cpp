@@ -1,12 +1,16 @@
 // VGN's network: one forward pass on a 40^3 grid (seeded random weights; the cost does not depend
 // on their values), on 1 and 2 threads, with the CPU's SIMD kernel and with Eigen's product; the
-// post-processing; one whole detection.
+// post-processing; one whole detection; the grasp detector end to end on a box's TSDF.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "apm/core/vgn_grasp_detector.hpp"
 #include "apm/core/vgn_network.hpp"
 #include "apm/core/vgn_postprocess.hpp"
 
@@ -71,6 +75,52 @@ void BM_VgnDetection(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(apm::core::vgnDetectGrasps(grid, net.forward(grid)));
 }
 BENCHMARK(BM_VgnDetection)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()
+    ->MeasureProcessCPUTime();
+
+// The reference's scene: a 7 x 5 x 10 cm box on the table (z = 0) in the middle of the 30 cm
+// cube placed 1 cm above the table; observed within the truncation band of the surface except
+// behind the box (x > 0.2 m), as from one side.
+apm::core::TsdfVolume boxTsdf() {
+  const Eigen::Vector3d centre(0.15, 0.15, 0.05), half(0.035, 0.025, 0.05);
+  apm::core::TsdfVolume tsdf({}, apm::core::TsdfVolume::originForTarget(centre, 0.0));
+  std::vector<float> value(tsdf.voxelCount()), weight(tsdf.voxelCount());
+  const int r = tsdf.resolution();
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < r; ++j)
+      for (int k = 0; k < r; ++k) {
+        const Eigen::Vector3d p = tsdf.voxelCentre_W(i, j, k);
+        const Eigen::Vector3d q = (p - centre).cwiseAbs() - half;
+        const double sdf = std::min(p.z(), q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0));
+        const std::size_t n = tsdf.index(i, j, k);
+        value[n] = static_cast<float>(std::clamp(sdf / tsdf.truncation_m(), -1.0, 1.0));
+        weight[n] = sdf > -tsdf.truncation_m() && p.x() <= 0.2 ? 1.0f : 0.0f;
+      }
+  tsdf.setData(std::move(value), std::move(weight));
+  return tsdf;
+}
+
+// VgnGraspDetector::detect end to end (grid, forward pass, post-processing, frames, filters) on
+// the box's TSDF; random weights at q_th 0.5 so some grasps reach the filters.
+void BM_VgnGraspDetector(benchmark::State& state) {
+  apm::core::VgnNetwork::Config net_config;
+  net_config.num_threads = static_cast<int>(state.range(0));
+  const auto net = std::make_shared<const apm::core::VgnNetwork>(seededWeights(1), net_config);
+  apm::core::VgnGraspDetector::Config config;
+  config.postprocess.quality_threshold = 0.5;
+  config.postprocess.min_width_voxels = -1e9;
+  const apm::core::VgnGraspDetector detector(net, config);
+  const apm::core::TsdfVolume tsdf = boxTsdf();
+  const apm::core::Aabb target{{0.095, 0.105, 0.0}, {0.205, 0.195, 0.2}};  // the rough box
+  std::size_t grasps = 0;
+  for (auto _ : state) {
+    const auto g = detector.detect(tsdf, target);
+    grasps = g.size();
+    benchmark::DoNotOptimize(g);
+  }
+  state.SetLabel(std::string(apm::core::vgnGemmKernelName(net->gemmKernel())) + ", " +
+                 std::to_string(grasps) + " grasps");
+}
+BENCHMARK(BM_VgnGraspDetector)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()
     ->MeasureProcessCPUTime();
 
 }  // namespace

@@ -32,9 +32,8 @@ endif()
 # random views into the TSDF, grasps labelled by the Bullet judge, .npz shards, the resumable run.
 file(GLOB APM_VGN_DATA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/vgn_data/*.cpp)
 if(APM_VGN_DATA_SOURCES AND TARGET apm_results AND TARGET apm_sim_physics)
-  find_package(ZLIB REQUIRED)  # deflate and CRC-32 of the .npz members
   add_library(apm_vgn_data ${APM_VGN_DATA_SOURCES})
   target_include_directories(apm_vgn_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(apm_vgn_data PUBLIC apm_results apm_sim_physics apm_sim apm_sim_render
-    apm_core apm_io Threads::Threads PRIVATE ZLIB::ZLIB apm_warnings)
+    apm_core apm_io Threads::Threads PRIVATE apm_warnings)
 endif()

@@ -1,53 +1,23 @@
-// The .npz container and the shard reader: round trips, and clear errors for damaged files.
+// The shard reader: clear errors for damaged files.
 #include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "../experiments/temp_dir.hpp"
-#include "apm/experiments/npz_archive.hpp"
 #include "apm/experiments/vgn_data_cli.hpp"
 #include "apm/experiments/vgn_shard.hpp"
 #include "apm/io/npy.hpp"
+#include "apm/io/npz.hpp"
 
 namespace apm::experiments {
 namespace {
-
-std::vector<NpzMember> sampleMembers() {
-  std::string zeros(5000, '\0');
-  return {{"a.npy", io::encodeNpy({{2, 3}, {1, 2, 3, 4, 5, 6}})}, {"zeros.bin", zeros},
-          {"empty.npy", io::encodeNpy({{0, 3}, {}})}};
-}
-
-TEST(NpzArchive, RoundTripsAndIsDeterministic) {
-  const std::vector<NpzMember> in = sampleMembers();
-  const std::string archive = encodeNpz(in);
-  EXPECT_EQ(archive.substr(0, 4), std::string("PK\x03\x04", 4));
-  EXPECT_LT(archive.size(), 2000u);  // the zeros deflate
-  EXPECT_EQ(encodeNpz(in), archive);
-  const std::vector<NpzMember> out = decodeNpz(archive);
-  ASSERT_EQ(out.size(), in.size());
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    EXPECT_EQ(out[i].name, in[i].name);
-    EXPECT_EQ(out[i].bytes, in[i].bytes);
-  }
-  EXPECT_EQ(io::decodeNpy(out[0].bytes).data, (std::vector<float>{1, 2, 3, 4, 5, 6}));
-}
-
-TEST(NpzArchive, RejectsDamagedArchives) {
-  const std::string archive = encodeNpz(sampleMembers());
-  EXPECT_THROW((void)decodeNpz(""), std::runtime_error);
-  EXPECT_THROW((void)decodeNpz(archive.substr(0, archive.size() - 30)), std::runtime_error);
-  std::string flipped = archive;
-  flipped[40] = static_cast<char>(flipped[40] ^ 0x55);  // inside the first member's data
-  EXPECT_THROW((void)decodeNpz(flipped), std::runtime_error);
-}
 
 TEST(VgnShard, ReaderNamesTheFileAndTheMissingKey) {
   const test::TempDir dir;
   const std::string path = (dir / "scene_000000.npz").string();
   const std::string grid = io::encodeNpy({{1, 2, 2, 2}, std::vector<float>(8)});
-  writeFileAtomically(path, encodeNpz({{"grid.npy", grid}}));
+  writeFileAtomically(path, io::encodeNpzMembers({{"grid.npy", grid}}, io::NpzMethod::Deflated));
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   try {
     (void)readVgnShard(path);

@@ -1,5 +1,7 @@
 #include "apm/experiments/vgn_grasp_sample.hpp"
 
+#include "apm/core/vgn_grasp_detector.hpp"
+
 namespace apm::experiments {
 
 Eigen::Isometry3d vgnGraspToWorld(const Eigen::Vector3f& pos_voxel,
@@ -10,8 +12,7 @@ Eigen::Isometry3d vgnGraspToWorld(const Eigen::Vector3f& pos_voxel,
   Eigen::Isometry3d T_W_vgn = Eigen::Isometry3d::Identity();
   T_W_vgn.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
   T_W_vgn.translation() = origin_W + voxel_m * pos_voxel.cast<double>();
-  const double base_to_contacts_m = gripper.finger_depth_m - gripper.fingertip_past_centre_m;
-  return T_W_vgn * Eigen::Translation3d(0.0, 0.0, base_to_contacts_m);
+  return core::vgnFingerBaseToGrasp(T_W_vgn, gripper);
 }
 
 }  // namespace apm::experiments

@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "apm/experiments/npz_archive.hpp"
 #include "apm/io/npy.hpp"
+#include "apm/io/npz.hpp"
 #include "apm/sim/scene_json.hpp"
 
 namespace apm::experiments {
@@ -34,11 +34,11 @@ void writeFileAtomically(const std::string& path, const std::string& bytes) {
 
 namespace {
 
-NpzMember array(const std::string& key, std::vector<std::size_t> shape, std::vector<float> data) {
+io::NpzMember array(const std::string& key, std::vector<std::size_t> shape, std::vector<float> data) {
   return {key + ".npy", io::encodeNpy({std::move(shape), std::move(data)})};
 }
 
-std::vector<NpzMember> shardMembers(const VgnSceneData& d, const VgnDataConfig& config) {
+std::vector<io::NpzMember> shardMembers(const VgnSceneData& d, const VgnDataConfig& config) {
   const std::size_t n = d.grasps.size(), r = static_cast<std::size_t>(config.grid_resolution);
   const std::size_t yaws = static_cast<std::size_t>(config.yaws_per_point);
   std::vector<float> pos, quat, width, label, yaw, target;
@@ -90,7 +90,8 @@ void writeVgnShard(const std::string& scenes_dir, const VgnSceneData& data,
   const std::filesystem::path dir(scenes_dir);
   const std::string stem = vgnShardStem(data.scene_index);
   writeFileAtomically((dir / (stem + ".json")).string(), shardJson(data, config).dump(2) + "\n");
-  writeFileAtomically((dir / (stem + ".npz")).string(), encodeNpz(shardMembers(data, config)));
+  writeFileAtomically((dir / (stem + ".npz")).string(),
+                      io::encodeNpzMembers(shardMembers(data, config), io::NpzMethod::Deflated));
 }
 
 namespace {
@@ -113,10 +114,7 @@ const io::NpyArray& member(const std::map<std::string, io::NpyArray>& arrays,
 VgnShard readVgnShard(const std::string& npz_path) {
   std::map<std::string, io::NpyArray> arrays;
   try {
-    for (const NpzMember& m : decodeNpz(io::readFileBytes(npz_path))) {
-      const std::string key = m.name.size() > 4 ? m.name.substr(0, m.name.size() - 4) : m.name;
-      arrays[key] = io::decodeNpy(m.bytes);
-    }
+    arrays = io::decodeNpzArrays(io::readFileBytes(npz_path));
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(npz_path + ": " + e.what());
   }
