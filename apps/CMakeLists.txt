@@ -12,7 +12,8 @@ if(APM_APP_SOURCES)
     APM_SHARE_FROM_BIN="${APM_SHARE_FROM_BIN}"
     APM_SOURCE_TREE_DIR="${PROJECT_SOURCE_DIR}"
     APM_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}"
-    APM_ROBOT_DATA_DIR="${PROJECT_SOURCE_DIR}/robot/data")
+    APM_ROBOT_DATA_DIR="${PROJECT_SOURCE_DIR}/robot/data"
+    APM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   add_executable(actpermoma actpermoma_main.cpp)
   target_link_libraries(actpermoma PRIVATE apm_app apm_warnings)
   # Builds (or checks) the TIAGo++ reachability map cache.
@@ -41,11 +42,22 @@ if(TARGET apm_vgn_data)
   target_link_libraries(actpermoma-vgn-data PRIVATE apm_vgn_data apm_warnings)
 endif()
 
-# cmake --install: the commands to bin/ (their data go to share/actpermoma from robot/ and the
-# root CMakeLists; the reachability map is generated, never installed).
+# actpermoma-vgn-eval: the grasp detectors' top grasps on unseen VGN-protocol scenes, judged by
+# the Bullet judge (experiments/src/vgn_eval; vgn_eval_run.hpp).
+if(TARGET apm_vgn_eval)
+  add_executable(actpermoma-vgn-eval actpermoma_vgn_eval_main.cpp)
+  target_link_libraries(actpermoma-vgn-eval PRIVATE apm_vgn_eval apm_warnings)
+endif()
+
+# cmake --install: the commands to bin/ (their data go to share/actpermoma from robot/, models/
+# (below) and the root CMakeLists; the reachability map is generated, never installed).
 foreach(command actpermoma actpermoma-server actpermoma-sweep actpermoma-ig actpermoma-vgn-data
-        apm_reachability_build)
+        actpermoma-vgn-eval apm_reachability_build)
   if(TARGET ${command})
     install(TARGETS ${command} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endforeach()
+# The learnt grasp detector's weights (models/vgn/*.vgnw), found under share/actpermoma/models.
+if(EXISTS ${PROJECT_SOURCE_DIR}/models)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/actpermoma/models)
+endif()

@@ -38,13 +38,21 @@ commands:
           --criterion reference|physical        which success criterion decides (and so
                                                 whether a failed grasp is retried); both are
                                                 reported (default reference)
+          --detector geometric|vgn              the grasp detector: the geometric antipodal one
+                                                or the learnt VGN network (default geometric)
+          --vgn-weights FILE                    the network's weights (.vgnw, e.g. from
+                                                scripts/vgn/convert_weights.py); relative: under
+                                                the models folder, else here (default
+                                                vgn/actpermoma_vgn.vgnw in the models folder)
+          --models DIR                          the models folder (default: found as below)
           --noise                               enable the depth-noise model
           --reachability FILE                   reachability map (default: found as below;
                                                 built into the cache if missing, about 4 min)
           --out DIR                             write DIR/episode.json (result + every step)
   help    this text
 
-environment: APM_DATA_DIR=DIR  a folder holding robot/, web/ and reachability_tiago_dual.bin
+environment: APM_DATA_DIR=DIR  a folder holding robot/, web/, models/ and
+                               reachability_tiago_dual.bin
              APM_CACHE_DIR=DIR where a missing map is built (default ~/.cache/actpermoma)
 )";
 
@@ -53,6 +61,7 @@ std::string usageWithDataPaths(const apm::app::CommandLine& cl) {
   try {
     apm::app::DataPathFlags flags;
     if (const auto map = apm::app::stringFlag(cl, "reachability")) flags.map_file = *map;
+    if (const auto models = apm::app::stringFlag(cl, "models")) flags.models_dir = *models;
     return std::string(kUsage).append("\n").append(
         apm::app::describeDataPaths(apm::app::resolveDataPaths(flags)));
   } catch (const std::exception& e) {
@@ -85,7 +94,9 @@ int main(int argc, char** argv) {
     const std::map<std::string, apm::app::CommandOptions> commands = {
         {"demo", {{"scene", "seed", "views", "arc-deg", "config", "out"}, {"noise"}}},
         {"episode",
-         {{"policy", "scene", "seed", "views", "criterion", "reachability", "out"}, {"noise"}}},
+         {{"policy", "scene", "seed", "views", "criterion", "detector", "vgn-weights", "models",
+           "reachability", "out"},
+          {"noise"}}},
         {"help", {}}};
     const auto cl = apm::app::parseCommandLine(args, commands);
     if (cl.command.empty() || cl.command == "help" || apm::app::hasSwitch(cl, "help")) {

@@ -37,3 +37,11 @@ if(APM_VGN_DATA_SOURCES AND TARGET apm_results AND TARGET apm_sim_physics)
   target_link_libraries(apm_vgn_data PUBLIC apm_results apm_sim_physics apm_sim apm_sim_render
     apm_core apm_io Threads::Threads PRIVATE apm_warnings)
 endif()
+
+# apm_vgn_eval: the grasp detectors' top grasp per unseen VGN-protocol scene, judged by physics
+# (src/vgn_eval).
+file(GLOB APM_VGN_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/vgn_eval/*.cpp)
+if(APM_VGN_EVAL_SOURCES AND TARGET apm_vgn_data)
+  add_library(apm_vgn_eval ${APM_VGN_EVAL_SOURCES})
+  target_link_libraries(apm_vgn_eval PUBLIC apm_vgn_data PRIVATE apm_warnings)
+endif()

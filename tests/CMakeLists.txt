@@ -50,8 +50,21 @@ endif()
 if(TARGET apm_vgn_data)
   apm_test_suite(vgn_data vgn_data apm_vgn_data)
 endif()
+if(TARGET apm_vgn_eval)
+  apm_test_suite(vgn_eval vgn_eval apm_vgn_eval)
+endif()
 if(TARGET apm_server)
   find_package(Boost 1.74 REQUIRED COMPONENTS system)
   find_package(SQLite3 REQUIRED)
   apm_test_suite(server server apm_server Boost::system SQLite::SQLite3)
+endif()
+
+# The trainer of the learnt detector's weights (scripts/vgn, Debian's python3-torch): its folded
+# forward pass equals VGN's network, augmentation moves grasps with the scene, a tiny training run
+# reduces its loss, resumes and repeats bit for bit.
+find_program(APM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(APM_PYTHON3)
+  add_test(NAME vgn_trainer COMMAND ${APM_PYTHON3} -m unittest -v test_train_vgn
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/vgn)
+  set_tests_properties(vgn_trainer PROPERTIES TIMEOUT 600 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 endif()

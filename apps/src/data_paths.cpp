@@ -131,6 +131,7 @@ DataPathLayout DataPathLayout::fromProcess() {
   layout.source_dir = APM_SOURCE_TREE_DIR;
   layout.build_dir = APM_BUILD_TREE_DIR;
   layout.source_robot_dir = APM_ROBOT_DATA_DIR;
+  layout.source_models_dir = APM_MODELS_DIR;
   return layout;
 }
 
@@ -175,6 +176,14 @@ DataPaths resolveDataPaths(const DataPathFlags& flags, const DataPathEnvironment
                                     {dev ? under(layout.build_dir, "web") : fs::path(), DataSource::BuildTree}},
                                    isFolder, nullptr);
 
+  // An explicit --models is used as given: a weights file under it is reported missing by name.
+  paths.models_dir = !flags.models_dir.empty()
+                         ? DataPath{flags.models_dir, DataSource::Flag}
+                         : firstFound({{under(env.data_dir, "models"), DataSource::DataDirEnv},
+                                       {under(share, "models"), DataSource::InstallPrefix},
+                                       {dev ? layout.source_models_dir : fs::path(), DataSource::SourceTree}},
+                                      isFolder, nullptr);
+
   resolveMap(flags.map_file, under(env.data_dir, kReachabilityMapFileName),
              dev ? layout.source_dir / "cache" / kReachabilityMapFileName : fs::path(),
              under(share, kReachabilityMapFileName), paths);
@@ -196,6 +205,8 @@ std::string dataPathsLine(const DataPaths& paths) {
       .append(paths.map_file.found() && !paths.map_exists ? " [missing]" : "")
       .append(", web ")
       .append(describe(paths.web_dir, "built-in index"))
+      .append(", models ")
+      .append(describe(paths.models_dir, "none"))
       .append(", cache ")
       .append(describe(paths.cache_dir, "none"));
   return line;
@@ -203,7 +214,8 @@ std::string dataPathsLine(const DataPaths& paths) {
 
 std::string describeDataPaths(const DataPaths& paths) {
   std::string text =
-      "data (each the first found: flag, $APM_DATA_DIR/{robot,web,reachability_tiago_dual.bin},\n"
+      "data (each the first found: flag,\n"
+      "      $APM_DATA_DIR/{robot,web,models,reachability_tiago_dual.bin},\n"
       "      <executable>/../share/actpermoma, the source tree when run from the build tree):\n";
   text.append("  robot description  ").append(describe(paths.robot_dir, "not found")).append("\n");
   text.append("  reachability map   ").append(describe(paths.map_file, "none"));
@@ -212,6 +224,7 @@ std::string describeDataPaths(const DataPaths& paths) {
         .append(std::to_string(expectedMapBuildMinutes()))
         .append(" min]");
   text.append("\n  web files          ").append(describe(paths.web_dir, "built-in index page"));
+  text.append("\n  models             ").append(describe(paths.models_dir, "none"));
   text.append("\n  writable cache     ").append(describe(paths.cache_dir, "none"));
   text.append(
       "\n                     ($APM_CACHE_DIR, else the source tree's cache/ from the build tree,\n"

@@ -3,12 +3,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <optional>
 #include <stdexcept>
 
 #include "apm/app/robot_data.hpp"
 #include "apm/experiments/episode_json.hpp"
 #include "apm/io/config_json.hpp"
 #include "apm/io/snapshot_json.hpp"
+#include "apm/sim/scene_generator.hpp"
 
 namespace apm::app {
 
@@ -21,17 +23,36 @@ int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& lo
   if (const auto seed = intFlag(cl, "seed", 0, INT64_MAX)) spec.seed = static_cast<std::uint64_t>(*seed);
   if (const auto c = stringFlag(cl, "criterion"))
     spec.criterion = experiments::successCriterionFromString(*c);
+  if (const auto d = stringFlag(cl, "detector")) {
+    try {
+      spec.detector = experiments::graspDetectorFromString(*d);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--detector: ") + e.what());
+    }
+  }
+  experiments::EpisodeConfigOverrides overrides;
+  if (const auto weights = stringFlag(cl, "vgn-weights")) {
+    if (spec.detector != experiments::GraspDetectorKind::Vgn)
+      throw std::invalid_argument("--vgn-weights needs --detector vgn");
+    overrides.policy["vgn_detector"]["weights"] = *weights;
+  }
   experiments::EpisodeRunnerConfig config;
   if (const auto views = intFlag(cl, "views", 1, 1000)) config.max_views = static_cast<int>(*views);
   config.depth_noise.enabled = hasSwitch(cl, "noise");
   DataPathFlags flags;
   if (const auto map = stringFlag(cl, "reachability")) flags.map_file = *map;
+  if (const auto models = stringFlag(cl, "models")) flags.models_dir = *models;
   const DataPaths paths = resolveDataPaths(flags);
   log << dataPathsLine(paths) << "\n";
   const auto runner = makeEpisodeRunner(paths, log, "--reachability FILE", config);
 
   experiments::EpisodeLog episode_log;
-  const experiments::EpisodeResult result = runner->run(spec, &episode_log);
+  sim::SceneGenConfig scene = runner->config().scene;  // as run() makes it
+  scene.kind = spec.scene_kind;
+  scene.seed = spec.seed;
+  const auto session = runner->open(sim::generateScene(scene), spec, std::nullopt, overrides);
+  session->runToEnd(&episode_log);
+  const experiments::EpisodeResult result = session->result();
 
   for (const auto& s : episode_log.steps) {
     char line[200];
@@ -46,7 +67,8 @@ int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& lo
     out << "grasp at step " << a.step << " (quality " << a.quality << "): reference "
         << experiments::toString(a.reference) << ", physical " << experiments::toString(a.physical)
         << "\n  reference: " << a.reference_detail << "\n  physical: " << a.physical_detail << "\n";
-  out << "outcome (" << experiments::toString(spec.criterion) << " criterion) "
+  out << "outcome (" << experiments::toString(spec.criterion) << " criterion, "
+      << experiments::toString(spec.detector) << " detector) "
       << experiments::toString(result.outcome) << ": " << result.detail << "\n"
       << std::fixed << std::setprecision(2) << "views " << result.views << ", base distance "
       << result.base_distance_m << " m, planning " << result.plan_ms_mean << " ms/step (max "

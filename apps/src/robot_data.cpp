@@ -97,6 +97,7 @@ std::shared_ptr<const experiments::EpisodeRunner> makeEpisodeRunner(
     experiments::EpisodeRunnerConfig config) {
   auto model = loadRobotModel(paths);
   auto map = loadReachabilityMap(paths, *model, log, map_flag);
+  if (config.models_dir.empty()) config.models_dir = paths.models_dir.path;
   return std::make_shared<const experiments::EpisodeRunner>(std::move(model), std::move(map), config);
 }
 

@@ -104,7 +104,8 @@ std::filesystem::path ServerCommand::resultsDb() const {
 
 std::string serverUsage() {
   return "usage: actpermoma-server [--host ADDR] [--port N] [--threads N] [--db FILE] [--web DIR]\n"
-         "                         [--token T] [--reachability FILE] [--sweep-threads N]\n"
+         "                         [--token T] [--reachability FILE] [--models DIR]\n"
+         "                         [--sweep-threads N]\n"
          "  --host ADDR          address to listen on (default 127.0.0.1: this machine only)\n"
          "  --port N             TCP port, 0 = any free port (default 8080)\n"
          "  --threads N          I/O threads, and workers running episodes, 1..64 (default 2)\n"
@@ -116,6 +117,8 @@ std::string serverUsage() {
          "  --token T            require 'Authorization: Bearer T' on mutating endpoints and /ws\n"
          "                       (default: $APM_TOKEN if set, else none)\n"
          "  --reachability FILE  the TIAGo++ reachability map (default: found as below)\n"
+         "  --models DIR         the learnt grasp detector's weights folder, holding\n"
+         "                       vgn/actpermoma_vgn.vgnw (default: found as below)\n"
          "  --sweep-threads N    threads a sweep runs episodes on, 1..256 (default: every core)\n"
          "Serves until SIGINT or SIGTERM.\n\n" +
          dataPathsHelp();
@@ -123,7 +126,8 @@ std::string serverUsage() {
 
 ServerCommand parseServerCommand(const std::vector<std::string>& args, const char* env_token) {
   const CommandLine cl = parseCommandLine(
-      args, {"host", "port", "threads", "web", "token", "db", "reachability", "sweep-threads"}, {"help"});
+      args, {"host", "port", "threads", "web", "token", "db", "reachability", "models", "sweep-threads"},
+      {"help"});
   if (!cl.command.empty())
     throw std::invalid_argument("unexpected argument '" + cl.command + "' (see --help)");
   ServerCommand c;
@@ -140,6 +144,7 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args, const cha
     c.db = *v;
   }
   if (const auto v = stringFlag(cl, "reachability")) c.reachability = *v;
+  if (const auto v = stringFlag(cl, "models")) c.models = *v;
   if (const auto v = intFlag(cl, "sweep-threads", 1, 256)) c.sweep_threads = static_cast<unsigned>(*v);
   if (const auto v = stringFlag(cl, "token"))
     c.config.token = *v;
@@ -154,7 +159,8 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
   DataPaths paths;
   try {
     command = parseServerCommand(args, std::getenv("APM_TOKEN"));
-    if (!command.help) paths = resolveDataPaths({command.reachability, command.config.web_dir});
+    if (!command.help)
+      paths = resolveDataPaths({command.reachability, command.config.web_dir, command.models});
   } catch (const std::invalid_argument& e) {
     err << "actpermoma-server: " << e.what() << "\n" << serverUsage();
     return 2;

@@ -339,6 +339,27 @@ json criteria() {
                         "lifting 5 cm; success if the target came along"}}});
 }
 
+json detectors() {
+  using experiments::GraspDetectorKind;
+  return json::array(
+      {{{"name", experiments::toString(GraspDetectorKind::Geometric)},
+        {"description", "the geometric antipodal detector (params.grasp_detector): grasps whose "
+                        "two contact faces the TSDF observed; the default"}},
+       {{"name", experiments::toString(GraspDetectorKind::Vgn)},
+        {"description", "the learnt VGN network (params.vgn_detector): gripper, q_th and filters "
+                        "from params.grasp_detector, weights from vgn_detector.weights (a .vgnw "
+                        "file: absolute, under the models folder or the working directory; "
+                        "default the shipped one)"},
+        {"config", experiments::defaultVgnDetectorJson()}}});
+}
+
+// What params may hold: the policy's default configuration and the learnt detector's object.
+json paramsShape(const std::string& policy) {
+  json shape = experiments::defaultPolicyConfig(policy);
+  shape["vgn_detector"] = experiments::defaultVgnDetectorJson();
+  return shape;
+}
+
 json fixedOf(const std::string& policy) {
   json out = json::array();
   for (const auto& f : experiments::fixedPolicySettings(policy))
@@ -368,6 +389,7 @@ json simParameterDefaults() {
        "fields and wrong types are 400, the fixed settings 422"},
       {"policies", std::move(policies)},
       {"criteria", criteria()},
+      {"detectors", detectors()},
       {"judge",
        {{"config", judge_config},
         {"params", describeAll(parametersOf(judgeParameters(), ""), judge_config)},
@@ -381,7 +403,7 @@ SimOverrides simOverridesFromRequest(const std::string& policy, const json& para
                                      const json& judge) {
   SimOverrides out;
   out.config.policy = bodyOrEmpty(params);
-  checkShape(out.config.policy, experiments::defaultPolicyConfig(policy), "params");
+  checkShape(out.config.policy, paramsShape(policy), "params");
   applyTable(parametersOf(policyParameters(), policy), "params", out.config.policy, &out.knobs);
   out.config.judge = bodyOrEmpty(judge);
   checkShape(out.config.judge, experiments::judgeConfigJson(), "judge");

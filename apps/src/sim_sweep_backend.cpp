@@ -107,7 +107,8 @@ nlohmann::json cellJson(const ex::CellSummary& c) {
 std::string gridErrorField(const std::string& message) {
   static const std::pair<const char*, const char*> kByWords[] = {
       {"polic", "policies"}, {"scene kind", "scene_kinds"}, {"override set", "overrides"},
-      {"criteri", "criteria"}, {"seed_start", "seed_start"}, {"seeds", "episodes"}};
+      {"criteri", "criteria"}, {"detector", "detectors"}, {"seed_start", "seed_start"},
+      {"seeds", "episodes"}};
   const std::size_t colon = message.find(':');
   if (colon != std::string::npos && message.find(' ') > colon) return message.substr(0, colon);
   for (const auto& [words, field] : kByWords)
@@ -118,8 +119,9 @@ std::string gridErrorField(const std::string& message) {
 }  // namespace
 
 ex::SweepGrid sweepGridFromJson(const nlohmann::json& spec, unsigned& threads, unsigned default_threads) {
-  static const std::set<std::string> kKnown = {"policies", "scene_kinds", "episodes", "seed_start",
-                                               "criteria", "overrides",   "threads",  "planned", "cells"};
+  static const std::set<std::string> kKnown = {"policies",  "scene_kinds", "episodes", "seed_start",
+                                               "criteria",  "detectors",   "overrides", "threads",
+                                               "planned",   "cells"};
   if (!spec.is_object()) throw ApiError(400, "bad_request", "the sweep must be a JSON object");
   for (const auto& [key, value] : spec.items())
     if (!kKnown.count(key)) throw ApiError(400, "bad_request", "unknown field '" + key + "'", key);
@@ -148,6 +150,16 @@ ex::SweepGrid sweepGridFromJson(const nlohmann::json& spec, unsigned& threads, u
                      "criteria[" + std::to_string(i) + "]");
     }
   }
+  const auto detectors = stringList(spec, "detectors", {"geometric"});
+  grid.detectors.clear();
+  for (std::size_t i = 0; i < detectors.size(); ++i) {
+    try {
+      grid.detectors.push_back(ex::graspDetectorFromString(detectors[i]));
+    } catch (const std::invalid_argument&) {
+      throw ApiError(422, "out_of_range", "detector must be geometric or vgn",
+                     "detectors[" + std::to_string(i) + "]");
+    }
+  }
   if (!spec.contains("episodes")) throw ApiError(400, "bad_request", "missing field 'episodes' (seeds per cell)", "episodes");
   grid.seeds = static_cast<std::uint64_t>(integerField(spec, "episodes", 1, kMaxEpisodesPerCell, 1));
   grid.seed_start = static_cast<std::uint64_t>(integerField(spec, "seed_start", 0, kMaxSeedStart, 0));
@@ -174,7 +186,8 @@ std::shared_ptr<const ex::EpisodeRunner> SimSweepBackend::runner() const {
 nlohmann::json SimSweepBackend::plan(const nlohmann::json& spec) const {
   unsigned threads = 0;
   const ex::SweepGrid grid = sweepGridFromJson(spec, threads, default_threads_);
-  const std::size_t cells = grid.policies.size() * grid.override_sets.size() * grid.criteria.size();
+  const std::size_t cells = grid.policies.size() * grid.override_sets.size() *
+                            grid.criteria.size() * grid.detectors.size();
   const std::size_t planned_upper = cells * grid.scene_kinds.size() * grid.seeds;
   if (planned_upper > static_cast<std::size_t>(kMaxPlanned))
     throw ApiError(422, "out_of_range",
@@ -192,9 +205,12 @@ nlohmann::json SimSweepBackend::plan(const nlohmann::json& spec) const {
   for (const sim::SceneKind k : grid.scene_kinds) kinds.push_back(sim::sceneKindName(k));
   nlohmann::json criteria = nlohmann::json::array();
   for (const ex::SuccessCriterion c : grid.criteria) criteria.push_back(ex::toString(c));
+  nlohmann::json detectors = nlohmann::json::array();
+  for (const ex::GraspDetectorKind d : grid.detectors) detectors.push_back(ex::toString(d));
   return {{"policies", grid.policies}, {"scene_kinds", kinds},      {"episodes", grid.seeds},
-          {"seed_start", grid.seed_start}, {"criteria", criteria},  {"overrides", overrides},
-          {"threads", threads},           {"planned", plan.size()}, {"cells", labels}};
+          {"seed_start", grid.seed_start}, {"criteria", criteria},  {"detectors", detectors},
+          {"overrides", overrides},       {"threads", threads},     {"planned", plan.size()},
+          {"cells", labels}};
 }
 
 server::SweepCounts SimSweepBackend::run(const nlohmann::json& planned_spec, std::atomic<bool>& stop,

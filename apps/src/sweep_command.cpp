@@ -31,13 +31,16 @@ constexpr const char* kUsage =
     "usage: actpermoma-sweep <command> [options]\n"
     "  run    --db PATH --episodes N [--policies LIST] [--scenes LIST] [--seed-start S]\n"
     "         [--threads T] [--quality LIST] [--stable-window LIST] [--ig-weight LIST]\n"
-    "         [--momentum LIST] [--criteria LIST] [--dry-run]\n"
+    "         [--momentum LIST] [--criteria LIST] [--detectors LIST] [--dry-run]\n"
     "         policies: naive,random,breyer,actpermoma,actpermoma_ig_only,actpermoma_no_weights\n"
     "                   (default naive,random,breyer,actpermoma: Table II)\n"
     "         scenes:   simple,complex,complex_hard (default all)\n"
     "         criteria: reference,physical: which success criterion decides each episode and\n"
     "                   its retries, one cell per policy each (default reference; both are\n"
     "                   scored and stored either way)\n"
+    "         detectors: geometric,vgn: the policies' grasp detector, one cell per policy each\n"
+    "                   (default geometric; vgn cells are labelled \"actpermoma vgn\" and run the\n"
+    "                   weights models/vgn/actpermoma_vgn.vgnw found like the robot data)\n"
     "         each override value adds one cell per policy (Table I's rows); an override flag\n"
     "         takes a list and may be repeated; episodes already\n"
     "         in the database are skipped, so rerunning a command resumes it\n"
@@ -169,6 +172,16 @@ ex::SweepGrid gridFrom(const CommandLine& cl) {
         grid.criteria.push_back(ex::successCriterionFromString(c));
       } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--criteria: ") + e.what());
+      }
+    }
+  }
+  if (cl.flags.count("detectors")) {
+    grid.detectors.clear();
+    for (const std::string& d : splitList(cl, "detectors")) {
+      try {
+        grid.detectors.push_back(ex::graspDetectorFromString(d));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--detectors: ") + e.what());
       }
     }
   }
@@ -334,7 +347,7 @@ int statusCommand(const CommandLine& cl, std::ostream& out) {
 const std::map<std::string, std::vector<std::string>>& commandFlags() {
   static const std::map<std::string, std::vector<std::string>> flags = {
       {"run", {"db", "episodes", "policies", "scenes", "seed-start", "threads", "quality",
-               "stable-window", "ig-weight", "momentum", "criteria"}},
+               "stable-window", "ig-weight", "momentum", "criteria", "detectors"}},
       {"report", {"db", "out"}},
       {"status", {"db"}},
   };

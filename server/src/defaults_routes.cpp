@@ -64,6 +64,13 @@ nlohmann::json defaultsSchema() {
       {"type", "object"},
       {"properties", {{"name", {{"type", "string"}}}, {"description", {{"type", "string"}}}}}};
   p["criteria"] = {{"type", "array"}, {"items", criterion}};
+  const nlohmann::json detector{
+      {"type", "object"},
+      {"description", "a grasp detector params.detector may name; config: its params object "
+                      "(params.vgn_detector for vgn) with its defaults"},
+      {"properties",
+       {{"name", {{"type", "string"}}}, {"description", {{"type", "string"}}}, {"config", config}}}};
+  p["detectors"] = {{"type", "array"}, {"items", detector}};
   p["judge"] = {{"type", "object"},
                 {"properties",
                  {{"config", config}, {"params", params}, {"description", {{"type", "string"}}}}}};

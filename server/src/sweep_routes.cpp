@@ -67,6 +67,9 @@ nlohmann::json sweepBodyDoc() {
   p["seed_start"] = {{"type", "integer"}, {"minimum", 0}, {"default", 0}};
   p["criteria"] = strings;
   p["criteria"]["description"] = "which success criterion decides: reference, physical (default reference)";
+  p["detectors"] = strings;
+  p["detectors"]["description"] =
+      "the policies' grasp detector, one cell per policy each: geometric, vgn (default geometric)";
   p["overrides"] = {{"type", "array"},
                     {"description", "each object one more cell per policy (a Table I row): "
                                     "quality_threshold, stable_window, ig_weight, momentum"},

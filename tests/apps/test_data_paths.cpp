@@ -64,6 +64,7 @@ class DataPathsTest : public ::testing::Test {
     installed_.source_dir = source_;
     installed_.build_dir = source_ / "build";
     installed_.source_robot_dir = source_ / "robot" / "data";
+    installed_.source_models_dir = source_ / "models";
     developer_ = installed_;
     developer_.executable = source_ / "build" / "apps" / "actpermoma";
     env_.home = home_;
@@ -111,7 +112,7 @@ TEST_F(DataPathsTest, DataDirBeatsThePrefixAndFlagsBeatTheDataDir) {
   EXPECT_TRUE(p.map_exists);
   EXPECT_EQ(p.web_dir.path, data_ / "web");
 
-  const DataPathFlags flags{root_ / "my.bin", root_ / "ui"};
+  const DataPathFlags flags{root_ / "my.bin", root_ / "ui", {}};
   p = resolveDataPaths(flags, env_, installed_);
   EXPECT_EQ(p.map_file.path, root_ / "my.bin");
   EXPECT_EQ(p.map_file.source, DataSource::Flag);
@@ -235,6 +236,37 @@ TEST_F(DataPathsTest, LineAndHelpStateEveryPath) {
   const std::string help = describeDataPaths(p);
   EXPECT_NE(help.find(p.map_file.path.string()), std::string::npos) << help;
   EXPECT_NE(help.find("APM_CACHE_DIR"), std::string::npos) << help;
+}
+
+// The learnt detector's weights folder: flag, APM_DATA_DIR/models, the prefix's, the source tree's
+// (developers only); printed with the others.
+TEST_F(DataPathsTest, TheModelsFolderIsFoundLikeTheRobotData) {
+  fs::create_directories(source_ / "models" / "vgn");
+  EXPECT_EQ(resolveDataPaths({}, env_, developer_).models_dir.path, source_ / "models");
+  EXPECT_EQ(resolveDataPaths({}, env_, developer_).models_dir.source, DataSource::SourceTree);
+  EXPECT_FALSE(resolveDataPaths({}, env_, installed_).models_dir.found());
+
+  install();
+  fs::create_directories(prefix_ / "share" / "actpermoma" / "models");
+  DataPaths p = resolveDataPaths({}, env_, installed_);
+  EXPECT_EQ(p.models_dir.path, prefix_ / "share" / "actpermoma" / "models");
+  EXPECT_EQ(p.models_dir.source, DataSource::InstallPrefix);
+
+  fs::create_directories(data_ / "models");
+  env_.data_dir = data_;
+  p = resolveDataPaths({}, env_, installed_);
+  EXPECT_EQ(p.models_dir.path, data_ / "models");
+  EXPECT_EQ(p.models_dir.source, DataSource::DataDirEnv);
+  EXPECT_NE(dataPathsLine(p).find("models " + (data_ / "models").string() + " (APM_DATA_DIR)"),
+            std::string::npos)
+      << dataPathsLine(p);
+  EXPECT_NE(describeDataPaths(p).find((data_ / "models").string()), std::string::npos);
+
+  DataPathFlags flags;
+  flags.models_dir = root_ / "mine";  // used as given, existing or not
+  p = resolveDataPaths(flags, env_, installed_);
+  EXPECT_EQ(p.models_dir.path, root_ / "mine");
+  EXPECT_EQ(p.models_dir.source, DataSource::Flag);
 }
 
 TEST_F(DataPathsTest, MissingRobotDescriptionListsWhereItLooked) {

@@ -156,6 +156,7 @@ nlohmann::json expectedConfig(const std::string& policy) {
   if (policy == "actpermoma_ig_only") c["ig_only"] = true;
   if (policy == "actpermoma_no_weights") c["no_weights"] = true;
   c["grasp_detector"] = io::toJson(core::AntipodalGraspDetectorConfig{});
+  c["detector"] = "geometric";
   return c;
 }
 
@@ -191,15 +192,24 @@ TEST(SimDefaults, EveryPolicyListsItsFullConfigurationItsParametersAndItsFixedSe
           << policy << " " << path;
     EXPECT_TRUE(listed.count("max_views")) << policy;
     std::set<std::string> fixed;
+    // The learnt detector's settings are in its own object (params.vgn_detector).
+    nlohmann::json with_vgn = entry["config"];
+    with_vgn["vgn_detector"] = d["detectors"][1]["config"];
     for (const auto& f : entry["fixed"]) {
       fixed.insert(f["path"]);
-      EXPECT_TRUE(entry["config"].contains(pointerOf(f["path"]))) << f.dump();
+      EXPECT_TRUE(with_vgn.contains(pointerOf(f["path"]))) << f.dump();
     }
+    EXPECT_TRUE(fixed.count("vgn_detector.network.num_threads")) << policy;
     EXPECT_TRUE(fixed.count("astar.max_time_per_goal_s")) << policy;
     EXPECT_EQ(fixed.count("ig.num_threads"), entry["config"].contains("ig")) << policy;
     EXPECT_EQ(fixed.count("seed"), policy == "random") << policy;
   }
   EXPECT_EQ(d["criteria"].size(), 2u);
+  ASSERT_EQ(d["detectors"].size(), 2u);
+  EXPECT_EQ(d["detectors"][0]["name"], "geometric");
+  EXPECT_EQ(d["detectors"][1]["name"], "vgn");
+  EXPECT_EQ(d["detectors"][1]["config"], experiments::defaultVgnDetectorJson());
+  EXPECT_EQ(d["detectors"][1]["config"]["network"]["num_threads"], 1);
   EXPECT_EQ(d["judge"]["config"], experiments::judgeConfigJson());
   // GraspJudgeConfig's defaults, read back into a default struct field by field.
   sim::GraspJudgeConfig judge;

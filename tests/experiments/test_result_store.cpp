@@ -196,12 +196,15 @@ TEST(ResultStore, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
   EXPECT_NE(err2.find(path2.string()), std::string::npos) << err2;
   EXPECT_NE(err2.find("other columns"), std::string::npos) << err2;
 
-  // A results file of the previous schema: named, not upgraded, left as it was.
+  // A results file of an older schema: named, not upgraded, left as it was.
   const auto path3 = dir / "old.db";
   sql(path3, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = 1;");
   const std::string old_before = readBytes(path3);
   const std::string err3 = openError(path3);
-  EXPECT_NE(err3.find("schema version 1, this program reads version 2"), std::string::npos) << err3;
+  EXPECT_NE(err3.find("schema version 1, this program reads version " +
+                      std::to_string(ResultStore::kSchemaVersion)),
+            std::string::npos)
+      << err3;
   EXPECT_EQ(readBytes(path3), old_before);
 }
 

@@ -202,7 +202,9 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
   if (reachability_) reach = std::make_shared<robot::TiagoReachability>(reachability_);
   // Grasps count as executable only with an arm clear of what the robot observed.
   const auto exec = std::make_shared<robot::TiagoExecutability>(model_, reachability_);
-  s->built = makePolicy(spec, s->rough_W, reach, config_.max_views, exec, overrides.policy);
+  s->built = makePolicy(spec, s->rough_W, reach, config_.max_views, exec, overrides.policy,
+                        config_.models_dir);
+  s->spec.detector = s->built.detector;  // params.detector may choose another than the spec
   const EpisodeRunnerConfig episode_config = withViewBudget(config_, s->built.max_views);
 
   SimRobotConfig robot_config = robotConfigOf(config_);

@@ -1,5 +1,6 @@
 #include "policy_factory.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <variant>
@@ -9,7 +10,10 @@
 #include "apm/core/breyer_policy.hpp"
 #include "apm/core/naive_policy.hpp"
 #include "apm/core/random_policy.hpp"
+#include "apm/core/vgn_grasp_detector.hpp"
 #include "apm/io/planner_config_json.hpp"
+#include "apm/io/vgn_detector_config_json.hpp"
+#include "vgn_network_cache.hpp"
 
 namespace apm::experiments {
 namespace {
@@ -17,11 +21,24 @@ namespace {
 using PolicyConfig = std::variant<core::NaivePolicyConfig, core::RandomPolicyConfig,
                                   core::BreyerPolicyConfig, core::ActPerMoMaConfig>;
 
-// The policy's configuration and its grasp detector's, as an episode runs them.
+// The learnt detector as an episode runs it: its config, its network's and the weights file.
+struct VgnChoice {
+  core::VgnGraspDetectorConfig config;
+  core::VgnNetworkConfig network;
+  std::filesystem::path weights;  // resolved
+  SharedVgnNetwork loaded;
+};
+
+// The policy's configuration and its grasp detector's, as an episode runs them. `detector` is
+// the geometric one's (with the learnt one it supplies the gripper, q_th and the filters).
 struct PolicyConfigs {
   PolicyConfig policy;
   core::AntipodalGraspDetectorConfig detector;
+  GraspDetectorKind kind = GraspDetectorKind::Geometric;
+  std::optional<VgnChoice> vgn;  // set when kind is Vgn
 };
+
+const std::string kFixedForSeed = "fixed so that the same seed gives the same episode";
 
 bool isActPerMoMa(const std::string& policy) {
   return policy == "actpermoma" || policy == "actpermoma_ig_only" ||
@@ -104,9 +121,21 @@ PolicyConfigs specConfigs(const EpisodeSpec& spec, int max_views) {
   return out;
 }
 
+nlohmann::json vgnJson(const VgnChoice& v) {
+  nlohmann::json j = io::toJson(v.config);
+  core::VgnNetworkConfig used = v.network;
+  used.kernel = v.loaded.network->gemmKernel();  // "best" stored as the kernel it chose
+  j["network"] = io::toJson(used);
+  j["weights"] = v.weights.string();
+  j["weights_digest"] = v.loaded.digest;
+  return j;
+}
+
 nlohmann::json configJson(const PolicyConfigs& c) {
   nlohmann::json j = std::visit([](const auto& p) { return io::toJson(p); }, c.policy);
   j["grasp_detector"] = io::toJson(c.detector);
+  j["detector"] = toString(c.kind);
+  if (c.vgn) j["vgn_detector"] = vgnJson(*c.vgn);
   return j;
 }
 
@@ -121,7 +150,7 @@ void rejectFixed(const std::string& policy, const nlohmann::json& params,
                  const nlohmann::json& built) {
   for (const FixedSetting& f : fixedPolicySettings(policy)) {
     const auto ptr = pointerOf(f.path);
-    if (params.contains(ptr) && params.at(ptr) != built.at(ptr))
+    if (params.contains(ptr) && built.contains(ptr) && params.at(ptr) != built.at(ptr))
       throw OverrideError("params." + f.path, "params." + f.path + " is " + f.reason);
   }
 }
@@ -130,7 +159,7 @@ void rejectFixed(const std::string& policy, const nlohmann::json& params,
 // struct validated as it is read.
 void applyParams(const nlohmann::json& params, PolicyConfigs& c) {
   nlohmann::json policy_params = params;
-  policy_params.erase("grasp_detector");
+  for (const char* key : {"grasp_detector", "detector", "vgn_detector"}) policy_params.erase(key);
   try {
     std::visit([&](auto& p) { io::fromJson(policy_params, p, "params"); }, c.policy);
     if (const auto it = params.find("grasp_detector"); it != params.end())
@@ -142,12 +171,108 @@ void applyParams(const nlohmann::json& params, PolicyConfigs& c) {
   }
 }
 
-PolicyConfigs configsFor(const EpisodeSpec& spec, int max_views, const nlohmann::json& params) {
+// params.detector over the spec's.
+GraspDetectorKind detectorOf(const EpisodeSpec& spec, const nlohmann::json& params) {
+  const auto it = params.find("detector");
+  if (it == params.end()) return spec.detector;
+  if (!it->is_string()) throw OverrideError("params.detector", "params.detector must be a string");
+  try {
+    return graspDetectorFromString(it->get<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw OverrideError("params.detector", std::string("params.detector: ") + e.what());
+  }
+}
+
+// The learnt detector filters as the geometric one: same gripper, q_th and admissibility rules.
+core::VgnGraspDetectorConfig vgnFromGeometric(const core::AntipodalGraspDetectorConfig& g) {
+  core::VgnGraspDetectorConfig v;
+  v.gripper = g.gripper;
+  v.postprocess.quality_threshold = g.quality_threshold;
+  v.min_height_above_origin_m = g.min_height_above_origin_m;
+  v.max_approach_up_z = g.max_approach_up_z;
+  v.reject_top_grasps = g.reject_top_grasps;
+  v.top_grasp_min_down_z = g.top_grasp_min_down_z;
+  return v;
+}
+
+std::string stringField(const nlohmann::json& object, const char* key, const std::string& path) {
+  const auto it = object.find(key);
+  if (it == object.end()) return {};
+  if (!it->is_string()) throw OverrideError(path, path + " must be a string");
+  return it->get<std::string>();
+}
+
+// params.vgn_detector read over `v`: weights and weights_digest as strings, network and the rest
+// by io's strict readers. Returns {weights, weights_digest} as given ("" when left out).
+std::pair<std::string, std::string> readVgnParams(const nlohmann::json& params, VgnChoice& v) {
+  const std::string ctx = "params.vgn_detector";
+  if (!params.is_object()) throw OverrideError(ctx, ctx + " must be an object");
+  nlohmann::json rest = params;
+  auto given = std::make_pair(stringField(params, "weights", ctx + ".weights"),
+                              stringField(params, "weights_digest", ctx + ".weights_digest"));
+  for (const char* key : {"weights", "weights_digest", "network"}) rest.erase(key);
+  try {
+    if (const auto it = params.find("network"); it != params.end())
+      io::fromJson(*it, v.network, ctx + ".network");
+    io::fromJson(rest, v.config, ctx);
+  } catch (const std::invalid_argument& e) {
+    throw OverrideError::fromReader(e.what(), ctx);
+  }
+  if (v.network.num_threads != 1)
+    throw OverrideError(ctx + ".network.num_threads",
+                        ctx + ".network.num_threads is " + kFixedForSeed);
+  return given;
+}
+
+int tsdfResolutionOf(const PolicyConfig& c) {
+  return std::visit([](const auto& p) { return p.perception.tsdf.resolution; }, c);
+}
+
+// The learnt detector's choice: derived from the geometric config, params.vgn_detector over it,
+// the weights resolved and loaded (shared). Errors name the params field.
+VgnChoice vgnChoiceOf(const PolicyConfigs& c, const nlohmann::json* params,
+                      const std::filesystem::path& models_dir) {
+  const std::string ctx = "params.vgn_detector";
+  VgnChoice v;
+  v.config = vgnFromGeometric(c.detector);
+  v.network.num_threads = 1;
+  std::pair<std::string, std::string> given;
+  if (params) given = readVgnParams(*params, v);
+  if (const auto e = v.config.validate(); !e.empty()) throw OverrideError(ctx, ctx + ": " + e);
+  if (tsdfResolutionOf(c.policy) != core::kVgnResolution)
+    throw OverrideError("params.perception.tsdf.resolution",
+                        "params.perception.tsdf.resolution must be 40 with detector vgn (the "
+                        "network's grid)");
+  try {
+    v.weights = resolveVgnWeightsPath(given.first, models_dir);
+    v.loaded = sharedVgnNetwork(v.weights, v.network);
+  } catch (const std::exception& e) {
+    throw OverrideError(ctx + ".weights", ctx + ".weights: " + e.what());
+  }
+  if (!given.second.empty() && given.second != v.loaded.digest)
+    throw OverrideError(ctx + ".weights_digest", ctx + ".weights_digest is " + given.second +
+                                                     " but " + v.weights.string() +
+                                                     " has digest " + v.loaded.digest);
+  return v;
+}
+
+PolicyConfigs configsFor(const EpisodeSpec& spec, int max_views, const nlohmann::json& params,
+                         const std::filesystem::path& models_dir) {
   PolicyConfigs c = specConfigs(spec, max_views);
-  if (params.is_null() || (params.is_object() && params.empty())) return c;
-  if (!params.is_object()) throw OverrideError("params", "params must be an object");
-  rejectFixed(spec.policy, params, configJson(c));
-  applyParams(params, c);
+  const bool none = params.is_null() || (params.is_object() && params.empty());
+  if (!none && !params.is_object()) throw OverrideError("params", "params must be an object");
+  c.kind = none ? spec.detector : detectorOf(spec, params);
+  if (!none) {
+    rejectFixed(spec.policy, params, configJson(c));
+    applyParams(params, c);
+  }
+  const auto vgn_params = none ? params.end() : params.find("vgn_detector");
+  const bool has_vgn_params = !none && vgn_params != params.end();
+  if (c.kind == GraspDetectorKind::Vgn)
+    c.vgn = vgnChoiceOf(c, has_vgn_params ? &*vgn_params : nullptr, models_dir);
+  else if (has_vgn_params)
+    throw OverrideError("params.vgn_detector",
+                        "params.vgn_detector applies only with detector vgn (params.detector)");
   return c;
 }
 
@@ -158,8 +283,9 @@ int maxViewsOf(const PolicyConfig& c) {
 }  // namespace
 
 std::vector<FixedSetting> fixedPolicySettings(const std::string& policy) {
-  static const std::string same_seed = "fixed so that the same seed gives the same episode";
-  std::vector<FixedSetting> fixed{{"astar.max_time_per_goal_s", same_seed}};
+  const std::string& same_seed = kFixedForSeed;
+  std::vector<FixedSetting> fixed{{"astar.max_time_per_goal_s", same_seed},
+                                  {"vgn_detector.network.num_threads", same_seed}};
   if (policy == "breyer" || isActPerMoMa(policy)) fixed.push_back({"ig.num_threads", same_seed});
   if (policy == "random")
     fixed.push_back({"seed", same_seed + " (derived from the episode's seed)"});
@@ -175,25 +301,41 @@ std::vector<FixedSetting> fixedPolicySettings(const std::string& policy) {
 nlohmann::json defaultPolicyConfig(const std::string& policy, const EpisodeRunnerConfig& config) {
   EpisodeSpec spec;
   spec.policy = policy;
-  return policyConfigJson(spec, config.max_views);
+  return policyConfigJson(spec, config.max_views, {}, config.models_dir);
+}
+
+nlohmann::json defaultVgnDetectorJson(const std::filesystem::path& models_dir) {
+  nlohmann::json j = io::toJson(vgnFromGeometric(core::AntipodalGraspDetectorConfig{}));
+  j["network"] = io::toJson(core::VgnNetworkConfig{});
+  j["weights"] = (models_dir.empty() ? std::filesystem::path(kDefaultVgnWeights)
+                                     : models_dir / kDefaultVgnWeights)
+                     .string();
+  j["weights_digest"] = "";
+  return j;
 }
 
 nlohmann::json policyConfigJson(const EpisodeSpec& spec, int max_views,
-                                const nlohmann::json& params) {
-  return configJson(configsFor(spec, max_views, params));
+                                const nlohmann::json& params,
+                                const std::filesystem::path& models_dir) {
+  return configJson(configsFor(spec, max_views, params, models_dir));
 }
 
 BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W,
                        std::shared_ptr<const core::ReachabilitySource> reach, int max_views,
                        std::shared_ptr<const core::GraspExecutability> exec,
-                       const nlohmann::json& params) {
-  const PolicyConfigs c = configsFor(spec, max_views, params);
+                       const nlohmann::json& params, const std::filesystem::path& models_dir) {
+  const PolicyConfigs c = configsFor(spec, max_views, params, models_dir);
   if (const auto e = c.detector.validate(); !e.empty())
     throw std::invalid_argument("grasp detector: " + e);
-  const auto detector = std::make_shared<const core::AntipodalGraspDetector>(c.detector);
+  std::shared_ptr<const core::GraspDetector> detector;
+  if (c.vgn)
+    detector = std::make_shared<const core::VgnGraspDetector>(c.vgn->loaded.network, c.vgn->config);
+  else
+    detector = std::make_shared<const core::AntipodalGraspDetector>(c.detector);
   BuiltPolicy built;
   built.config = configJson(c);
   built.max_views = maxViewsOf(c.policy);
+  built.detector = c.kind;
   if (const auto* naive = std::get_if<core::NaivePolicyConfig>(&c.policy))
     built.policy = std::make_unique<core::NaivePolicy>(rough_target_W, detector, *naive);
   else if (const auto* random = std::get_if<core::RandomPolicyConfig>(&c.policy))

@@ -64,7 +64,8 @@ json toJson(const EpisodeSpec& s) {
               {"scene_kind", sim::sceneKindName(s.scene_kind)},
               {"seed", s.seed},
               {"overrides", toJson(s.overrides)},
-              {"criterion", toString(s.criterion)}};
+              {"criterion", toString(s.criterion)},
+              {"detector", toString(s.detector)}};
 }
 
 json toJson(const GraspAttempt& a) {
@@ -111,7 +112,7 @@ PolicyOverrides policyOverridesFromJson(const json& j, const std::string& contex
 
 EpisodeSpec episodeSpecFromJson(const json& j, const std::string& context) {
   FieldReader r(j, context);
-  r.only({"policy", "scene_kind", "seed", "overrides", "criterion"});
+  r.only({"policy", "scene_kind", "seed", "overrides", "criterion", "detector"});
   EpisodeSpec s;
   const Value policy = r.required("policy");
   s.policy = policy.string();
@@ -120,6 +121,7 @@ EpisodeSpec episodeSpecFromJson(const json& j, const std::string& context) {
   s.seed = r.required("seed").uint64();
   if (const auto v = r.optional("overrides")) s.overrides = policyOverridesFromJson(v->raw(), v->path());
   if (const auto v = r.optional("criterion")) s.criterion = named(*v, successCriterionFromString);
+  if (const auto v = r.optional("detector")) s.detector = named(*v, graspDetectorFromString);
   r.validateAt(validateEpisodeSpec(s));
   return s;
 }

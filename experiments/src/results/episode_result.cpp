@@ -26,6 +26,11 @@ constexpr std::array<std::pair<SuccessCriterion, const char*>, 2> kCriterionName
     {SuccessCriterion::Physical, "physical"},
 }};
 
+constexpr std::array<std::pair<GraspDetectorKind, const char*>, 2> kDetectorNames{{
+    {GraspDetectorKind::Geometric, "geometric"},
+    {GraspDetectorKind::Vgn, "vgn"},
+}};
+
 bool finiteAtLeastZero(double v) { return std::isfinite(v) && v >= 0.0; }
 
 bool knownOutcome(EpisodeOutcome o) { return static_cast<std::size_t>(o) < kOutcomeNames.size(); }
@@ -82,6 +87,27 @@ const std::vector<std::string>& policyNames() {
                                                  "actpermoma_ig_only", "actpermoma_no_weights"};
   return names;
 }
+const char* toString(GraspDetectorKind detector) {
+  for (const auto& [d, name] : kDetectorNames)
+    if (d == detector) return name;
+  throw std::invalid_argument("toString: GraspDetectorKind value " +
+                              std::to_string(static_cast<int>(detector)) + " out of range");
+}
+
+GraspDetectorKind graspDetectorFromString(const std::string& name) {
+  for (const auto& [d, n] : kDetectorNames)
+    if (name == n) return d;
+  throw std::invalid_argument("unknown grasp detector '" + name + "' (known: geometric, vgn)");
+}
+
+const std::vector<std::string>& graspDetectorNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& [d, n] : kDetectorNames) out.emplace_back(n);
+    return out;
+  }();
+  return names;
+}
 
 bool isKnownPolicy(const std::string& name) {
   const auto& names = policyNames();
@@ -92,6 +118,8 @@ std::string validateEpisodeSpec(const EpisodeSpec& spec) {
   if (!isKnownPolicy(spec.policy)) return "policy: unknown policy '" + spec.policy + "'";
   if (static_cast<std::size_t>(spec.criterion) >= kCriterionNames.size())
     return "criterion: value out of range";
+  if (static_cast<std::size_t>(spec.detector) >= kDetectorNames.size())
+    return "detector: value out of range";
   const PolicyOverrides& o = spec.overrides;
   if (o.quality_threshold &&
       !(std::isfinite(*o.quality_threshold) && *o.quality_threshold >= 0.0 &&
@@ -113,6 +141,7 @@ std::string cellLabel(const EpisodeSpec& spec) {
   if (o.ig_weight) label += " w_ig=" + shortestDecimal(*o.ig_weight);
   if (o.momentum) label += " momentum=" + shortestDecimal(*o.momentum);
   if (spec.criterion == SuccessCriterion::Physical) label += " physical";
+  if (spec.detector == GraspDetectorKind::Vgn) label += " vgn";
   return label;
 }
 

@@ -15,12 +15,12 @@ namespace apm::experiments {
 namespace {
 
 // Column order of the table; reads and the schema check use the same list.
-constexpr std::array<const char*, 23> kColumns{
+constexpr std::array<const char*, 24> kColumns{
     "id",           "sweep_key",      "cell_label",   "policy",       "scene_kind",
     "seed",         "quality_threshold", "stable_window", "ig_weight", "momentum",
     "outcome",      "detail",         "views",        "base_distance_m", "steps",
     "grasp_attempts", "grasp_quality", "plan_ms_mean", "plan_ms_max",  "wall_s",
-    "criterion",    "attempts_json",  "config_json"};
+    "criterion",    "attempts_json",  "config_json",  "detector"};
 
 // grasp_attempts and grasp_quality (the last attempt's) repeat what attempts_json holds, for
 // queries by hand. Overrides are NULL when unset (the policy's default). Seeds are stored as the int64 with the
@@ -51,8 +51,15 @@ CREATE TABLE episodes (
   criterion         TEXT    NOT NULL CHECK (criterion IN ('reference', 'physical')),
   attempts_json     TEXT    NOT NULL,
   config_json       TEXT    NOT NULL,
+  detector          TEXT    NOT NULL DEFAULT 'geometric' CHECK (detector IN ('geometric', 'vgn')),
   UNIQUE (cell_label, scene_kind, seed)
 );
+)sql";
+
+// Version 2 had no detector column: every episode of it ran the geometric detector.
+constexpr const char* kUpgradeFrom2Sql = R"sql(
+ALTER TABLE episodes ADD COLUMN detector TEXT NOT NULL DEFAULT 'geometric'
+  CHECK (detector IN ('geometric', 'vgn'));
 )sql";
 
 class Statement {
@@ -112,6 +119,21 @@ void checkColumns(sqlite3* db, const std::string& ctx) {
                              std::to_string(ResultStore::kSchemaVersion));
 }
 
+// In one transaction, unless another writer upgraded it first.
+void upgradeFrom2(sqlite3* db, const std::string& ctx) {
+  exec(db, "BEGIN IMMEDIATE", ctx);
+  try {
+    if (singleInt(db, "PRAGMA user_version", ctx) == 2) {
+      exec(db, kUpgradeFrom2Sql, ctx + ": upgrading schema version 2");
+      exec(db, ("PRAGMA user_version = " + std::to_string(ResultStore::kSchemaVersion)).c_str(), ctx);
+    }
+    exec(db, "COMMIT", ctx);
+  } catch (...) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
 void bindResult(Statement& st, const EpisodeResult& r, const std::string& sweep_key) {
   const PolicyOverrides& o = r.spec.overrides;
   int i = 0;
@@ -137,6 +159,7 @@ void bindResult(Statement& st, const EpisodeResult& r, const std::string& sweep_
   st.bindText(++i, toString(r.spec.criterion));
   st.bindText(++i, toJson(r.attempts).dump());
   st.bindText(++i, r.config_json);
+  st.bindText(++i, toString(r.spec.detector));
 }
 
 int toInt(std::int64_t v, const std::string& ctx, const char* column) {
@@ -154,6 +177,7 @@ EpisodeResult readRow(const Statement& st, const std::string& ctx) {
     r.spec.scene_kind = sim::sceneKindFromName(st.text(4));
     r.outcome = episodeOutcomeFromString(st.text(10));
     r.spec.criterion = successCriterionFromString(st.text(20));
+    r.spec.detector = graspDetectorFromString(st.text(23));
     r.attempts = graspAttemptsFromJson(apm::json::parse(st.text(21), "attempts_json"));
   } catch (const std::exception& e) {
     throw std::runtime_error(ctx + ": row " + std::to_string(sqlite3_column_int64(s, 0)) + ": " +
@@ -222,6 +246,8 @@ ResultStore::ResultStore(const std::filesystem::path& path, Open mode) : path_(p
         sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
         throw;
       }
+    } else if (version == 2) {
+      upgradeFrom2(db_, ctx);
     } else if (version != kSchemaVersion) {
       throw std::runtime_error(ctx + ": schema version " + std::to_string(version) +
                                ", this program reads version " + std::to_string(kSchemaVersion));

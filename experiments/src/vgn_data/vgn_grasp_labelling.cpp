@@ -85,6 +85,15 @@ class NearestObject {
   std::vector<std::unique_ptr<core::MeshDistance>> distances_;
 };
 
+}  // namespace
+
+int nearestVgnObject(const VgnDataConfig& config, const VgnWorkspaceScene& ws,
+                     const Eigen::Vector3d& p_W, const sim::ObjectCatalog& catalog) {
+  return NearestObject(ws, config.workspace_size_m, catalog).of(p_W);
+}
+
+namespace {
+
 // VGN's initial grasp frame: z = -n, x = world x (or y) made orthogonal to z.
 Eigen::Matrix3d frameOfNormal(const Eigen::Vector3d& n) {
   const Eigen::Vector3d z = -n;

@@ -10,11 +10,17 @@ namespace apm::experiments {
 
 std::vector<Eigen::Isometry3d> drawVgnViews(const VgnDataConfig& config,
                                             const Eigen::Vector3d& origin_W, core::Rng& rng) {
+  const auto n = rng.uniformInt(1, config.max_views);
+  return drawVgnViewsOfCount(config, origin_W, n, rng);
+}
+
+std::vector<Eigen::Isometry3d> drawVgnViewsOfCount(const VgnDataConfig& config,
+                                                   const Eigen::Vector3d& origin_W,
+                                                   std::int64_t count, core::Rng& rng) {
   const double s = config.workspace_size_m;
   const Eigen::Vector3d centre_W = origin_W + Eigen::Vector3d(0.5 * s, 0.5 * s, 0.0);
-  const auto n = rng.uniformInt(1, config.max_views);
   std::vector<Eigen::Isometry3d> views;
-  for (std::int64_t i = 0; i < n; ++i) {
+  for (std::int64_t i = 0; i < count; ++i) {
     const double r = rng.uniform(config.view_radius_min_factor, config.view_radius_max_factor) * s;
     const double theta =
         std::max(config.view_min_polar_rad, rng.uniform(0.0, config.view_max_polar_rad));

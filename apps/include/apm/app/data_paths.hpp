@@ -1,13 +1,14 @@
 #pragma once
 // Where every command finds its data, wherever it is started: the robot description (URDF), the
-// reachability map, the web files and a writable cache. Each is the first found of
-//   1. the command's flag, where it has one (--reachability FILE, --web DIR);
-//   2. $APM_DATA_DIR, a folder holding any of robot/, web/ and reachability_tiago_dual.bin
-//      (the same layout as an installed share/actpermoma);
+// reachability map, the web files, the models (the learnt grasp detector's weights) and a
+// writable cache. Each is the first found of
+//   1. the command's flag, where it has one (--reachability FILE, --web DIR, --models DIR);
+//   2. $APM_DATA_DIR, a folder holding any of robot/, web/, models/ and
+//      reachability_tiago_dual.bin (the same layout as an installed share/actpermoma);
 //   3. the install prefix: <executable's folder>/../share/actpermoma (found via /proc/self/exe);
 //   4. the source tree, only for an executable in the build tree that is not an installed one
-//      (developers): robot/data, web/, and cache/ (where scripts/ build the map), the last
-//      looked at before the prefix so the scripts' map is found first;
+//      (developers): robot/data, web/, models/ and cache/ (where scripts/ build the map), the
+//      last looked at before the prefix so the scripts' map is found first;
 //   5. for the map, the writable cache, last.
 // The map is generated data, never installed: when none is found it is built on first use into
 // the writable cache, which is $APM_CACHE_DIR, else the source tree's cache/ for a developer's
@@ -36,6 +37,7 @@ struct DataPaths {
   DataPath map_file;   // the reachability map; when missing, where it will be built (or empty)
   bool map_exists = false;
   DataPath web_dir;    // empty: the server's built-in index page
+  DataPath models_dir; // holds vgn/ (the learnt detector's weights); empty: none found
   DataPath cache_dir;  // writable cache folder (created on first write); empty: none
   std::vector<std::filesystem::path> robot_candidates;  // every place looked at, in order
   std::vector<std::filesystem::path> map_candidates;
@@ -48,6 +50,7 @@ struct DataPaths {
 struct DataPathFlags {
   std::filesystem::path map_file;
   std::filesystem::path web_dir;
+  std::filesystem::path models_dir;
 };
 
 // The environment variables the resolver honours; empty = unset.
@@ -66,6 +69,7 @@ struct DataPathLayout {
   std::filesystem::path source_dir;           // the source tree (compiled in)
   std::filesystem::path build_dir;            // the build tree (compiled in)
   std::filesystem::path source_robot_dir;     // robot/data in the source tree
+  std::filesystem::path source_models_dir;    // models/ in the source tree
   static DataPathLayout fromProcess();        // /proc/self/exe and the compiled-in paths
   [[nodiscard]] bool inBuildTree() const;
 };
@@ -76,7 +80,8 @@ struct DataPathLayout {
                                          const DataPathLayout& layout);
 [[nodiscard]] DataPaths resolveDataPaths(const DataPathFlags& flags = {});
 
-// "data: robot DIR (install prefix), map FILE (APM_DATA_DIR), web built-in, cache DIR (cache)".
+// "data: robot DIR (install prefix), map FILE (APM_DATA_DIR), web built-in, models DIR (source
+// tree), cache DIR (cache)".
 [[nodiscard]] std::string dataPathsLine(const DataPaths& paths);
 // The --help section: the search order and what it resolves to here.
 [[nodiscard]] std::string describeDataPaths(const DataPaths& paths);

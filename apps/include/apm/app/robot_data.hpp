@@ -23,6 +23,7 @@ namespace apm::app {
     const DataPaths& paths, const robot::TiagoModel& model, std::ostream& log,
     const std::string& map_flag);
 
+// config.models_dir, when empty, becomes paths.models_dir.
 [[nodiscard]] std::shared_ptr<const experiments::EpisodeRunner> makeEpisodeRunner(
     const DataPaths& paths, std::ostream& log, const std::string& map_flag = {},
     experiments::EpisodeRunnerConfig config = {});

@@ -2,7 +2,7 @@
 // actpermoma-server: the planning server's command line.
 //   --host ADDR (127.0.0.1)  --port N (8080; 0 = any free port)  --threads N (2; I/O and episodes)
 //   --db FILE (out/server/actpermoma.sqlite; sweep results beside it)  --web DIR  --token T (or
-//   $APM_TOKEN)  --reachability FILE  --sweep-threads N
+//   $APM_TOKEN)  --reachability FILE  --models DIR  --sweep-threads N
 // It prints the URL to open, serves until SIGINT or SIGTERM, then shuts down gracefully.
 #include <filesystem>
 #include <iosfwd>
@@ -19,6 +19,7 @@ struct ServerCommand {
   server::ServerConfig config;
   std::filesystem::path db = kDefaultServerDb;  // the server's database
   std::filesystem::path reachability;           // empty: found by DataPaths
+  std::filesystem::path models;                 // the models folder; empty: found by DataPaths
   unsigned sweep_threads = 0;                   // 0: every core
   bool web_given = false;                       // --web on the command line
   bool help = false;

@@ -39,7 +39,8 @@ class SimSweepBackend final : public server::SweepBackend {
   mutable std::shared_ptr<const experiments::EpisodeRunner> runner_;
 };
 
-// {policies, scene_kinds, episodes, seed_start?, criteria?, overrides?, threads?} as a grid;
+// {policies, scene_kinds, episodes, seed_start?, criteria?, detectors? ("geometric", "vgn"),
+// overrides?, threads?} as a grid;
 // ApiError 400 / 422 naming the field. `threads` is returned separately.
 [[nodiscard]] experiments::SweepGrid sweepGridFromJson(const nlohmann::json& spec, unsigned& threads,
                                                        unsigned default_threads);

@@ -31,6 +31,7 @@ struct VgnPostprocessConfig {
   double quality_threshold = 0.90;    // VGN's select() default; the policy's q_th may differ
   int nms_window_voxels = 4;          // edge of the non-maximum-suppression window
   [[nodiscard]] std::string validate() const;  // empty when usable, else the fields named
+  bool operator==(const VgnPostprocessConfig&) const = default;
 };
 
 struct VgnVoxelGrasp {

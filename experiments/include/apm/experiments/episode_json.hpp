@@ -6,7 +6,8 @@
 //   spec:   {"policy": "actpermoma", "scene_kind": "complex", "seed": 7,
 //            "overrides": {"quality_threshold": 0.7, "stable_window": 5, "ig_weight": 3,
 //                          "momentum": 0},
-//            "criterion": "reference"}   overrides, each of its fields and criterion optional
+//            "criterion": "reference", "detector": "geometric"}   overrides, each of its
+//            fields, criterion and detector ("geometric", "vgn") optional
 //   attempt: {"step": 9, "quality": 0.91, "reference": "success", "reference_detail": "...",
 //             "physical": "slipped", "physical_detail": "..."}   every field required
 //   result: {"spec": {...}, "outcome": "slipped", "detail": "...", "views": 12,

@@ -41,6 +41,15 @@ enum class SuccessCriterion : std::uint8_t {
 // Throws std::invalid_argument naming the string if unknown.
 [[nodiscard]] SuccessCriterion successCriterionFromString(const std::string& name);
 
+// Which grasp detector the policy runs: the geometric antipodal one (the default) or the learnt
+// VGN network (its weights from the policy params' vgn_detector.weights, else the shipped file).
+enum class GraspDetectorKind : std::uint8_t { Geometric, Vgn };
+// "geometric", "vgn".
+[[nodiscard]] const char* toString(GraspDetectorKind detector);
+// Throws std::invalid_argument naming the string if unknown.
+[[nodiscard]] GraspDetectorKind graspDetectorFromString(const std::string& name);
+[[nodiscard]] const std::vector<std::string>& graspDetectorNames();  // in enum order
+
 // Hyperparameters a sweep may override (Table I); unset keeps the policy's default.
 struct PolicyOverrides {
   std::optional<double> quality_threshold;  // q_th (detector and stability)
@@ -62,6 +71,7 @@ struct EpisodeSpec {
   std::uint64_t seed = 0;
   PolicyOverrides overrides;
   SuccessCriterion criterion = SuccessCriterion::Reference;  // the paper's column
+  GraspDetectorKind detector = GraspDetectorKind::Geometric;
   bool operator==(const EpisodeSpec&) const = default;
 };
 // Empty when the spec can run: known policy, overrides finite and in range (q_th in [0, 1],
@@ -70,7 +80,8 @@ struct EpisodeSpec {
 
 // A cell of a results table: the policy plus its overrides, e.g. "actpermoma",
 // "actpermoma q=0.7", "actpermoma n_stab=5 w_ig=3 momentum=0" (fixed order, shortest decimals),
-// then " physical" when the physical criterion decides (the reference one is the default).
+// then " physical" when the physical criterion decides (the reference one is the default), then
+// " vgn" for the learnt detector (the geometric one is the default): "actpermoma physical vgn".
 [[nodiscard]] std::string cellLabel(const EpisodeSpec& spec);
 
 // One executed grasp (an IK failure under the deciding criterion included), scored by both

@@ -4,6 +4,7 @@
 // bounded base/head controller for moves, the arm planner and both success criteria for grasps).
 // The runner holds what every episode shares (robot model, reachability map); run() and open()
 // are const and thread-safe, so a sweep calls them from several threads at once.
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -34,11 +35,16 @@ struct EpisodeRunnerConfig {
   // Scenes for run(): every field but kind and seed, which come from the spec.
   sim::SceneGenConfig scene;
   sim::DepthNoiseConfig depth_noise;  // off: the reference renders noise-free depth
+  // Where the learnt detector's weights are looked for (apps' data paths: models/); empty: only
+  // absolute paths and the working directory. A location, not a setting: not in the stored
+  // config (the policy's vgn_detector.weights is, resolved).
+  std::filesystem::path models_dir;
   [[nodiscard]] std::string validate() const;
 };
 
 // One episode's changes to the configuration it runs with, nested as in the result's config:
-// `policy` over the policy's ("grasp_detector" for its detector's), after the spec's overrides;
+// `policy` over the policy's ("grasp_detector" for its detector's, "detector" and "vgn_detector"
+// for the learnt one: policy_factory.hpp), after the spec's overrides;
 // `judge` over the success judge's. Fields left out keep their value; empty (the default): the
 // runner's configuration, bit for bit. The settings that make the same seed give the same
 // episode (fixedPolicySettings) may not change.
@@ -71,10 +77,14 @@ struct FixedSetting {
 [[nodiscard]] std::vector<FixedSetting> fixedPolicySettings(const std::string& policy);
 
 // The policy's configuration as an episode of a runner with `config` runs it without overrides
-// (the result's config "policy"; Random's seed as for episode seed 0). Throws
-// std::invalid_argument for an unknown policy.
+// (the result's config "policy"; Random's seed as for episode seed 0; the geometric detector).
+// Throws std::invalid_argument for an unknown policy.
 [[nodiscard]] nlohmann::json defaultPolicyConfig(const std::string& policy,
                                                  const EpisodeRunnerConfig& config = {});
+// The "vgn_detector" object a policy's config has with detector vgn, for its defaults, without
+// loading the weights: "weights" the shipped file's path under models_dir (relative when
+// empty), "weights_digest" empty, the network's kernel "best".
+[[nodiscard]] nlohmann::json defaultVgnDetectorJson(const std::filesystem::path& models_dir = {});
 
 // What an episode did step by step, for logs, the server's stream and tests.
 struct EpisodeLog {

@@ -8,7 +8,8 @@
 //
 // Opening a file that is not a SQLite database, or one of another schema version
 // (PRAGMA user_version) or without our table, throws std::runtime_error naming the path and
-// leaves the file untouched.
+// leaves the file untouched. A file of schema version 2 (before the detector column) is upgraded
+// in place on opening: its rows get detector 'geometric', the only one version 2 knew.
 #include <cstddef>
 #include <filesystem>
 #include <memory>
@@ -40,7 +41,8 @@ struct ResultFilter {
 
 class ResultStore {
  public:
-  static constexpr int kSchemaVersion = 2;  // 2: criterion and attempts
+  // 2: criterion and attempts; 3: detector (a version-2 file is upgraded when opened).
+  static constexpr int kSchemaVersion = 3;
   enum class Open { CreateIfMissing, ExistingOnly };
 
   explicit ResultStore(const std::filesystem::path& path, Open mode = Open::CreateIfMissing);

@@ -35,6 +35,12 @@ namespace apm::experiments {
                                             const VgnWorkspaceScene& ws,
                                             const core::PointCloud& cloud_W);
 
+// The scene object whose surface lies nearest p_W (the first on ties; 0 when none lies within
+// 0.1 m): the object whose lift a trial checks.
+[[nodiscard]] int nearestVgnObject(const VgnDataConfig& config, const VgnWorkspaceScene& ws,
+                                   const Eigen::Vector3d& p_W,
+                                   const sim::ObjectCatalog& catalog = sim::ycbCatalog());
+
 // Judges one stored grasp against the scene (its target_object's lift); true on success.
 [[nodiscard]] bool judgeVgnGrasp(const VgnDataConfig& config, const VgnWorkspaceScene& ws,
                                  const VgnGraspSample& grasp,

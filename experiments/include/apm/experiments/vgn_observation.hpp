@@ -4,6 +4,7 @@
 // into two TSDFs of the workspace cube: the network's grid (grid_resolution, truncation 4
 // voxels) and the fine one whose surface the grasp points are drawn from (cloud_resolution,
 // truncation 4 of its voxels), as VGN's TSDFVolume sets sdf_trunc.
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -19,6 +20,10 @@ namespace apm::experiments {
 // n uniform in [1, max_views]; radius, polar angle and azimuth as vgn_data_config.hpp says.
 std::vector<Eigen::Isometry3d> drawVgnViews(const VgnDataConfig& config,
                                             const Eigen::Vector3d& origin_W, core::Rng& rng);
+// Exactly `count` such views (the evaluation's fixed view counts); drawVgnViews draws n, then these.
+std::vector<Eigen::Isometry3d> drawVgnViewsOfCount(const VgnDataConfig& config,
+                                                   const Eigen::Vector3d& origin_W,
+                                                   std::int64_t count, core::Rng& rng);
 
 struct VgnObservation {
   core::TsdfVolume grid;
