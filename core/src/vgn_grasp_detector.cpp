@@ -37,6 +37,30 @@ Grasp toGrasp(const VgnVoxelGrasp& v, const TsdfVolume& tsdf, const GripperModel
   return g;
 }
 
+bool admissible(const Grasp& g, const Aabb& target_box_W, double min_centre_z,
+                const VgnGraspDetectorConfig& c) {
+  const Eigen::Vector3d centre = g.T_W_G.translation();
+  const double approach_z = g.T_W_G.linear().col(2).z();
+  if (!target_box_W.contains(centre) || !(centre.z() > min_centre_z)) return false;
+  if (approach_z > c.max_approach_up_z) return false;  // from below
+  return !(c.reject_top_grasps && approach_z < -c.top_grasp_min_down_z);
+}
+
+// Zeroes the voxels at or above q_th whose grasp is inadmissible (below it select() drops them).
+void maskInadmissible(std::vector<float>& quality, const VgnOutput& out, const TsdfVolume& tsdf,
+                      const Aabb& target_box_W, double min_centre_z, const VgnGraspDetectorConfig& c) {
+  const auto threshold = static_cast<float>(c.postprocess.quality_threshold);
+  for (int i = 0; i < kVgnResolution; ++i)
+    for (int j = 0; j < kVgnResolution; ++j)
+      for (int k = 0; k < kVgnResolution; ++k) {
+        float& q = quality[tsdf.index(i, j, k)];
+        if (q < threshold) continue;
+        if (!admissible(toGrasp(vgnVoxelGraspAt(out, {i, j, k}, q), tsdf, c.gripper),
+                        target_box_W, min_centre_z, c))
+          q = 0.0f;
+      }
+}
+
 }  // namespace
 
 std::string VgnGraspDetectorConfig::validate() const {
@@ -78,20 +102,14 @@ std::vector<Grasp> VgnGraspDetector::detect(const TsdfVolume& tsdf, const Aabb& 
   d.grid = vgnGrid(tsdf);
   const VgnOutput out = network_->forward(d.grid);
   d.quality = vgnProcessQuality(d.grid, out, config_.postprocess);
-  d.selected = vgnSelectGrasps(d.quality, out, config_.postprocess);
-
-  // The reference filters VGN's selected grasps (after NMS), so a rejected grasp still
-  // suppresses its neighbours.
   const double min_centre_z = tsdf.origin_W().z() + config_.min_height_above_origin_m;
+  if (config_.filter_before_selection)
+    maskInadmissible(d.quality, out, tsdf, target_box_W, min_centre_z, config_);
+  d.selected = vgnSelectGrasps(d.quality, out, config_.postprocess);
   std::vector<Grasp> grasps;
   for (const VgnVoxelGrasp& v : d.selected) {
     const Grasp g = toGrasp(v, tsdf, config_.gripper);
-    const Eigen::Vector3d centre = g.T_W_G.translation();
-    const double approach_z = g.T_W_G.linear().col(2).z();
-    if (!target_box_W.contains(centre) || !(centre.z() > min_centre_z)) continue;
-    if (approach_z > config_.max_approach_up_z) continue;  // from below
-    if (config_.reject_top_grasps && approach_z < -config_.top_grasp_min_down_z) continue;
-    grasps.push_back(g);
+    if (admissible(g, target_box_W, min_centre_z, config_)) grasps.push_back(g);
   }
   std::stable_sort(grasps.begin(), grasps.end(), [&](const Grasp& a, const Grasp& b) {
     if (a.quality != b.quality) return a.quality > b.quality;

@@ -124,6 +124,13 @@ std::vector<float> vgnProcessQuality(const std::vector<float>& grid, const VgnOu
   return q;
 }
 
+VgnVoxelGrasp vgnVoxelGraspAt(const VgnOutput& output, const Eigen::Vector3i& voxel,
+                              float quality) {
+  const std::size_t n = at(voxel.x(), voxel.y(), voxel.z());
+  const auto r = [&](std::size_t c) { return output.rotation[c * kVgnVoxelCount + n]; };
+  return {voxel, Eigen::Quaternionf(r(3), r(0), r(1), r(2)).normalized(), output.width[n], quality};
+}
+
 std::vector<VgnVoxelGrasp> vgnSelectGrasps(const std::vector<float>& quality, const VgnOutput& output,
                                            const VgnPostprocessConfig& config) {
   checkSizes(quality, output, "vgnSelectGrasps");
@@ -138,10 +145,7 @@ std::vector<VgnVoxelGrasp> vgnSelectGrasps(const std::vector<float>& quality, co
       for (int k = 0; k < kR; ++k) {
         const std::size_t n = at(i, j, k);
         if (q[n] == 0.0f || q[n] != max[n]) continue;
-        const auto r = [&](std::size_t c) { return output.rotation[c * kVgnVoxelCount + n]; };
-        VgnVoxelGrasp g{{i, j, k}, Eigen::Quaternionf(r(3), r(0), r(1), r(2)).normalized(),
-                        output.width[n], q[n]};
-        grasps.push_back(g);
+        grasps.push_back(vgnVoxelGraspAt(output, {i, j, k}, q[n]));
       }
   return grasps;
 }

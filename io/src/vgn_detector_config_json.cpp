@@ -43,6 +43,7 @@ void read(FieldReader& r, core::VgnGraspDetectorConfig& c) {
   r.number("max_approach_up_z", c.max_approach_up_z);
   r.boolean("reject_top_grasps", c.reject_top_grasps);
   r.number("top_grasp_min_down_z", c.top_grasp_min_down_z);
+  r.boolean("filter_before_selection", c.filter_before_selection);
 }
 
 void read(FieldReader& r, core::VgnNetworkConfig& c) {
@@ -92,7 +93,8 @@ json toJson(const core::VgnGraspDetectorConfig& c) {
           {"min_height_above_origin_m", c.min_height_above_origin_m},
           {"max_approach_up_z", c.max_approach_up_z},
           {"reject_top_grasps", c.reject_top_grasps},
-          {"top_grasp_min_down_z", c.top_grasp_min_down_z}};
+          {"top_grasp_min_down_z", c.top_grasp_min_down_z},
+          {"filter_before_selection", c.filter_before_selection}};
 }
 
 json toJson(const core::VgnNetworkConfig& c) {

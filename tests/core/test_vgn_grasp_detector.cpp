@@ -2,6 +2,7 @@
 // heads' biases set: constant quality, rotation and width), on the TSDF of a rendered box.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -138,7 +139,9 @@ TEST(VgnGraspDetector, ConstantNetworkGivesItsPoseWidthAndQualityInTheSurfaceBan
   ASSERT_GT(R(2, 2), -0.7071);
 
   const TsdfVolume tsdf = boxTsdf();
-  const VgnGraspDetector detector(constantNetwork(q, 5.0f));
+  VgnGraspDetector::Config after;  // the reference's order: select() sees every voxel
+  after.filter_before_selection = false;
+  const VgnGraspDetector detector(constantNetwork(q, 5.0f), after);
   const auto& cfg = detector.config();
   VgnGraspDetector::Detail detail;
   const std::vector<Grasp> grasps = detector.detect(tsdf, kTargetBox, &detail);
@@ -181,7 +184,9 @@ TEST(VgnGraspDetector, ConstantNetworkGivesItsPoseWidthAndQualityInTheSurfaceBan
 
 TEST(VgnGraspDetector, TighterTargetBoxGivesTheSubsetInsideIt) {
   const TsdfVolume tsdf = boxTsdf();
-  const VgnGraspDetector detector(constantNetwork(Eigen::Quaterniond(sideApproach()), 5.0f));
+  VgnGraspDetector::Config after;
+  after.filter_before_selection = false;
+  const VgnGraspDetector detector(constantNetwork(Eigen::Quaterniond(sideApproach()), 5.0f), after);
   const std::vector<Grasp> all = detector.detect(tsdf, kTargetBox);
   const Aabb upper{{kBox.min_m.x(), kBox.min_m.y(), 0.06}, kBox.max_m};
   const std::vector<Grasp> tight = detector.detect(tsdf, upper);
@@ -208,6 +213,7 @@ TEST(VgnGraspDetector, TopGraspsAreDroppedOnlyWhenAsked) {
   const Eigen::Quaterniond down(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()));
   const TsdfVolume tsdf = boxTsdf();
   VgnGraspDetector::Config cfg;
+  cfg.filter_before_selection = false;  // so that select() sees the same voxels both times
   VgnGraspDetector::Detail kept_detail, dropped_detail;
   const std::vector<Grasp> kept = VgnGraspDetector(constantNetwork(down, 5.0f), cfg).detect(tsdf, kTargetBox, &kept_detail);
   ASSERT_FALSE(kept.empty());
@@ -316,6 +322,40 @@ TEST(VgnGraspDetector, DeterministicAndSortedByQualityThenVoxel) {
     }
   }
   EXPECT_TRUE(qualities_differ);
+}
+
+// Filtering before the NMS only removes inadmissible voxels, so every grasp the reference's order
+// returns is still a local maximum (its window's maximum can only fall), and more survive where
+// an inadmissible neighbour would have suppressed them. Seeded weights: qualities and rotations
+// vary from voxel to voxel, so top grasps (rejected here) sit beside side grasps.
+TEST(VgnGraspDetector, FilteringBeforeSelectionKeepsTheReferencesGraspsAndAddsAdmissibleOnes) {
+  const TsdfVolume tsdf = boxTsdf();
+  VgnGraspDetector::Config before_cfg;
+  before_cfg.postprocess.quality_threshold = 0.01;  // random weights: let all through
+  before_cfg.postprocess.min_width_voxels = -1e9;
+  before_cfg.max_approach_up_z = 1.0;
+  before_cfg.reject_top_grasps = true;
+  VgnGraspDetector::Config after_cfg = before_cfg;
+  after_cfg.filter_before_selection = false;
+  const auto net = std::make_shared<const VgnNetwork>(seededWeights(7));
+  const VgnGraspDetector before_detector(net, before_cfg), after_detector(net, after_cfg);
+  const Aabb upper{{kBox.min_m.x(), kBox.min_m.y(), 0.06}, kBox.max_m};
+  std::size_t reference_grasps = 0;
+  for (const Aabb& box : {kTargetBox, upper}) {
+    VgnGraspDetector::Detail detail;
+    const std::vector<Grasp> before = before_detector.detect(tsdf, box, &detail);
+    const std::vector<Grasp> reference = after_detector.detect(tsdf, box);
+    reference_grasps += reference.size();
+    for (const auto& v : detail.selected)
+      EXPECT_TRUE(expectedGrasp(v, tsdf, before_cfg, box).admissible);
+    EXPECT_EQ(before.size(), detail.selected.size());
+    for (const Grasp& g : reference)
+      EXPECT_TRUE(std::any_of(before.begin(), before.end(),
+                              [&](const Grasp& b) { return b.voxel == g.voxel; }))
+          << g.voxel.transpose();
+    EXPECT_GT(before.size(), reference.size());
+  }
+  EXPECT_GT(reference_grasps, 0u);  // the inclusion above was tested on something
 }
 
 }  // namespace

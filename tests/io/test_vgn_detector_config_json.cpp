@@ -30,10 +30,10 @@ TEST(VgnDetectorConfigJson, EveryFieldRoundTrips) {
   c.max_approach_up_z = 0.1;
   c.reject_top_grasps = true;
   c.top_grasp_min_down_z = 0.5;
+  c.filter_before_selection = false;
   core::VgnGraspDetectorConfig back;
   fromJson(toJson(c), back);
-  // (VgnGraspDetectorConfig's == is deleted while VgnPostprocessConfig has none: compared as JSON
-  // and by the fields that differ from the defaults.)
+  EXPECT_EQ(back, c);
   EXPECT_EQ(toJson(back), toJson(c));
   EXPECT_EQ(back.postprocess.nms_window_voxels, 3);
   EXPECT_EQ(back.postprocess.quality_sigma_voxels, 0.5);

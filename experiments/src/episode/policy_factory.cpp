@@ -1,5 +1,6 @@
 #include "policy_factory.hpp"
 
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -195,6 +196,16 @@ core::VgnGraspDetectorConfig vgnFromGeometric(const core::AntipodalGraspDetector
   return v;
 }
 
+// ActPerMoMa drops top grasps after detection. VGN predicts one grasp per voxel, on a pile mostly
+// from above, so its NMS would let a top grasp suppress the side grasps beside it: the learnt
+// detector drops them itself, before its NMS (the same angle; the policy's filter then finds none).
+void rejectTopGraspsInDetector(const PolicyConfig& policy, core::VgnGraspDetectorConfig& v) {
+  const auto* a = std::get_if<core::ActPerMoMaConfig>(&policy);
+  if (!a || !(a->top_grasp_max_angle_rad > 0.0)) return;
+  v.reject_top_grasps = true;
+  v.top_grasp_min_down_z = std::cos(a->top_grasp_max_angle_rad);
+}
+
 std::string stringField(const nlohmann::json& object, const char* key, const std::string& path) {
   const auto it = object.find(key);
   if (it == object.end()) return {};
@@ -235,6 +246,7 @@ VgnChoice vgnChoiceOf(const PolicyConfigs& c, const nlohmann::json* params,
   const std::string ctx = "params.vgn_detector";
   VgnChoice v;
   v.config = vgnFromGeometric(c.detector);
+  rejectTopGraspsInDetector(c.policy, v.config);
   v.network.num_threads = 1;
   std::pair<std::string, std::string> given;
   if (params) given = readVgnParams(*params, v);

@@ -8,11 +8,15 @@
 // predicted rotation (z = approach, y = closing); our core::Grasp frame has the same axes and its
 // origin at the contacts, (finger_depth_m - fingertip_past_centre_m) further along z
 // (vgnFingerBaseToGrasp). Width = predicted width (voxels) x voxel, clamped to the gripper's
-// maxWidth_m(). Then the geometric detector's admissibility filters, after selection as the
-// reference filters VGN's output: the grasp centre inside the target box and more than
-// min_height_above_origin_m above the TSDF origin, no approach from below, top grasps dropped when
-// reject_top_grasps. Output: quality descending, then voxel index; deterministic for a given
-// network config (thread count and kernel).
+// maxWidth_m(). The geometric detector's admissibility filters: the grasp centre inside the target
+// box and more than min_height_above_origin_m above the TSDF origin, no approach from below, top
+// grasps dropped when reject_top_grasps. By default they zero inadmissible voxels before the
+// non-maximum suppression, as the geometric detector filters its candidates before its volume:
+// VGN predicts one grasp per voxel, mostly from above on a pile, so with top grasps rejected (as
+// ActPerMoMa does) a top grasp would otherwise suppress the side grasps next to it.
+// filter_before_selection = false filters select()'s output, as the reference filters VGN's.
+// Output: quality descending, then voxel index; deterministic for a given network config (thread
+// count and kernel).
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +37,7 @@ struct VgnGraspDetectorConfig {
   double max_approach_up_z = 0.0;
   bool reject_top_grasps = false;
   double top_grasp_min_down_z = 0.7071;
+  bool filter_before_selection = true;  // filters before NMS (else after it, as the reference)
 
   [[nodiscard]] std::string validate() const;  // empty when usable, else the field named
   bool operator==(const VgnGraspDetectorConfig&) const = default;
@@ -49,7 +54,7 @@ class VgnGraspDetector final : public GraspDetector {
   // What one detection went through (tests, benchmarks, visualisation).
   struct Detail {
     std::vector<float> grid;             // the network's input, 40^3
-    std::vector<float> quality;          // after process(), before threshold and NMS
+    std::vector<float> quality;          // after process() (and the filters), before NMS
     std::vector<VgnVoxelGrasp> selected; // select()'s output, before our filters
   };
 

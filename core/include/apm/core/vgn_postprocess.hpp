@@ -41,6 +41,10 @@ struct VgnVoxelGrasp {
   float quality = 0.0f;         // smoothed quality
 };
 
+// The grasp VGN's outputs give at a voxel (rotation normalised), with the given quality.
+[[nodiscard]] VgnVoxelGrasp vgnVoxelGraspAt(const VgnOutput& output, const Eigen::Vector3i& voxel,
+                                            float quality);
+
 // Steps 1-3 (VGN's process()): the masked, smoothed quality volume. grid and volumes 40^3.
 [[nodiscard]] std::vector<float> vgnProcessQuality(const std::vector<float>& grid,
                                                    const VgnOutput& output,
