@@ -19,8 +19,9 @@ file(GLOB APM_BENCH_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 if(APM_BENCH_PLANNER_SOURCES)
   add_executable(bench_planner ${APM_BENCH_PLANNER_SOURCES})
   target_include_directories(bench_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planner)
-  target_link_libraries(bench_planner PRIVATE apm_sim apm_core apm_reference_ig apm_ig_fixture benchmark::benchmark
-    apm_warnings)
+  target_link_libraries(bench_planner PRIVATE apm_sim apm_core apm_io apm_reference_ig apm_ig_fixture
+    benchmark::benchmark apm_warnings)
+  target_compile_definitions(bench_planner PRIVATE APM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # weights
   if(TARGET apm_robot)  # the executability check in the planning step
     target_link_libraries(bench_planner PRIVATE apm_robot)
     target_compile_definitions(bench_planner PRIVATE APM_BENCH_WITH_ROBOT)
