@@ -4,20 +4,26 @@
 // iterations; median and maximum of the total). main() is bench/planner/main.cpp; it calls
 // printStepTable() afterwards: per-stage medians of single-threaded and all-threads steps side
 // by side, for the first step and for steps in grasp mode of an episode in the same scene.
+// BM_PolicyStep_Detector: the first step with the geometric or the learnt detector.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <numbers>
 #include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "apm/core/actpermoma_policy.hpp"
+#include "apm/core/antipodal_grasp_detector.hpp"
 #include "apm/core/look_at.hpp"
+#include "apm/core/vgn_grasp_detector.hpp"
+#include "apm/io/vgn_weights.hpp"
 #include "apm/sim/depth_renderer.hpp"
 #include "apm/sim/scene.hpp"
 #include "apm/sim/scene_generator.hpp"
@@ -137,6 +143,56 @@ BENCHMARK(BM_PolicyStep_Complex)
     ->Args({1, 0, 0})->Args({1, 1, 0})->Args({1, 1, 1})
     ->Args({2, 0, 0})->Args({2, 1, 0})->Args({2, 1, 1})
     ->Unit(benchmark::kMillisecond);
+
+// The learnt detector as the policy factory builds it for ActPerMoMa (top grasps dropped before
+// its NMS), with the shipped weights.
+std::shared_ptr<const apm::core::GraspDetector> learntDetector() {
+  const std::filesystem::path weights =
+      std::filesystem::path(APM_SOURCE_DIR) / "models" / "vgn" / "actpermoma_vgn.vgnw";
+  const auto network =
+      std::make_shared<const apm::core::VgnNetwork>(apm::io::readVgnWeights(weights.string()));
+  apm::core::VgnGraspDetectorConfig c;
+  c.reject_top_grasps = true;
+  c.top_grasp_min_down_z = std::cos(std::numbers::pi / 4.0);
+  return std::make_shared<const apm::core::VgnGraspDetector>(network, c);
+}
+
+// The same first step with either detector (arg 0: geometric, 1: learnt), 1 thread: the
+// detection's share of the step.
+void BM_PolicyStep_Detector(benchmark::State& state) {
+  const ComplexFrame& f = complexFrame();
+  std::shared_ptr<const apm::core::GraspDetector> detector =
+      std::make_shared<const apm::core::AntipodalGraspDetector>();
+  if (state.range(0) == 1) {
+    try {
+      detector = learntDetector();
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
+  }
+  const auto reach = std::make_shared<AnalyticReach>();
+  apm::core::ActPerMoMaConfig cfg;
+  cfg.ig.num_threads = 1;
+  double detect = 0.0, total = 0.0, grasps = 0.0;
+  apm::core::StepSnapshot snap;
+  for (auto _ : state) {
+    state.PauseTiming();
+    apm::core::ActPerMoMaPolicy policy(f.target_W, reach, detector, cfg, executability());
+    state.ResumeTiming();
+    const apm::core::Decision d = policy.step(f.obs, snap);
+    benchmark::DoNotOptimize(d.next_base_W.x_m);
+    detect += snap.timings.detect_ms;
+    total += snap.timings.total_ms;
+    grasps += static_cast<double>(snap.grasps.size());
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["detect_ms"] = detect / n;
+  state.counters["total_ms"] = total / n;
+  state.counters["grasps"] = grasps / n;
+  state.SetLabel(state.range(0) == 1 ? "learnt (vgn)" : "geometric");
+}
+BENCHMARK(BM_PolicyStep_Detector)->ArgName("vgn")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 
 #include "apm/io/config_json.hpp"  // toJson of TsdfVolume::Config and NavigationMap::Config
 #include "apm/io/json_field_reader.hpp"
+#include "apm/io/vgn_detector_config_json.hpp"  // defined here, with the readers it shares
 
 namespace apm::io {
 
@@ -270,6 +271,37 @@ void read(FieldReader& r, core::RandomPolicyConfig& c) {
   r.number("grasp_mode_min_coverage_rad", c.grasp_mode_min_coverage_rad);
   r.integer("max_views", c.max_views);
   r.uint64("seed", c.seed);
+}
+
+constexpr std::array<EnumName<core::VgnGemmKernel>, 4> kKernels{{
+    {core::VgnGemmKernel::Best, "best"},
+    {core::VgnGemmKernel::Eigen, "eigen"},
+    {core::VgnGemmKernel::Avx2, "avx2"},
+    {core::VgnGemmKernel::Avx512, "avx512"},
+}};
+
+void read(FieldReader& r, core::VgnPostprocessConfig& c) {
+  r.number("quality_sigma_voxels", c.quality_sigma_voxels);
+  r.integer("surface_band_voxels", c.surface_band_voxels);
+  r.number("min_width_voxels", c.min_width_voxels);
+  r.number("max_width_voxels", c.max_width_voxels);
+  r.number("quality_threshold", c.quality_threshold);
+  r.integer("nms_window_voxels", c.nms_window_voxels);
+}
+
+void read(FieldReader& r, core::VgnGraspDetectorConfig& c) {
+  nested(r, "gripper", c.gripper);
+  nested(r, "postprocess", c.postprocess);
+  r.number("min_height_above_origin_m", c.min_height_above_origin_m);
+  r.number("max_approach_up_z", c.max_approach_up_z);
+  r.boolean("reject_top_grasps", c.reject_top_grasps);
+  r.number("top_grasp_min_down_z", c.top_grasp_min_down_z);
+  r.boolean("filter_before_selection", c.filter_before_selection);
+}
+
+void read(FieldReader& r, core::VgnNetworkConfig& c) {
+  r.integer("num_threads", c.num_threads);
+  r.enumeration("kernel", c.kernel, kKernels);
 }
 
 template <class T>
@@ -585,6 +617,49 @@ void fromJson(const json& j, core::NaivePolicyConfig& out, const std::string& co
   load(j, out, context);
 }
 void fromJson(const json& j, core::RandomPolicyConfig& out, const std::string& context) {
+  load(j, out, context);
+}
+
+json toJson(const core::VgnPostprocessConfig& c) {
+  return {{"quality_sigma_voxels", c.quality_sigma_voxels},
+          {"surface_band_voxels", c.surface_band_voxels},
+          {"min_width_voxels", c.min_width_voxels},
+          {"max_width_voxels", c.max_width_voxels},
+          {"quality_threshold", c.quality_threshold},
+          {"nms_window_voxels", c.nms_window_voxels}};
+}
+
+json toJson(const core::VgnGraspDetectorConfig& c) {
+  return {{"gripper", toJson(c.gripper)},
+          {"postprocess", toJson(c.postprocess)},
+          {"min_height_above_origin_m", c.min_height_above_origin_m},
+          {"max_approach_up_z", c.max_approach_up_z},
+          {"reject_top_grasps", c.reject_top_grasps},
+          {"top_grasp_min_down_z", c.top_grasp_min_down_z},
+          {"filter_before_selection", c.filter_before_selection}};
+}
+
+json toJson(const core::VgnNetworkConfig& c) {
+  return {{"num_threads", c.num_threads}, {"kernel", enumName(c.kernel, kKernels)}};
+}
+
+void fromJson(const json& j, core::VgnPostprocessConfig& out) {
+  loadDefaults(j, out, "VgnPostprocessConfig");
+}
+void fromJson(const json& j, core::VgnGraspDetectorConfig& out) {
+  loadDefaults(j, out, "VgnGraspDetectorConfig");
+}
+void fromJson(const json& j, core::VgnNetworkConfig& out) {
+  loadDefaults(j, out, "VgnNetworkConfig");
+}
+
+void fromJson(const json& j, core::VgnPostprocessConfig& out, const std::string& context) {
+  load(j, out, context);
+}
+void fromJson(const json& j, core::VgnGraspDetectorConfig& out, const std::string& context) {
+  load(j, out, context);
+}
+void fromJson(const json& j, core::VgnNetworkConfig& out, const std::string& context) {
   load(j, out, context);
 }
 

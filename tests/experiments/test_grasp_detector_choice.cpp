@@ -14,6 +14,7 @@
 #include "apm/experiments/result_store.hpp"
 #include "apm/experiments/sweep.hpp"
 #include "synthetic_episode.hpp"
+#include "sqlite_exec.hpp"
 #include "temp_dir.hpp"
 
 namespace apm::experiments {
@@ -22,16 +23,7 @@ namespace {
 using test::syntheticEpisode;
 using test::TempDir;
 
-void sql(const std::filesystem::path& path, const std::string& statement) {
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  char* msg = nullptr;
-  const int rc = sqlite3_exec(db, statement.c_str(), nullptr, nullptr, &msg);
-  const std::string what = msg ? msg : "";
-  sqlite3_free(msg);
-  sqlite3_close(db);
-  ASSERT_EQ(rc, SQLITE_OK) << what;
-}
+using test::execSql;
 
 TEST(GraspDetectorKind, NamesRoundTripAndUnknownOnesAreNamed) {
   for (const std::string& name : graspDetectorNames())
@@ -152,7 +144,7 @@ TEST(ResultStoreSchema, AVersion2FileIsUpgradedItsRowsGeometric) {
     store.insert(stored, "k");
   }
   // What version 2 wrote: the same table without the detector column.
-  sql(path, "ALTER TABLE episodes DROP COLUMN detector; PRAGMA user_version = 2;");
+  execSql(path, "ALTER TABLE episodes DROP COLUMN detector; PRAGMA user_version = 2;");
   {
     const ResultStore store(path, ResultStore::Open::ExistingOnly);
     const auto rows = store.all();

@@ -10,6 +10,7 @@
 
 #include "apm/experiments/result_store.hpp"
 #include "synthetic_episode.hpp"
+#include "sqlite_exec.hpp"
 #include "temp_dir.hpp"
 
 namespace apm::experiments {
@@ -42,16 +43,7 @@ std::string openError(const std::filesystem::path& path,
   return "";
 }
 
-void sql(const std::filesystem::path& path, const std::string& statement) {
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  char* msg = nullptr;
-  const int rc = sqlite3_exec(db, statement.c_str(), nullptr, nullptr, &msg);
-  const std::string what = msg ? msg : "";
-  sqlite3_free(msg);
-  sqlite3_close(db);
-  ASSERT_EQ(rc, SQLITE_OK) << what;
-}
+using test::execSql;
 
 TEST(ResultStore, RoundTripsEveryFieldOnARealFile) {
   const TempDir dir;
@@ -170,7 +162,7 @@ TEST(ResultStore, WrongSchemaVersionIsRejectedAndLeftUntouched) {
   const TempDir dir;
   const auto path = dir / "old.db";
   { ResultStore store(path); }
-  sql(path, "PRAGMA user_version = 7");
+  execSql(path, "PRAGMA user_version = 7");
   const std::string before = readBytes(path);
   const std::string err = openError(path);
   EXPECT_NE(err.find(path.string()), std::string::npos) << err;
@@ -181,7 +173,7 @@ TEST(ResultStore, WrongSchemaVersionIsRejectedAndLeftUntouched) {
 TEST(ResultStore, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
   const TempDir dir;
   const auto path = dir / "other.db";
-  sql(path, "CREATE TABLE contacts (name TEXT); INSERT INTO contacts VALUES ('x');");
+  execSql(path, "CREATE TABLE contacts (name TEXT); INSERT INTO contacts VALUES ('x');");
   const std::string before = readBytes(path);
   const std::string err = openError(path);
   EXPECT_NE(err.find(path.string()), std::string::npos) << err;
@@ -190,7 +182,7 @@ TEST(ResultStore, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
 
   // Our version number but not our table.
   const auto path2 = dir / "fake.db";
-  sql(path2, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = " +
+  execSql(path2, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = " +
                  std::to_string(ResultStore::kSchemaVersion) + ";");
   const std::string err2 = openError(path2);
   EXPECT_NE(err2.find(path2.string()), std::string::npos) << err2;
@@ -198,7 +190,7 @@ TEST(ResultStore, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
 
   // A results file of an older schema: named, not upgraded, left as it was.
   const auto path3 = dir / "old.db";
-  sql(path3, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = 1;");
+  execSql(path3, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = 1;");
   const std::string old_before = readBytes(path3);
   const std::string err3 = openError(path3);
   EXPECT_NE(err3.find("schema version 1, this program reads version " +

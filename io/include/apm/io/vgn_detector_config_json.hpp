@@ -1,8 +1,8 @@
 #pragma once
 // JSON (de)serialisation of the learnt grasp detector's configuration (core/vgn_*.hpp), in the
-// scheme of planner_config_json.hpp: toJson writes every field under its C++ name; fromJson
-// starts from `out` (the in-class defaults for the one-argument form), so a field left out keeps
-// its value; an unknown field, a wrong type, an unknown kernel name or a struct failing its
+// scheme of planner_config_json.hpp (and defined in planner_config_json.cpp, with its readers):
+// toJson writes every field under its C++ name; fromJson starts from `out` (the in-class
+// defaults for the one-argument form), so a field left out keeps its value; an unknown field, a wrong type, an unknown kernel name or a struct failing its
 // validate() throws apm::json::JsonError (std::invalid_argument) naming the full path, e.g.
 // "VgnGraspDetectorConfig.postprocess.quality_threshold: ...". `out` is only assigned when
 // everything read and validated.
