@@ -58,6 +58,4 @@ foreach(command actpermoma actpermoma-server actpermoma-sweep actpermoma-ig actp
   endif()
 endforeach()
 # The learnt grasp detector's weights (models/vgn/*.vgnw), found under share/actpermoma/models.
-if(EXISTS ${PROJECT_SOURCE_DIR}/models)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/actpermoma/models)
-endif()
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/actpermoma/models)

@@ -25,7 +25,8 @@ echo "install_tree: cmake --install took $(( $(now_ms) - start )) ms," \
      "installed tree $(du -sk "$prefix" | cut -f1) KiB"
 for f in bin/actpermoma bin/actpermoma-server bin/actpermoma-sweep bin/apm_reachability_build \
          share/actpermoma/robot/tiago_dual.urdf share/actpermoma/web/index.html \
-         share/actpermoma/web/app.js share/actpermoma/web/app.css; do
+         share/actpermoma/web/app.js share/actpermoma/web/app.css bin/actpermoma-vgn-eval \
+         share/actpermoma/models/vgn/actpermoma_vgn.vgnw; do
   [ -e "$prefix/$f" ] || fail "$f not installed"
 done
 if find "$prefix" -name '*.bin' | grep -q .; then fail "the reachability map was installed"; fi
@@ -59,6 +60,14 @@ run env APM_DATA_DIR="$tmp/data" "$prefix/bin/actpermoma" "${episode[@]}" --out 
   >"$tmp/run2.out" 2>"$tmp/run2.err" || { cat "$tmp/run2.err" >&2; fail "episode with APM_DATA_DIR"; }
 expect_in "$tmp/run2.err" "map $tmp/data/reachability_tiago_dual.bin (APM_DATA_DIR)"
 cmp -s <(grep outcome "$tmp/run1.out") <(grep outcome "$tmp/run2.out") || fail "the two runs differ"
+
+# The learnt detector with the installed weights.
+run "$prefix/bin/actpermoma" "${episode[@]}" --detector vgn --reachability "$map" --out "$tmp/out4" \
+  >"$tmp/run4.out" 2>"$tmp/run4.err" || { cat "$tmp/run4.err" >&2; fail "episode with --detector vgn"; }
+expect_in "$tmp/run4.err" "models $prefix/share/actpermoma/models (install prefix)"
+expect_in "$tmp/run4.out" "vgn detector"
+grep -qF "$prefix/share/actpermoma/models/vgn/actpermoma_vgn.vgnw" "$tmp/out4/episode.json" ||
+  fail "episode.json does not name the installed weights"
 
 # No map anywhere and a cache that cannot be created: fails at once, saying how to fix it.
 touch "$tmp/not_a_folder"
