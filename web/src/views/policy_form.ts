@@ -1,5 +1,5 @@
 // The episode's policy and its settings, built from GET /api/defaults: policy, success criterion,
-// episode seed, manual stepping, the chosen policy's ranged parameters and (folded away) the
+// grasp detector (params.detector, sent only when not the default), episode seed, manual stepping, the chosen policy's ranged parameters and (folded away) the
 // judge's. read() gives what POST /api/episodes takes, only changed values, nested by path.
 import './policy_form.css';
 import { el } from '../dom';
@@ -10,6 +10,7 @@ export interface Defaults {
   default_policy?: string;
   criteria?: { name: string; description?: string }[];
   default_criterion?: string;
+  detectors?: { name: string; description?: string }[];
   judge?: { params?: ParamSpec[]; description?: string };
 }
 
@@ -32,6 +33,8 @@ export class PolicyForm {
   private readonly policy: HTMLSelectElement;
   private readonly criterion: HTMLSelectElement;
   private readonly criterionNote: HTMLElement;
+  private readonly detector: HTMLSelectElement;
+  private readonly detectorNote: HTMLElement;
   private readonly seed: HTMLInputElement;
   private readonly manual: HTMLInputElement;
   private readonly paramsBox: HTMLElement;
@@ -48,6 +51,10 @@ export class PolicyForm {
       ...criteria.map((c) => el('option', { value: c.name, title: c.description ?? '' }, c.name)));
     this.criterion.value = defaults.default_criterion ?? criteria[0].name;
     this.criterionNote = el('div', { class: 'pf-hint muted' });
+    const detectors = defaults.detectors ?? [{ name: 'geometric' }];
+    this.detector = el('select', { id: 'pf-detector', 'data-testid': 'detector' },
+      ...detectors.map((d) => el('option', { value: d.name, title: d.description ?? '' }, d.name)));
+    this.detectorNote = el('div', { class: 'pf-hint muted' });
     this.seed = el('input', { id: 'pf-seed', 'data-testid': 'episode-seed', type: 'number', min: 0, step: 1, placeholder: "the scene's seed" });
     this.manual = el('input', { id: 'pf-manual', 'data-testid': 'manual', type: 'checkbox' });
     this.paramsBox = el('div', { class: 'pf-params', 'data-testid': 'params' });
@@ -59,10 +66,12 @@ export class PolicyForm {
     this.element = el('div', { class: 'pf' }, this.mainRows(), this.paramsHeader(), this.paramsBox, this.judgeBox);
     this.policy.addEventListener('change', () => this.showPolicy());
     this.criterion.addEventListener('change', () => this.showCriterionNote());
+    this.detector.addEventListener('change', () => this.showDetectorNote());
     this.element.addEventListener('input', () => this.onChange());
     this.element.addEventListener('change', () => this.onChange());
     this.showPolicy();
     this.showCriterionNote();
+    this.showDetectorNote();
   }
 
   // The request's policy part; throws FormProblem for the first value out of range.
@@ -77,7 +86,10 @@ export class PolicyForm {
     }
     const params = overridesOf(this.params, 'params');
     const judge = overridesOf(this.judge, 'judge');
-    if (params) choice.params = params;
+    const detector = this.detector.value;
+    const defaultDetector = (this.defaults.detectors ?? [])[0]?.name ?? 'geometric';
+    if (params || detector !== defaultDetector)
+      choice.params = detector !== defaultDetector ? { ...(params ?? {}), detector } : params;
     if (judge) choice.judge = judge;
     return choice;
   }
@@ -96,6 +108,10 @@ export class PolicyForm {
       match.input.focus();
       return true;
     }
+    if (field === 'params.detector' || field.startsWith('params.vgn_detector')) {
+      this.detector.focus();
+      return true;
+    }
     const plain: Record<string, HTMLElement> = { seed: this.seed, policy: this.policy, criterion: this.criterion, manual: this.manual };
     plain[field]?.focus();
     return plain[field] !== undefined;
@@ -105,6 +121,7 @@ export class PolicyForm {
     return el('div', { class: 'pf-main' },
       el('label', { for: 'pf-policy' }, 'Policy'), this.policy,
       el('label', { for: 'pf-criterion' }, 'Success criterion'), el('div', {}, this.criterion, this.criterionNote),
+      el('label', { for: 'pf-detector' }, 'Grasp detector'), el('div', {}, this.detector, this.detectorNote),
       el('label', { for: 'pf-seed' }, 'Episode seed'), this.seed,
       el('label', { for: 'pf-manual' }, 'Manual'),
       el('label', { class: 'pf-check' }, this.manual, el('span', { class: 'muted' }, 'wait for each step (step button)')));
@@ -139,6 +156,11 @@ export class PolicyForm {
   private showCriterionNote(): void {
     const c = this.defaults.criteria?.find((x) => x.name === this.criterion.value);
     this.criterionNote.textContent = c?.description ?? '';
+  }
+
+  private showDetectorNote(): void {
+    const d = this.defaults.detectors?.find((x) => x.name === this.detector.value);
+    this.detectorNote.textContent = d?.description ?? '';
   }
 }
 
