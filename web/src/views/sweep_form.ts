@@ -1,5 +1,5 @@
 // The form that launches a sweep: policies and scene kinds from GET /api/defaults, episodes per
-// cell, first seed, criterion, threads, overrides (JSON, checked here before sending). An error,
+// cell, first seed, criterion, grasp detectors, threads, overrides (JSON, checked here before sending). An error,
 // the page's own or the server's 400/422, shows beside the field it names.
 import { api, ApiError } from '../api';
 import { el } from '../dom';
@@ -8,19 +8,20 @@ import { describeError, showError } from '../notify';
 // The server's own default set (sim_sweep_backend.cpp): checked at first.
 const DEFAULT_POLICIES = ['naive', 'random', 'breyer', 'actpermoma'];
 
-type FieldName = 'policies' | 'scene_kinds' | 'episodes' | 'seed_start' | 'criteria' | 'threads' | 'overrides';
+type FieldName = 'policies' | 'scene_kinds' | 'episodes' | 'seed_start' | 'criteria' | 'detectors' | 'threads' | 'overrides';
 
 class FieldError extends Error {
   constructor(readonly field: FieldName, message: string) { super(message); }
 }
 
-interface Defaults { policies: string[]; kinds: string[]; criteria: string[] }
+interface Defaults { policies: string[]; kinds: string[]; criteria: string[]; detectors: string[] }
 
 function defaultsOf(json: Record<string, any>): Defaults {
   return {
     policies: Object.keys(json.policies ?? {}),
     kinds: Array.isArray(json.scene_kinds) ? json.scene_kinds.map(String) : [],
     criteria: Array.isArray(json.criteria) ? json.criteria.map((c: any) => String(c.name)) : ['reference'],
+    detectors: Array.isArray(json.detectors) ? json.detectors.map((c: any) => String(c.name)) : ['geometric'],
   };
 }
 
@@ -68,7 +69,7 @@ function overridesOf(text: string): Record<string, unknown>[] | undefined {
 function fieldOfServer(err: ApiError): FieldName | null {
   const name = err.field ?? /^([a-z_]+[[.a-z_0-9\]]*):/.exec(err.message)?.[1] ?? '';
   const head = name.split(/[[.]/)[0];
-  const known: FieldName[] = ['policies', 'scene_kinds', 'episodes', 'seed_start', 'criteria', 'threads', 'overrides'];
+  const known: FieldName[] = ['policies', 'scene_kinds', 'episodes', 'seed_start', 'criteria', 'detectors', 'threads', 'overrides'];
   return known.includes(head as FieldName) ? (head as FieldName) : null;
 }
 
@@ -88,6 +89,7 @@ function fill(form: HTMLFormElement, d: Defaults, onStarted: (id: string) => voi
   const criterion = el('select', { 'data-testid': 'sweep-criterion' },
     ...d.criteria.map((c) => el('option', { value: c }, c)),
     d.criteria.length > 1 ? el('option', { value: '*' }, 'each (one cell per criterion)') : null);
+  const detectors = checkboxes('sweep-detector', d.detectors, (n) => n === d.detectors[0]);
   const threads = el('input', { type: 'number', min: 1, placeholder: 'every core', 'data-testid': 'sweep-threads', class: 'sweeps-num' });
   const overrides = el('textarea', { rows: 3, cols: 60, 'data-testid': 'sweep-overrides', spellcheck: 'false',
     placeholder: '[{"momentum": 400}, {"quality_threshold": 0.9}]' });
@@ -102,6 +104,9 @@ function fill(form: HTMLFormElement, d: Defaults, onStarted: (id: string) => voi
     };
     if ((spec.policies as string[]).length === 0) throw new FieldError('policies', 'choose at least one policy');
     if ((spec.scene_kinds as string[]).length === 0) throw new FieldError('scene_kinds', 'choose at least one scene kind');
+    const chosen = checked(detectors);
+    if (chosen.length === 0) throw new FieldError('detectors', 'choose at least one grasp detector');
+    if (chosen.length > 1 || chosen[0] !== d.detectors[0]) spec.detectors = chosen;  // else the default
     if (threads.value.trim() !== '') spec.threads = integerOf(threads, 'threads', 1);
     const o = overridesOf(overrides.value);
     if (o) spec.overrides = o;
@@ -121,13 +126,15 @@ function fill(form: HTMLFormElement, d: Defaults, onStarted: (id: string) => voi
     box.hidden = false;
   };
 
-  // How many episodes the spec plans: policies x kinds x (1 + override sets) x criteria x episodes.
+  // How many episodes the spec plans: policies x kinds x (1 + override sets) x criteria x detectors
+  // x episodes.
   const updatePlanned = () => {
     try {
       const s = readSpec();
       const sets = 1 + ((s.overrides as unknown[] | undefined)?.length ?? 0);
       const n = (s.policies as string[]).length * (s.scene_kinds as string[]).length * sets *
-        (s.criteria as string[]).length * (s.episodes as number);
+        (s.criteria as string[]).length * ((s.detectors as string[] | undefined)?.length ?? 1) *
+        (s.episodes as number);
       planned.textContent = `plans ${n} episodes`;
     } catch {
       planned.textContent = '';
@@ -140,6 +147,7 @@ function fill(form: HTMLFormElement, d: Defaults, onStarted: (id: string) => voi
     field('episodes', 'Episodes per cell', episodes, 'seeds per policy and scene kind'),
     field('seed_start', 'First seed', seed, 'cell seeds run first seed … first seed + episodes − 1'),
     field('criteria', 'Success criterion', criterion),
+    field('detectors', 'Grasp detectors', detectors, 'each one more cell per policy (vgn: the learnt detector)'),
     field('threads', 'Threads', threads, 'empty: the server\'s default'),
     field('overrides', 'Overrides (JSON)', overrides,
       'optional: a list of objects, each one more cell per policy (quality_threshold, stable_window, ig_weight, momentum)'),

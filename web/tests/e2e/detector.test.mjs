@@ -7,7 +7,7 @@ import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { withPage } from '../support/browser.mjs';
 import { serverAndBrowser } from '../support/fixture.mjs';
-import { openRoute, tid, waitText } from '../support/page.mjs';
+import { openRoute, poll, tid, waitText } from '../support/page.mjs';
 
 const ENDED = ['finished', 'stopped', 'error'];
 const env = serverAndBrowser();
@@ -46,5 +46,32 @@ test('the learnt detector chosen in the run page runs the episode with the shipp
     const geometric = await runWith(page, null);
     assert.equal(geometric.sent.params?.detector, undefined, 'the default detector was sent');
     assert.equal(JSON.parse(geometric.view.result.config_json).policy.detector, 'geometric');
+  });
+});
+
+test('a sweep launched with both detectors runs one cell per detector', { timeout: 180000 }, async () => {
+  await withPage(env.browser, env.server, 'detector-sweep', async (page) => {
+    await openRoute(page, env.server, '#/sweeps');
+    await tid(page, 'sweep-start').waitFor();
+    for (const box of await page.locator('[data-testid^="sweep-policy-"]').all())
+      await box.setChecked((await box.getAttribute('data-testid')) === 'sweep-policy-naive');
+    for (const box of await page.locator('[data-testid^="sweep-kind-"]').all())
+      await box.setChecked((await box.getAttribute('data-testid')) === 'sweep-kind-simple');
+    assert.equal(await tid(page, 'sweep-detector-geometric').isChecked(), true, 'the default detector is not checked');
+    assert.equal(await tid(page, 'sweep-detector-vgn').isChecked(), false);
+    await tid(page, 'sweep-detector-vgn').setChecked(true);
+    await tid(page, 'sweep-episodes').fill('1');
+    await waitText(page, 'sweep-planned', (t) => t === 'plans 2 episodes', { timeoutMs: 5000 });
+    const requestPromise = page.waitForRequest((r) => r.method() === 'POST' && new URL(r.url()).pathname === '/api/sweeps');
+    await tid(page, 'sweep-start').click();
+    const request = await requestPromise;
+    assert.deepEqual(request.postDataJSON().detectors, ['geometric', 'vgn']);
+    const sweepId = (await (await request.response()).json()).id;
+    await page.waitForURL((url) => url.hash === `#/sweep/${sweepId}`, { timeout: 15000 });
+    await waitText(page, 'sweep-status', (t) => t === 'finished', { timeoutMs: 120000 });
+    const rows = tid(page, 'sweep-table-row');
+    await poll('2 sweep-table rows', async () => (await rows.count()) === 2, { timeoutMs: 15000 });
+    const cells = await rows.evaluateAll((list) => list.map((r) => r.cells[0]?.textContent.trim()));
+    assert.deepEqual([...cells].sort(), ['naive', 'naive vgn'], `table rows: ${JSON.stringify(cells)}`);
   });
 });
