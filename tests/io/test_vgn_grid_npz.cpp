@@ -9,15 +9,11 @@
 
 #include "apm/core/vgn_grid.hpp"
 #include "apm/io/npz.hpp"
+#include "../support/python_reference.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string python() {
-  if (const char* p = std::getenv("APM_PYTHON")) return p;
-  return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-}
 
 TEST(Npz, NumpyLoadsEveryArrayWithShapeAndValues) {
   apm::core::TsdfVolume volume(apm::core::TsdfVolume::Config{0.03, 3, 0.01, 1});
@@ -34,7 +30,7 @@ TEST(Npz, NumpyLoadsEveryArrayWithShapeAndValues) {
       "assert g.shape == (1, 3, 3, 3) and g.dtype == n.float32, (g.shape, g.dtype); "
       "assert g[0, 2, 1, 0] == 0.25 and g[0, 0, 0, 1] == 0.75 and (g > 0).sum() == 2, g; "
       "assert r.tolist() == [[1, 2], [3, 4]], r";
-  const int status = std::system((python() + " -c \"" + check + "\"").c_str());
+  const int status = std::system((apm::test::referencePython() + " -c \"" + check + "\"").c_str());
   fs::remove(path);
   EXPECT_EQ(status, 0) << "numpy could not read the archive back (python3-numpy installed?)";
 }

@@ -17,6 +17,7 @@
 #include "apm/io/npy.hpp"
 #include "apm/core/vgn_postprocess.hpp"
 #include "apm/io/vgn_weights.hpp"
+#include "../support/python_reference.hpp"
 
 namespace {
 
@@ -26,19 +27,12 @@ namespace fs = std::filesystem;
 // kernels vs our folded im2col GEMM) differ by a few 1e-6 on outputs of order one.
 constexpr float kTorchTolerance = 1e-4f;
 
-std::string python() {
-  if (const char* p = std::getenv("APM_PYTHON")) return p;
-  return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";  // Debian's, with python3-torch
-}
-
 class VgnTorchReference : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = fs::temp_directory_path() / ("apm_vgn_torch_ref_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
-    const std::string cmd = python() + " " + APM_SOURCE_DIR + "/scripts/vgn/make_reference.py " +
-                            dir_.string() + " --seed 12 > " + (dir_ / "log.txt").string() + " 2>&1";
-    status_ = std::system(cmd.c_str());
+    status_ = apm::test::makeVgnReference(dir_, 12);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 

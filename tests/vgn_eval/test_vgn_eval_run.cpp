@@ -25,25 +25,19 @@
 #include "apm/io/npy.hpp"
 #include "apm/io/vgn_weights.hpp"
 #include "apm/sim/grasp_judge.hpp"
+#include "../support/python_reference.hpp"
 
 namespace apm::experiments {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string python() {
-  if (const char* p = std::getenv("APM_PYTHON")) return p;
-  return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";  // Debian's, with torch
-}
-
 class VgnEvalRunTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = fs::temp_directory_path() / ("apm_vgn_eval_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
-    const std::string cmd = python() + " " + APM_SOURCE_DIR + "/scripts/vgn/make_reference.py " +
-                            dir_.string() + " --seed 5 > " + (dir_ / "log.txt").string() + " 2>&1";
-    status_ = std::system(cmd.c_str());
+    status_ = apm::test::makeVgnReference(dir_, 5);
     if (status_ != 0) return;
     // Seeded widths lie near 0 voxels, where VGN's width test rejects every voxel; spread them
     // over its range (as make_reference.py does for its post-processing reference) so the learnt
