@@ -25,9 +25,8 @@ def _fold_matrix(kernel, dtype):
     return m
 
 
-def _folded_conv(x, conv):
-    """conv(upsample2(x)) computed on x's grid."""
-    w, b = conv.weight, conv.bias
+def _folded_conv(x, w, b):
+    """conv3d(upsample2(x), w, b, padding=k // 2) computed on x's grid."""
     out_c, in_c = w.shape[0], w.shape[1]
     m = _fold_matrix(w.shape[2], w.dtype)
     # (out, sx, sy, sz, in, ox, oy, oz): output channel index = out * 8 + parity
@@ -41,10 +40,8 @@ def _folded_conv(x, conv):
 
 def _folded_heads(x, net):
     """The three heads after the last upsampling, as one folded convolution."""
-    class _Stacked:
-        weight = torch.cat([net.conv_qual.weight, net.conv_rot.weight, net.conv_width.weight])
-        bias = torch.cat([net.conv_qual.bias, net.conv_rot.bias, net.conv_width.bias])
-    out = _folded_conv(x, _Stacked)
+    heads = (net.conv_qual, net.conv_rot, net.conv_width)
+    out = _folded_conv(x, torch.cat([h.weight for h in heads]), torch.cat([h.bias for h in heads]))
     return out[:, :1], out[:, 1:5], out[:, 5:6]
 
 
@@ -55,7 +52,7 @@ def fast_forward(net: ConvNet, x):
     x = F.relu(e.conv3(x))
     d = net.decoder
     x = F.relu(d.conv1(x))
-    x = F.relu(_folded_conv(x, d.conv2))
-    x = F.relu(_folded_conv(x, d.conv3))
+    x = F.relu(_folded_conv(x, d.conv2.weight, d.conv2.bias))
+    x = F.relu(_folded_conv(x, d.conv3.weight, d.conv3.bias))
     quality, rotation, width = _folded_heads(x, net)
     return torch.sigmoid(quality), F.normalize(rotation, dim=1), width

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """Tests of the trainer (run by ctest: python3 -m unittest test_train_vgn, from scripts/vgn)."""
+import csv
 import json
 import os
 import sys
@@ -122,7 +123,7 @@ class Training(unittest.TestCase):
             a, b = os.path.join(tmp, "a"), os.path.join(tmp, "b")
             self.run_trainer(data, a, 4)
             with open(os.path.join(a, "curves.csv")) as f:
-                rows = list(__import__("csv").DictReader(f))
+                rows = list(csv.DictReader(f))
             self.assertEqual(len(rows), 4)
             self.assertLess(float(rows[-1]["train_loss"]), 0.8 * float(rows[0]["train_loss"]))
             for name in ("actpermoma_vgn.vgnw", "vgn_state_dict.pth", "curves.svg",

@@ -342,8 +342,8 @@ def main(argv=None):
         print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
                        for k, v in row.items()), flush=True)
         if best is None or row["val_loss"] < best["val_loss"]:
-            best = {"epoch": epoch, "val_loss": row["val_loss"], "state": net.state_dict()}
-            save_atomic(best["state"], os.path.join(args.out, "vgn_state_dict.pth"))
+            best = {"epoch": epoch, "val_loss": row["val_loss"]}  # its weights: vgn_state_dict.pth
+            save_atomic(net.state_dict(), os.path.join(args.out, "vgn_state_dict.pth"))
         write_curves(args.out, rows)
         save_atomic({"identity": identity(args), "net": net.state_dict(),
                      "optimizer": optimizer.state_dict(), "rng": rng.bit_generator.state,

@@ -1,14 +1,12 @@
 #include "vgn_network_cache.hpp"
 
-#include <fstream>
-#include <iterator>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <tuple>
 #include <vector>
 
+#include "apm/io/npy.hpp"  // readFileBytes
 #include "apm/io/sha256.hpp"
 #include "apm/io/vgn_weights.hpp"
 
@@ -23,14 +21,6 @@ constexpr std::size_t kCachedNetworks = 8;
 bool isFile(const fs::path& p) {
   std::error_code ec;
   return fs::is_regular_file(p, ec);
-}
-
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open weights file " + path.string());
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error("cannot read weights file " + path.string());
-  return bytes;
 }
 
 struct Entry {
@@ -73,7 +63,7 @@ fs::path resolveVgnWeightsPath(const std::string& given, const fs::path& models_
 }
 
 SharedVgnNetwork sharedVgnNetwork(const fs::path& path, const core::VgnNetworkConfig& config) {
-  const std::string bytes = readBytes(path);
+  const std::string bytes = io::readFileBytes(path.string());
   SharedVgnNetwork out{nullptr, io::sha256Hex(bytes)};
   const std::string key = path.lexically_normal().string();
   const auto same = [&](const Entry& e) {

@@ -62,8 +62,13 @@ VgnEvalRun runVgnEval(const VgnEvalConfig& config, std::ostream& log) {
   VgnEvalRun run;
   std::shared_ptr<const core::VgnWeights> weights;
   if (needsWeights(config)) {
-    run.weights_sha256 = io::sha256Hex(io::readFileBytes(config.weights_path));
-    weights = std::make_shared<const core::VgnWeights>(io::readVgnWeights(config.weights_path));
+    const std::string bytes = io::readFileBytes(config.weights_path);  // hashed and decoded once
+    run.weights_sha256 = io::sha256Hex(bytes);
+    try {
+      weights = std::make_shared<const core::VgnWeights>(io::decodeVgnWeights(bytes));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(config.weights_path + ": " + e.what());
+    }
   }
   const std::vector<VgnEvalDetectorEntry> detectors = makeVgnEvalDetectors(config, weights);
   log << "vgn-eval: " << config.scenes << " scenes, seed " << config.seed << ", kind "

@@ -88,8 +88,8 @@ export class PolicyForm {
     const judge = overridesOf(this.judge, 'judge');
     const detector = this.detector.value;
     const defaultDetector = (this.defaults.detectors ?? [])[0]?.name ?? 'geometric';
-    if (params || detector !== defaultDetector)
-      choice.params = detector !== defaultDetector ? { ...(params ?? {}), detector } : params;
+    const sent = detector === defaultDetector ? params : { ...params, detector };
+    if (sent) choice.params = sent;
     if (judge) choice.judge = judge;
     return choice;
   }
