@@ -16,6 +16,7 @@ struct SweepManager::Sweep {
   std::string id;
   nlohmann::json spec;  // planned: every default filled in
   std::atomic<bool> stop{false};
+  std::atomic<bool> stopped_by_user{false};  // unlike the server's end: never resumed
   mutable std::mutex mutex;
   std::string status = "queued";
   std::string error;
@@ -148,16 +149,17 @@ nlohmann::json SweepManager::stop(const std::string& id) {
     std::lock_guard lock(s->mutex);
     if (!isActive(s->status))
       throw ApiError(409, "conflict", "sweep '" + id + "' has ended (" + s->status + ")");
+    s->stopped_by_user = true;
     s->stop = true;
   }
   {
     // A queued sweep has no runner to notice: it ends here.
     std::lock_guard lock(mutex_);
-    if (std::erase(queue_, s) > 0) {
-      s->set("stopped");
-      changed(*s, true);
-    }
+    if (std::erase(queue_, s) > 0) s->set("stopped");
   }
+  // Stored now, so a restart right after the stop does not resume a sweep the runner has not
+  // yet seen stopping.
+  changed(*s, true);
   return s->view();
 }
 
@@ -179,8 +181,11 @@ std::size_t SweepManager::stopAll() {
   return stopped;
 }
 
-// Publishes every change; writes to the store when forced or a second has passed.
+// Publishes every change; writes to the store when forced or a second has passed. A sweep the
+// user stopped is stored as stopped while its runner winds down. One writer at a time, each
+// with the view it read, so an older view never overwrites a newer one.
 void SweepManager::changed(Sweep& s, bool force_store) {
+  std::lock_guard store_lock(store_mutex_);
   const nlohmann::json view = s.view();
   if (config_.publish)
     config_.publish("sweep:" + s.id,
@@ -190,7 +195,8 @@ void SweepManager::changed(Sweep& s, bool force_store) {
   const auto now = std::chrono::steady_clock::now();
   if (!force_store && now - s.last_stored < std::chrono::duration<double>(config_.store_every_s)) return;
   s.last_stored = now;
-  config_.store->putSweep({s.id, view["status"], s.spec, view["progress"]});
+  const bool winding_down = s.stopped_by_user && isActive(view["status"]);
+  config_.store->putSweep({s.id, winding_down ? "stopped" : view["status"], s.spec, view["progress"]});
 }
 
 void SweepManager::runnerLoop() {
@@ -228,7 +234,7 @@ void SweepManager::runOne(Sweep& s) {
       shutting_down = shutting_down_;
     }
     const bool complete = final.skipped + final.done >= final.planned;
-    if (shutting_down && !complete) {
+    if (shutting_down && !complete && !s.stopped_by_user) {
       changed(s, true);  // stays "running" in the store: the next start resumes it
       return;
     }

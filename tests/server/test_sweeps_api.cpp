@@ -206,6 +206,33 @@ TEST(SweepsApi, ASweepCutShortByTheServersEndResumesAtTheNextStart) {
   EXPECT_EQ(third.get(id)["status"], "finished");
 }
 
+// The server ends right after a user's stop, before or while the runner winds the sweep down:
+// the next start must not resume it, whichever of the two the runner saw first.
+TEST(SweepsApi, AStopFollowedAtOnceByTheServersEndIsNotResumed) {
+  apm::test::TempDir dir;
+  auto backend = std::make_shared<FakeSweepBackend>();
+  backend->episode_ms = 5;
+  const auto path = dir / "server.sqlite";
+  for (int round = 0; round < 5; ++round) {
+    std::string id;
+    {
+      SweepManagerConfig c;
+      c.store = std::make_shared<ServerStore>(path);
+      SweepManager m(backend, c);
+      id = m.create({{"episodes", 10000}})["id"];
+      if (round % 2 == 1) (void)waitFor(m, id, "running");  // odd rounds: stopped while running
+      (void)m.stop(id);
+    }
+    const std::size_t stored_at_end = backend->stored->size();
+    SweepManagerConfig c;
+    c.store = std::make_shared<ServerStore>(path);
+    SweepManager again(backend, c);
+    EXPECT_EQ(again.get(id)["status"], "stopped") << "round " << round;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_EQ(backend->stored->size(), stored_at_end) << "round " << round << ": the stopped sweep ran on";
+  }
+}
+
 TEST(SweepsApi, ProgressIsPublishedOnTheSweepsTopic) {
   auto backend = std::make_shared<FakeSweepBackend>();
   std::mutex mutex;

@@ -63,6 +63,7 @@ class SweepManager {
   std::shared_ptr<const SweepBackend> backend_;
   SweepManagerConfig config_;
   mutable std::mutex mutex_;
+  std::mutex store_mutex_;  // orders changed()'s view reads with their store writes
   std::condition_variable cv_;
   std::map<std::string, std::shared_ptr<Sweep>> sweeps_;
   std::deque<std::shared_ptr<Sweep>> queue_;
