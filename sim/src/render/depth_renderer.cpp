@@ -52,6 +52,18 @@ struct DepthRenderer::Impl {
       throw std::runtime_error("DepthRenderer: OSMesaMakeCurrent failed");
     }
   }
+
+  // The context, current on the calling thread for one call and released after it. A GL context
+  // may be current in one thread at most, and a renderer is often made on one thread and used
+  // on another (the server opens an episode on its HTTP thread and runs it on a worker): left
+  // current on the first, the next context made there unbinds it while the second renders
+  // with it, and Mesa hangs or crashes.
+  struct Bound {
+    explicit Bound(Impl& im) { im.makeCurrent(); }
+    ~Bound() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
+    Bound(const Bound&) = delete;
+    Bound& operator=(const Bound&) = delete;
+  };
 };
 
 DepthRenderer::DepthRenderer(const core::CameraConfig& camera) : camera_(camera) {
@@ -78,7 +90,7 @@ DepthRenderer::DepthRenderer(const core::CameraConfig& camera) : camera_(camera)
                     0u);
     im.window_depth.resize(static_cast<std::size_t>(im.width) *
                            static_cast<std::size_t>(im.height));
-    im.makeCurrent();
+    const Impl::Bound bound(im);
     OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &max_size[0]);
     OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &max_size[1]);
     if ((max_size[0] > 0 && im.width > max_size[0]) ||
@@ -135,7 +147,7 @@ void DepthRenderer::setScene(const core::TriangleMesh& mesh_W) {
       indices.push_back(static_cast<GLuint>(t[k]));
     }
   }
-  im.makeCurrent();
+  const Impl::Bound bound(im);
   if (im.scene_list != 0) {
     glDeleteLists(im.scene_list, 1);
     im.scene_list = 0;
@@ -169,7 +181,7 @@ core::DepthImage DepthRenderer::render(const Eigen::Isometry3d& T_W_C) {
   const int w = im.width;
   const int h = im.height;
   core::DepthImage out(w, h);
-  im.makeCurrent();
+  const Impl::Bound bound(im);
 
   glClear(GL_DEPTH_BUFFER_BIT);
   if (!im.scene_empty) {

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "apm/core/look_at.hpp"
@@ -424,6 +426,40 @@ TEST(DepthRenderer, TwoRenderersAlternateInOneThread) {
   rb.setScene(wallAt(2.0).mesh);
   EXPECT_EQ(ra.render(kAlongX).depth_m, a0.depth_m);
   EXPECT_NEAR(rb.render(kAlongX).at(80, 50), 2.0, 1e-3);
+}
+
+// A context current in two threads at once hangs or crashes Mesa. A renderer made on one thread
+// and used on another (the server opens an episode on its HTTP thread, a worker runs it) must
+// therefore leave its context current nowhere between calls.
+TEST(DepthRenderer, LeavesNoContextCurrentBetweenCalls) {
+  DepthRenderer r(referenceCamera());
+  EXPECT_EQ(OSMesaGetCurrentContext(), nullptr) << "after construction";
+  r.setScene(wallAt(1.0).mesh);
+  EXPECT_EQ(OSMesaGetCurrentContext(), nullptr) << "after setScene";
+  (void)r.render(kAlongX);
+  EXPECT_EQ(OSMesaGetCurrentContext(), nullptr) << "after render";
+}
+
+TEST(DepthRenderer, MadeOnOneThreadAndUsedOnAnotherWhileTheFirstMakesMore) {
+  const CameraConfig cam = referenceCamera();
+  std::unique_ptr<DepthRenderer> handed_over;
+  for (int i = 0; i < 12; ++i) {
+    auto made_here = std::make_unique<DepthRenderer>(cam);
+    const double wall_m = 1.0 + 0.1 * i;
+    made_here->setScene(wallAt(wall_m).mesh);
+    // The previous one renders on a worker while this thread makes and renders the next.
+    bool worker_ok = true;
+    std::thread worker;
+    if (handed_over)
+      worker = std::thread([&, r = std::move(handed_over), expected_m = wall_m - 0.1]() mutable {
+        for (int k = 0; k < 10; ++k)
+          worker_ok = worker_ok && std::abs(r->render(kAlongX).at(160, 120) - expected_m) < 1e-3;
+      });
+    for (int k = 0; k < 10; ++k) EXPECT_NEAR(made_here->render(kAlongX).at(160, 120), wall_m, 1e-3);
+    if (worker.joinable()) worker.join();
+    EXPECT_TRUE(worker_ok) << "round " << i;
+    handed_over = std::move(made_here);
+  }
 }
 
 TEST(DepthRenderer, InvalidConfigThrows) {

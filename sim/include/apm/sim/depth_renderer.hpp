@@ -1,8 +1,9 @@
 #pragma once
 // Offscreen depth camera: renders metric depth of triangle meshes with OSMesa
-// (software rasteriser: no display, no GPU). A renderer must be used by one thread at a time;
-// several renderers may share a thread (setScene and render make their own context current,
-// so they leave another renderer's context unbound). Backface culling is off (scenes may be
+// (software rasteriser: no display, no GPU). A renderer must be used by one thread at a time,
+// but may move between threads (made on one, used on another): each call makes its context
+// current and releases it on return, so it is current nowhere between calls, and several
+// renderers may share a thread. Backface culling is off (scenes may be
 // seen from inside). Precision: a 24-bit depth buffer, linearised in double; its quantisation
 // step is about z^2 / (near_m * 2^24), i.e. 0.03 mm at 5 m and 0.5 mm at 20 m with near 0.05 m
 // (measured max error vs. analytic surfaces within 5 m: < 0.1 mm).
