@@ -101,7 +101,7 @@ TEST_F(VgnEvalRunTest, TwoRunsOnDifferentThreadCountsAgree) {
 }
 
 // Each record again from scratch: the scene from its seed, the TSDF of its first views, the
-// detector built here, the judge called directly.
+// detector built here, the judge called directly (the physical criterion alone, and both).
 TEST_F(VgnEvalRunTest, EachRecordIsWhatTheDetectorAndTheJudgeGiveDirectly) {
   core::AntipodalGraspDetectorConfig geometric;
   geometric.quality_threshold = config_.quality_threshold;
@@ -112,7 +112,7 @@ TEST_F(VgnEvalRunTest, EachRecordIsWhatTheDetectorAndTheJudgeGiveDirectly) {
   const core::VgnGraspDetector learnt_detector(
       std::make_shared<const core::VgnNetwork>(io::readVgnWeights(config_.weights_path)), learnt);
   sim::DepthRenderer renderer(config_.data.camera);
-  int successes = 0, judged = 0;
+  int successes = 0, reference_successes = 0, judged = 0;
   for (const VgnEvalRecord& r : first_.records) {
     const VgnEvalScene scene =
         makeVgnEvalScene(config_.data, config_.kind, config_.seed, r.scene_index, 6);
@@ -134,18 +134,29 @@ TEST_F(VgnEvalRunTest, EachRecordIsWhatTheDetectorAndTheJudgeGiveDirectly) {
     const bool success = direct.judgement == sim::GraspJudgement::Success;
     EXPECT_EQ(success, r.outcome == VgnEvalOutcome::Success) << direct.detail;
     EXPECT_EQ(direct.detail, r.judge_detail);
+    const sim::GraspJudgements both =
+        sim::judgeGraspBothCriteria(s, grasps.front().T_W_G, grasps.front().width_m);
+    const bool reference = both.reference.judgement == sim::GraspJudgement::Success;
+    EXPECT_EQ(reference, r.reference_success) << both.reference.detail;
+    EXPECT_EQ(both.reference.detail, r.reference_detail);
     successes += success ? 1 : 0;
+    reference_successes += reference ? 1 : 0;
     ++judged;
   }
   EXPECT_GT(successes, 0);           // a success was among them (not only failures compared)
   EXPECT_GT(judged - successes, 0);  // and a failure
+  EXPECT_GT(reference_successes, 0);
 }
 
 TEST_F(VgnEvalRunTest, FileHoldsEveryRecordTheSummaryAndTheWeightsDigest) {
   const std::vector<VgnEvalSummaryRow> rows = summarizeVgnEval(config_, first_.records);
   writeVgnEvalJson(config_.out_path, vgnEvalJson(config_, first_, rows));
   const nlohmann::json doc = nlohmann::json::parse(io::readFileBytes(config_.out_path));
-  EXPECT_EQ(doc.at("format"), "actpermoma-vgn-eval/1");
+  EXPECT_EQ(doc.at("format"), "actpermoma-vgn-eval/2");
+  for (const nlohmann::json& record : doc.at("records")) {
+    EXPECT_TRUE(record.at("reference_success").is_boolean());
+    EXPECT_TRUE(record.at("reference_detail").is_string());
+  }
   EXPECT_EQ(doc.at("records").size(), first_.records.size());
   EXPECT_EQ(doc.at("summary").size(), 4u);
   EXPECT_EQ(doc.at("config").at("seed"), 1000000u);

@@ -8,11 +8,13 @@
 namespace apm::experiments {
 namespace {
 
-VgnEvalRecord record(VgnEvalDetector d, int views, VgnEvalOutcome outcome, double ms) {
+VgnEvalRecord record(VgnEvalDetector d, int views, VgnEvalOutcome outcome, double ms,
+                     bool reference_success = false) {
   VgnEvalRecord r;
   r.detector = d;
   r.views = views;
   r.outcome = outcome;
+  r.reference_success = reference_success;
   r.grasps = outcome == VgnEvalOutcome::NoGrasp ? 0 : 3;
   r.detection_ms = ms;
   return r;
@@ -25,8 +27,8 @@ TEST(VgnEvalSummary, RatesAndMedianPerDetectorAndViewCount) {
   config.view_counts = {1, 6};
   config.detectors = {D::Geometric, D::Vgn};
   const std::vector<VgnEvalRecord> records = {
-      record(D::Geometric, 1, O::Success, 10), record(D::Geometric, 1, O::NoGrasp, 30),
-      record(D::Geometric, 1, O::Collided, 20), record(D::Geometric, 1, O::Success, 40),
+      record(D::Geometric, 1, O::Success, 10, true), record(D::Geometric, 1, O::NoGrasp, 30),
+      record(D::Geometric, 1, O::Collided, 20, true), record(D::Geometric, 1, O::Success, 40, true),
       record(D::Vgn, 1, O::Slipped, 5),         record(D::Vgn, 6, O::Missed, 7),
       record(D::Geometric, 6, O::NoGrasp, 1)};
   const std::vector<VgnEvalSummaryRow> rows = summarizeVgnEval(config, records);
@@ -41,6 +43,9 @@ TEST(VgnEvalSummary, RatesAndMedianPerDetectorAndViewCount) {
   EXPECT_DOUBLE_EQ(g1.successRate(), 0.5);
   EXPECT_DOUBLE_EQ(g1.successRateWithGrasp(), 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(g1.noGraspRate(), 0.25);
+  EXPECT_EQ(g1.reference_successes, 3u);  // a collided approach can succeed when teleported
+  EXPECT_DOUBLE_EQ(g1.referenceSuccessRate(), 0.75);
+  EXPECT_EQ(rows[1].reference_successes, 0u);
   EXPECT_DOUBLE_EQ(g1.mean_detection_ms, 25.0);
   EXPECT_DOUBLE_EQ(g1.p50_detection_ms, 25.0);  // (20 + 30) / 2
   EXPECT_EQ(rows[1].slipped, 1u);
@@ -52,6 +57,8 @@ TEST(VgnEvalSummary, RatesAndMedianPerDetectorAndViewCount) {
   const std::string table = formatVgnEvalTable(rows);
   EXPECT_NE(table.find("geometric"), std::string::npos);
   EXPECT_NE(table.find("50.0%"), std::string::npos);
+  EXPECT_NE(table.find("reference criterion"), std::string::npos);
+  EXPECT_NE(table.find("75.0%"), std::string::npos);
 }
 
 }  // namespace

@@ -12,7 +12,7 @@ namespace apm::experiments {
 
 namespace {
 
-constexpr const char* kFormat = "actpermoma-vgn-eval/1";
+constexpr const char* kFormat = "actpermoma-vgn-eval/2";  // 2: the reference criterion
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -59,6 +59,8 @@ nlohmann::json toJson(const VgnEvalRecord& r) {
           {"target_object", r.target_object},
           {"outcome", vgnEvalOutcomeName(r.outcome)},
           {"judge_detail", r.judge_detail},
+          {"reference_success", r.reference_success},
+          {"reference_detail", r.reference_detail},
           {"detection_ms", r.detection_ms}};
 }
 
@@ -74,6 +76,8 @@ nlohmann::json toJson(const VgnEvalSummaryRow& r) {
           {"success_rate", number(r.successRate())},
           {"success_rate_with_grasp", number(r.successRateWithGrasp())},
           {"no_grasp_rate", number(r.noGraspRate())},
+          {"reference_successes", r.reference_successes},
+          {"reference_success_rate", number(r.referenceSuccessRate())},
           {"mean_detection_ms", number(r.mean_detection_ms)},
           {"p50_detection_ms", number(r.p50_detection_ms)}};
 }

@@ -32,14 +32,18 @@ void judgeVgnEvalGrasp(const VgnDataConfig& config, const VgnWorkspaceScene& ws,
   record.target_object = -1;
   record.outcome = VgnEvalOutcome::NoGrasp;
   record.judge_detail.clear();
+  record.reference_success = false;
+  record.reference_detail.clear();
   if (!record.top || ws.scene.objects.empty()) return;
   sim::Scene scene = ws.scene;
   record.target_object = nearestVgnObject(config, ws, record.top->T_W_G.translation());
   scene.target_index = record.target_object;
-  const sim::GraspJudgeResult r = sim::judgeGrasp(scene, record.top->T_W_G, record.top->width_m,
-                                                  config.gripper, config.judge);
-  record.outcome = outcomeOf(r.judgement);
-  record.judge_detail = r.detail;
+  const sim::GraspJudgements r = sim::judgeGraspBothCriteria(
+      scene, record.top->T_W_G, record.top->width_m, config.gripper, config.judge);
+  record.outcome = outcomeOf(r.physical.judgement);
+  record.judge_detail = r.physical.detail;
+  record.reference_success = r.reference.judgement == sim::GraspJudgement::Success;
+  record.reference_detail = r.reference.detail;
 }
 
 namespace {

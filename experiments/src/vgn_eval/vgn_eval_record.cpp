@@ -28,7 +28,8 @@ bool VgnEvalRecord::sameResult(const VgnEvalRecord& o) const {
   return scene_index == o.scene_index && scene_seed == o.scene_seed && kind == o.kind &&
          objects == o.objects && views == o.views && detector == o.detector &&
          grasps == o.grasps && sameGrasp(top, o.top) && target_object == o.target_object &&
-         outcome == o.outcome && judge_detail == o.judge_detail;
+         outcome == o.outcome && judge_detail == o.judge_detail &&
+         reference_success == o.reference_success && reference_detail == o.reference_detail;
 }
 
 }  // namespace apm::experiments

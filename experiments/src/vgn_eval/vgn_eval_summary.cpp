@@ -34,6 +34,7 @@ VgnEvalSummaryRow summarize(VgnEvalDetector detector, int views,
     ms.push_back(r.detection_ms);
     if (r.outcome != VgnEvalOutcome::NoGrasp) ++row.with_grasp;
     if (r.outcome == VgnEvalOutcome::Success) ++row.successes;
+    if (r.reference_success) ++row.reference_successes;
     if (r.outcome == VgnEvalOutcome::Slipped) ++row.slipped;
     if (r.outcome == VgnEvalOutcome::Collided) ++row.collided;
     if (r.outcome == VgnEvalOutcome::Missed) ++row.missed;
@@ -48,6 +49,7 @@ VgnEvalSummaryRow summarize(VgnEvalDetector detector, int views,
 double VgnEvalSummaryRow::successRate() const { return ratio(successes, scenes); }
 double VgnEvalSummaryRow::successRateWithGrasp() const { return ratio(successes, with_grasp); }
 double VgnEvalSummaryRow::noGraspRate() const { return ratio(scenes - with_grasp, scenes); }
+double VgnEvalSummaryRow::referenceSuccessRate() const { return ratio(reference_successes, scenes); }
 
 std::vector<VgnEvalSummaryRow> summarizeVgnEval(const VgnEvalConfig& config,
                                                 const std::vector<VgnEvalRecord>& records) {
@@ -74,18 +76,20 @@ std::string rateCell(std::size_t k, std::size_t n) {
 
 std::string formatVgnEvalTable(const std::vector<VgnEvalSummaryRow>& rows) {
   std::string out;
-  char line[320];
-  std::snprintf(line, sizeof line, "%-10s %5s %6s  %-22s  %-22s  %-22s  %8s %8s  %s\n", "detector",
-                "views", "scenes", "success (all scenes)", "success (with grasp)", "no grasp >= q_th",
-                "mean ms", "p50 ms", "failures: collided/slipped/missed");
+  char line[400];
+  std::snprintf(line, sizeof line, "%-10s %5s %6s  %-22s  %-22s  %-22s  %-22s  %8s %8s  %s\n",
+                "detector", "views", "scenes", "success (all scenes)", "success (with grasp)",
+                "no grasp >= q_th", "reference criterion", "mean ms", "p50 ms",
+                "failures: collided/slipped/missed");
   out.append(line);
   for (const VgnEvalSummaryRow& r : rows) {
     std::snprintf(line, sizeof line,
-                  "%-10s %5d %6zu  %-22s  %-22s  %-22s  %8.1f %8.1f  %zu/%zu/%zu\n",
+                  "%-10s %5d %6zu  %-22s  %-22s  %-22s  %-22s  %8.1f %8.1f  %zu/%zu/%zu\n",
                   vgnEvalDetectorName(r.detector), r.views, r.scenes,
                   rateCell(r.successes, r.scenes).c_str(),
                   rateCell(r.successes, r.with_grasp).c_str(),
-                  rateCell(r.scenes - r.with_grasp, r.scenes).c_str(), r.mean_detection_ms,
+                  rateCell(r.scenes - r.with_grasp, r.scenes).c_str(),
+                  rateCell(r.reference_successes, r.scenes).c_str(), r.mean_detection_ms,
                   r.p50_detection_ms, r.collided, r.slipped, r.missed);
     out.append(line);
   }

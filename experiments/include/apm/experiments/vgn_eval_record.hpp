@@ -1,6 +1,6 @@
 #pragma once
 // One evaluation record: one scene, one view count, one detector, and what its top grasp did
-// when our judge executed it on the settled scene.
+// when our judge executed it on the settled scene, under both success criteria.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -27,8 +27,12 @@ struct VgnEvalRecord {
   std::size_t grasps = 0;              // the detector's grasps at q_th
   std::optional<core::Grasp> top;      // the best one, in our frame (world)
   int target_object = -1;              // the object nearest the top grasp's centre: its lift counts
-  VgnEvalOutcome outcome = VgnEvalOutcome::NoGrasp;
+  VgnEvalOutcome outcome = VgnEvalOutcome::NoGrasp;  // the physical criterion
   std::string judge_detail;            // the judge's words (empty for NoGrasp)
+  // The reference criterion (the arm teleported, fingers not fully closed after the lift):
+  // false for NoGrasp.
+  bool reference_success = false;
+  std::string reference_detail;        // the judge's words for it (empty for NoGrasp)
   double detection_ms = 0.0;           // wall time of detect(); the only field that varies by run
 
   // Every field but detection_ms (the determinism check).

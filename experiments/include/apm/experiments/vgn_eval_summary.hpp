@@ -14,7 +14,8 @@ struct VgnEvalSummaryRow {
   int views = 0;
   std::size_t scenes = 0;
   std::size_t with_grasp = 0;        // some grasp reached q_th
-  std::size_t successes = 0;
+  std::size_t successes = 0;            // under the physical criterion
+  std::size_t reference_successes = 0;  // under the reference criterion
   std::size_t slipped = 0, collided = 0, missed = 0;
   double mean_detection_ms = 0.0;    // NaN without scenes
   double p50_detection_ms = 0.0;     // the median (mean of the middle two for an even count)
@@ -22,6 +23,7 @@ struct VgnEvalSummaryRow {
   [[nodiscard]] double successRate() const;         // of all scenes (NaN without scenes)
   [[nodiscard]] double successRateWithGrasp() const;  // of the scenes with a grasp (NaN: none)
   [[nodiscard]] double noGraspRate() const;         // of all scenes
+  [[nodiscard]] double referenceSuccessRate() const;  // of all scenes, reference criterion
 };
 
 // Rows in config order (detectors within view counts); records of other pairs are ignored.
