@@ -57,7 +57,7 @@ struct DepthRenderer::Impl {
   // may be current in one thread at most, and a renderer is often made on one thread and used
   // on another (the server opens an episode on its HTTP thread and runs it on a worker): left
   // current on the first, the next context made there unbinds it while the second renders
-  // with it, and Mesa hangs or crashes.
+  // with it, and Mesa deadlocks in OSMesaMakeCurrent (seen in the server).
   struct Bound {
     explicit Bound(Impl& im) { im.makeCurrent(); }
     ~Bound() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
