@@ -45,21 +45,17 @@ struct DepthRenderer::Impl {
   int width = 0;
   int height = 0;
 
-  void makeCurrent() {
-    if (OSMesaGetCurrentContext() == context) return;
-    if (OSMesaMakeCurrent(context, color.data(), GL_UNSIGNED_BYTE,
-                          width, height) != GL_TRUE) {
-      throw std::runtime_error("DepthRenderer: OSMesaMakeCurrent failed");
-    }
-  }
-
   // The context, current on the calling thread for one call and released after it. A GL context
   // may be current in one thread at most, and a renderer is often made on one thread and used
   // on another (the server opens an episode on its HTTP thread and runs it on a worker): left
   // current on the first, the next context made there unbinds it while the second renders
   // with it, and Mesa deadlocks in OSMesaMakeCurrent (seen in the server).
   struct Bound {
-    explicit Bound(Impl& im) { im.makeCurrent(); }
+    explicit Bound(Impl& im) {
+      if (OSMesaMakeCurrent(im.context, im.color.data(), GL_UNSIGNED_BYTE, im.width,
+                            im.height) != GL_TRUE)
+        throw std::runtime_error("DepthRenderer: OSMesaMakeCurrent failed");
+    }
     ~Bound() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
     Bound(const Bound&) = delete;
     Bound& operator=(const Bound&) = delete;
