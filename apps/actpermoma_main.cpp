@@ -20,7 +20,7 @@ constexpr const char* kUsage = R"(usage: actpermoma <command> [options]
 commands:
   demo    simulated mapping run: a seeded table scene, head-camera views along an arc around
           the rough target, TSDF + navigation map, exported to the output folder
-          --scene simple|complex|complex_hard   scene kind (default complex)
+          --scene simple|complex|complex_hard|complex_occluded scene kind (default complex)
           --seed N                              scene seed (default 1)
           --views N                             number of views, 1..360 (default 6)
           --arc-deg D                           arc span in degrees, 0..360 (default 60)
@@ -32,9 +32,18 @@ commands:
           the grasp is judged by physics (Bullet) against the scene's ground truth
           --policy naive|random|breyer|actpermoma|actpermoma_ig_only|actpermoma_no_weights
                                                 (default actpermoma)
-          --scene simple|complex|complex_hard   scene kind (default simple)
+          --scene simple|complex|complex_hard|complex_occluded scene kind (default simple)
           --seed N                              scene and episode seed (default 0)
-          --views N                             view budget (default 30)
+          --preset reference|robot              the episode's setup: the authors' experiment
+                                                or what serves a real robot (default reference)
+          --views N                             view budget (default: the preset's, 30; 40 in
+                                                complex_hard)
+          --grasp-rule any|side_only|actpermoma_side_only
+                                                which grasps the policies may take (default: the
+                                                preset's; side_only in complex_hard)
+          --baseline-arms reference|ranked      the baselines' grasp execution: left arm at the
+                                                base's yaw, or both arms ranked by the map
+          --exec-check on|off                   ActPerMoMa's executability check
           --criterion reference|physical        which success criterion decides (and so
                                                 whether a failed grasp is retried); both are
                                                 reported (default reference)
@@ -94,8 +103,8 @@ int main(int argc, char** argv) {
     const std::map<std::string, apm::app::CommandOptions> commands = {
         {"demo", {{"scene", "seed", "views", "arc-deg", "config", "out"}, {"noise"}}},
         {"episode",
-         {{"policy", "scene", "seed", "views", "criterion", "detector", "vgn-weights", "models",
-           "reachability", "out"},
+         {{"policy", "scene", "seed", "preset", "views", "grasp-rule", "baseline-arms", "exec-check",
+           "criterion", "detector", "vgn-weights", "models", "reachability", "out"},
           {"noise"}}},
         {"help", {}}};
     const auto cl = apm::app::parseCommandLine(args, commands);

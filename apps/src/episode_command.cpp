@@ -13,6 +13,38 @@
 #include "apm/sim/scene_generator.hpp"
 
 namespace apm::app {
+namespace {
+
+// A named value read through fromString, the flag named in its error.
+template <class T>
+std::optional<T> namedFlag(const CommandLine& cl, const std::string& flag,
+                           T (*fromString)(const std::string&)) {
+  const auto value = stringFlag(cl, flag);
+  if (!value) return std::nullopt;
+  try {
+    return fromString(*value);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--" + flag + ": " + e.what());
+  }
+}
+
+bool onOff(const std::string& value) {
+  if (value == "on") return true;
+  if (value == "off") return false;
+  throw std::invalid_argument("'" + value + "' (expected on or off)");
+}
+
+// --preset and the setup's overrides (episode_setup.hpp).
+void readSetupFlags(const CommandLine& cl, experiments::EpisodeSpec& spec) {
+  if (const auto p = namedFlag(cl, "preset", experiments::presetFromString)) spec.preset = *p;
+  experiments::PolicyOverrides& o = spec.overrides;
+  if (const auto views = intFlag(cl, "views", 1, 1000)) o.max_views = static_cast<int>(*views);
+  o.grasp_rule = namedFlag(cl, "grasp-rule", experiments::graspRuleFromString);
+  o.baseline_arms = namedFlag(cl, "baseline-arms", experiments::baselineArmsFromString);
+  o.exec_check = namedFlag(cl, "exec-check", onOff);
+}
+
+}  // namespace
 
 int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& log) {
   experiments::EpisodeSpec spec;
@@ -30,6 +62,7 @@ int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& lo
       throw std::invalid_argument(std::string("--detector: ") + e.what());
     }
   }
+  readSetupFlags(cl, spec);
   experiments::EpisodeConfigOverrides overrides;
   if (const auto weights = stringFlag(cl, "vgn-weights")) {
     if (spec.detector != experiments::GraspDetectorKind::Vgn)
@@ -37,7 +70,6 @@ int runEpisodeCommand(const CommandLine& cl, std::ostream& out, std::ostream& lo
     overrides.policy["vgn_detector"]["weights"] = *weights;
   }
   experiments::EpisodeRunnerConfig config;
-  if (const auto views = intFlag(cl, "views", 1, 1000)) config.max_views = static_cast<int>(*views);
   config.depth_noise.enabled = hasSwitch(cl, "noise");
   DataPathFlags flags;
   if (const auto map = stringFlag(cl, "reachability")) flags.map_file = *map;

@@ -1,6 +1,7 @@
 #include "apm/app/sim_episode_backend.hpp"
 
 #include <stdexcept>
+#include <string>
 #include <variant>
 
 #include "apm/experiments/episode_json.hpp"
@@ -34,6 +35,28 @@ class SimEpisodeHandle final : public server::EpisodeHandle {
   std::unique_ptr<experiments::EpisodeSession> session_;
   nlohmann::json last_;
 };
+
+// A request's name read by fromString; an unknown one is 422 naming `field`.
+template <class T>
+T named(const std::string& name, const char* field, T (*fromString)(const std::string&)) {
+  try {
+    return fromString(name);
+  } catch (const std::invalid_argument& e) {
+    throw server::ApiError(422, "out_of_range", e.what(), field);
+  }
+}
+
+// The request's preset and its setup's overrides (episode_setup.hpp) on the spec.
+void applySetup(const server::EpisodeRequest& request, experiments::EpisodeSpec& spec) {
+  namespace ex = experiments;
+  spec.preset = named(request.preset, "preset", ex::presetFromString);
+  if (request.grasp_rule)
+    spec.overrides.grasp_rule = named(*request.grasp_rule, "grasp_rule", ex::graspRuleFromString);
+  if (request.baseline_arms)
+    spec.overrides.baseline_arms =
+        named(*request.baseline_arms, "baseline_arms", ex::baselineArmsFromString);
+  spec.overrides.exec_check = request.exec_check;
+}
 
 }  // namespace
 
@@ -85,15 +108,12 @@ std::unique_ptr<server::EpisodeHandle> SimEpisodeBackend::open(
   spec.policy = request.policy;
   spec.scene_kind = scene.kind;
   spec.seed = request.seed;
-  try {
-    spec.criterion = experiments::successCriterionFromString(request.criterion);
-  } catch (const std::invalid_argument& e) {
-    throw server::ApiError(422, "out_of_range", e.what(), "criterion");
-  }
+  spec.criterion = named(request.criterion, "criterion", experiments::successCriterionFromString);
   if (!experiments::isKnownPolicy(spec.policy))
     throw server::ApiError(422, "out_of_range", "unknown policy '" + spec.policy + "'", "policy");
   SimOverrides overrides = simOverridesFromRequest(spec.policy, request.params, request.judge);
   spec.overrides = overrides.knobs;
+  applySetup(request, spec);
   if (const auto err = experiments::validateEpisodeSpec(spec); !err.empty())
     throw server::ApiError(422, "out_of_range", err, "params");
   std::optional<core::Aabb> rough;

@@ -7,9 +7,14 @@
 #include <utility>
 #include <vector>
 
+#include "apm/app/sim_scene_source.hpp"
+#include "apm/experiments/episode_json.hpp"
 #include "apm/experiments/judge_config_json.hpp"
 #include "apm/experiments/number_format.hpp"
+#include "apm/experiments/sweep.hpp"
 #include "apm/server/api_error.hpp"
+#include "apm/server/episode_backend.hpp"
+#include "apm/sim/scene.hpp"
 
 namespace apm::app {
 namespace {
@@ -74,6 +79,11 @@ const std::vector<Parameter>& policyParameters() {
       {"perception.base_free_radius_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
        "cells within this radius of the robot's base are free in the navigation map",
        everyPolicy, nullptr},
+      {"perception.top_grasp_max_angle_rad", ParamType::Number, 0.0, false, kHalfPi, false, "rad",
+       "grasps approaching within this angle of straight down are dropped before the stability "
+       "check; the grasp rule sets it (pi/4 where the policy takes side grasps only, else 0: "
+       "keep all)",
+       everyPolicy, nullptr},
       {"astar.inflation_radius_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
        "obstacles grow by this much for the base's A* paths", everyPolicy, nullptr},
       {"ig.march_step_voxels", ParamType::Number, 0.01, false, 8.0, false, "voxels",
@@ -87,9 +97,6 @@ const std::vector<Parameter>& policyParameters() {
       {"arm_activation_radius_m", ParamType::Number, 0.0, false, kUnbounded, false, "m",
        "grasps are checked for executability within this distance of the base", actPerMoMaOnly,
        nullptr},
-      {"top_grasp_max_angle_rad", ParamType::Number, 0.0, false, kHalfPi, false, "rad",
-       "a grasp approaching within this angle of straight down counts as a top grasp",
-       actPerMoMaOnly, nullptr},
       {"min_gain", ParamType::Number, 0.0, false, kUnbounded, false, "",
        "Breyer: a view must gain at least this much information to be chosen", breyerOnly,
        nullptr},
@@ -353,6 +360,63 @@ json detectors() {
         {"config", experiments::defaultVgnDetectorJson()}}});
 }
 
+// Why each preset exists, in one line (episode_setup.hpp has the details).
+const char* presetDescription(experiments::Preset preset) {
+  switch (preset) {
+    case experiments::Preset::Reference:
+      return "the authors' experiment (Tables I-II): baselines on the left arm at the base's own "
+             "yaw, no executability check, any grasp in simple and complex scenes";
+    case experiments::Preset::Robot:
+      return "what serves a real robot: both arms ranked by the reachability map for every "
+             "policy, the executability check on, top grasps dropped inside the detector";
+  }
+  return "";
+}
+
+// Each preset with its setup per scene kind.
+json presets() {
+  json out = json::array();
+  for (const std::string& name : experiments::presetNames()) {
+    const experiments::Preset preset = experiments::presetFromString(name);
+    json setups = json::object();
+    for (const std::string& kind : SimSceneSource().kinds())
+      setups[kind] = experiments::toJson(experiments::presetSetup(preset, sim::sceneKindFromName(kind)));
+    out.push_back({{"name", name}, {"description", presetDescription(preset)}, {"setups", setups}});
+  }
+  return out;
+}
+
+json graspRules() {
+  using experiments::GraspRule;
+  using experiments::toString;
+  return json::array(
+      {{{"name", toString(GraspRule::Any)}, {"description", "every approach but from below"}},
+       {{"name", toString(GraspRule::SideOnly)},
+        {"description", "every policy: no approach more than 45 deg below the horizontal"}},
+       {{"name", toString(GraspRule::ActPerMoMaSideOnly)},
+        {"description", "the authors' release as shipped: ActPerMoMa side grasps only, the "
+                        "baselines any"}}});
+}
+
+json baselineArms() {
+  using experiments::BaselineArms;
+  using experiments::toString;
+  return json::array(
+      {{{"name", toString(BaselineArms::Reference)},
+        {"description", "the authors' baselines: the left arm, the base's own yaw first, no "
+                        "reachability map"}},
+       {{"name", toString(BaselineArms::Ranked)},
+        {"description", "both arms x 16 base yaws ordered by the reachability map, as "
+                        "ActPerMoMa"}}});
+}
+
+json defaultSweepPresets() {
+  json out = json::array();
+  for (const experiments::Preset p : experiments::SweepGrid{}.presets)
+    out.push_back(experiments::toString(p));
+  return out;
+}
+
 // What params may hold: the policy's default configuration and the learnt detector's object.
 json paramsShape(const std::string& policy) {
   json shape = experiments::defaultPolicyConfig(policy);
@@ -371,10 +435,18 @@ json bodyOrEmpty(const json& j) { return j.is_null() ? json::object() : j; }
 
 }  // namespace
 
+// A policy's configuration as the server's default episode runs it (its preset, a simple scene).
+json serverDefaultConfig(const std::string& policy) {
+  experiments::EpisodeSpec spec;
+  spec.policy = policy;
+  spec.preset = experiments::presetFromString(server::EpisodeRequest{}.preset);
+  return experiments::defaultPolicyConfig(spec);
+}
+
 json simParameterDefaults() {
   json policies = json::object();
   for (const std::string& name : experiments::policyNames()) {
-    json config = experiments::defaultPolicyConfig(name);
+    json config = serverDefaultConfig(name);
     json params = describeAll(parametersOf(policyParameters(), name), config);
     policies[name] = {{"config", std::move(config)},
                       {"params", std::move(params)},
@@ -390,6 +462,10 @@ json simParameterDefaults() {
       {"policies", std::move(policies)},
       {"criteria", criteria()},
       {"detectors", detectors()},
+      {"presets", presets()},
+      {"default_sweep_presets", defaultSweepPresets()},
+      {"grasp_rules", graspRules()},
+      {"baseline_arms", baselineArms()},
       {"judge",
        {{"config", judge_config},
         {"params", describeAll(parametersOf(judgeParameters(), ""), judge_config)},

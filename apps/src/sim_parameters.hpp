@@ -19,9 +19,11 @@
 
 namespace apm::app {
 
-// {"policies": {name: {"config": the full configuration as an episode runs it, "params":
-// [parameter], "fixed": [{path, reason}]}}, "criteria": [...], "judge": {"config", "params",
-// "description"}, "description"} (see EpisodeBackend::defaults).
+// {"policies": {name: {"config": the full configuration as the server's default episode runs it
+// (its preset, a simple scene), "params": [parameter], "fixed": [{path, reason}]}}, "criteria":
+// [...], "detectors": [...], "presets": [{name, description, setups: {scene kind: setup}}],
+// "default_sweep_presets", "grasp_rules", "baseline_arms": [{name, description}], "judge":
+// {"config", "params", "description"}, "description"} (see EpisodeBackend::defaults).
 [[nodiscard]] nlohmann::json simParameterDefaults();
 
 // A request's overrides, split by the way they reach the episode.

@@ -9,7 +9,8 @@ namespace apm::app {
 std::vector<std::string> SimSceneSource::kinds() const {
   std::vector<std::string> out;
   for (const sim::SceneKind k :
-       {sim::SceneKind::Simple, sim::SceneKind::Complex, sim::SceneKind::ComplexHard})
+       {sim::SceneKind::Simple, sim::SceneKind::Complex, sim::SceneKind::ComplexHard,
+        sim::SceneKind::ComplexOccluded})
     out.emplace_back(sim::sceneKindName(k));
   return out;
 }

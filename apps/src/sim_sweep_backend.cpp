@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include "apm/experiments/episode_json.hpp"
 #include "apm/experiments/report.hpp"
@@ -35,6 +39,30 @@ std::vector<std::string> stringList(const nlohmann::json& spec, const char* fiel
     out.push_back((*it)[i].get<std::string>());
   }
   return out;
+}
+
+// The list's names read by fromString; an unknown one is 422 `refusal`, naming its index.
+template <class T>
+std::vector<T> namedList(const nlohmann::json& spec, const char* field,
+                         std::vector<std::string> fallback, T (*fromString)(const std::string&),
+                         const std::string& refusal) {
+  const auto names = stringList(spec, field, std::move(fallback));
+  std::vector<T> out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    try {
+      out.push_back(fromString(names[i]));
+    } catch (const std::invalid_argument&) {
+      throw ApiError(422, "out_of_range", refusal, std::string(field) + "[" + std::to_string(i) + "]");
+    }
+  }
+  return out;
+}
+
+// The grid's default presets by name: the default is the experiments' (the paper's setup).
+std::vector<std::string> defaultPresetNames() {
+  std::vector<std::string> names;
+  for (const ex::Preset p : ex::SweepGrid{}.presets) names.emplace_back(ex::toString(p));
+  return names;
 }
 
 std::int64_t integerField(const nlohmann::json& spec, const char* field, std::int64_t lo,
@@ -107,7 +135,8 @@ nlohmann::json cellJson(const ex::CellSummary& c) {
 std::string gridErrorField(const std::string& message) {
   static const std::pair<const char*, const char*> kByWords[] = {
       {"polic", "policies"}, {"scene kind", "scene_kinds"}, {"override set", "overrides"},
-      {"criteri", "criteria"}, {"detector", "detectors"}, {"seed_start", "seed_start"},
+      {"criteri", "criteria"}, {"detector", "detectors"}, {"preset", "presets"},
+      {"seed_start", "seed_start"},
       {"seeds", "episodes"}};
   const std::size_t colon = message.find(':');
   if (colon != std::string::npos && message.find(' ') > colon) return message.substr(0, colon);
@@ -120,8 +149,8 @@ std::string gridErrorField(const std::string& message) {
 
 ex::SweepGrid sweepGridFromJson(const nlohmann::json& spec, unsigned& threads, unsigned default_threads) {
   static const std::set<std::string> kKnown = {"policies",  "scene_kinds", "episodes", "seed_start",
-                                               "criteria",  "detectors",   "overrides", "threads",
-                                               "planned",   "cells"};
+                                               "criteria",  "detectors",   "presets",   "overrides",
+                                               "threads",   "planned",     "cells"};
   if (!spec.is_object()) throw ApiError(400, "bad_request", "the sweep must be a JSON object");
   for (const auto& [key, value] : spec.items())
     if (!kKnown.count(key)) throw ApiError(400, "bad_request", "unknown field '" + key + "'", key);
@@ -136,30 +165,16 @@ ex::SweepGrid sweepGridFromJson(const nlohmann::json& spec, unsigned& threads, u
     try {
       grid.scene_kinds.push_back(sim::sceneKindFromName(kinds[i]));
     } catch (const std::invalid_argument&) {
-      throw ApiError(422, "out_of_range", "unknown scene kind '" + kinds[i] + "' (simple, complex, complex_hard)",
+      throw ApiError(422, "out_of_range", "unknown scene kind '" + kinds[i] + "' (simple, complex, complex_hard, complex_occluded)",
                      "scene_kinds[" + std::to_string(i) + "]");
     }
   }
-  const auto criteria = stringList(spec, "criteria", {"reference"});
-  grid.criteria.clear();
-  for (std::size_t i = 0; i < criteria.size(); ++i) {
-    try {
-      grid.criteria.push_back(ex::successCriterionFromString(criteria[i]));
-    } catch (const std::invalid_argument&) {
-      throw ApiError(422, "out_of_range", "criterion must be reference or physical",
-                     "criteria[" + std::to_string(i) + "]");
-    }
-  }
-  const auto detectors = stringList(spec, "detectors", {"geometric"});
-  grid.detectors.clear();
-  for (std::size_t i = 0; i < detectors.size(); ++i) {
-    try {
-      grid.detectors.push_back(ex::graspDetectorFromString(detectors[i]));
-    } catch (const std::invalid_argument&) {
-      throw ApiError(422, "out_of_range", "detector must be geometric or vgn",
-                     "detectors[" + std::to_string(i) + "]");
-    }
-  }
+  grid.criteria = namedList(spec, "criteria", {"reference"}, ex::successCriterionFromString,
+                            "criterion must be reference or physical");
+  grid.detectors = namedList(spec, "detectors", {"geometric"}, ex::graspDetectorFromString,
+                             "detector must be geometric or vgn");
+  grid.presets = namedList(spec, "presets", defaultPresetNames(), ex::presetFromString,
+                           "preset must be reference or robot");
   if (!spec.contains("episodes")) throw ApiError(400, "bad_request", "missing field 'episodes' (seeds per cell)", "episodes");
   grid.seeds = static_cast<std::uint64_t>(integerField(spec, "episodes", 1, kMaxEpisodesPerCell, 1));
   grid.seed_start = static_cast<std::uint64_t>(integerField(spec, "seed_start", 0, kMaxSeedStart, 0));
@@ -187,7 +202,7 @@ nlohmann::json SimSweepBackend::plan(const nlohmann::json& spec) const {
   unsigned threads = 0;
   const ex::SweepGrid grid = sweepGridFromJson(spec, threads, default_threads_);
   const std::size_t cells = grid.policies.size() * grid.override_sets.size() *
-                            grid.criteria.size() * grid.detectors.size();
+                            grid.criteria.size() * grid.detectors.size() * grid.presets.size();
   const std::size_t planned_upper = cells * grid.scene_kinds.size() * grid.seeds;
   if (planned_upper > static_cast<std::size_t>(kMaxPlanned))
     throw ApiError(422, "out_of_range",
@@ -207,10 +222,12 @@ nlohmann::json SimSweepBackend::plan(const nlohmann::json& spec) const {
   for (const ex::SuccessCriterion c : grid.criteria) criteria.push_back(ex::toString(c));
   nlohmann::json detectors = nlohmann::json::array();
   for (const ex::GraspDetectorKind d : grid.detectors) detectors.push_back(ex::toString(d));
+  nlohmann::json presets = nlohmann::json::array();
+  for (const ex::Preset p : grid.presets) presets.push_back(ex::toString(p));
   return {{"policies", grid.policies}, {"scene_kinds", kinds},      {"episodes", grid.seeds},
           {"seed_start", grid.seed_start}, {"criteria", criteria},  {"detectors", detectors},
-          {"overrides", overrides},       {"threads", threads},     {"planned", plan.size()},
-          {"cells", labels}};
+          {"presets", presets},           {"overrides", overrides}, {"threads", threads},
+          {"planned", plan.size()},       {"cells", labels}};
 }
 
 server::SweepCounts SimSweepBackend::run(const nlohmann::json& planned_spec, std::atomic<bool>& stop,

@@ -31,16 +31,22 @@ constexpr const char* kUsage =
     "usage: actpermoma-sweep <command> [options]\n"
     "  run    --db PATH --episodes N [--policies LIST] [--scenes LIST] [--seed-start S]\n"
     "         [--threads T] [--quality LIST] [--stable-window LIST] [--ig-weight LIST]\n"
-    "         [--momentum LIST] [--criteria LIST] [--detectors LIST] [--dry-run]\n"
+    "         [--momentum LIST] [--views LIST] [--grasp-rules LIST] [--baseline-arms LIST]\n"
+    "         [--exec-check LIST] [--criteria LIST] [--detectors LIST] [--presets LIST] [--dry-run]\n"
     "         policies: naive,random,breyer,actpermoma,actpermoma_ig_only,actpermoma_no_weights\n"
     "                   (default naive,random,breyer,actpermoma: Table II)\n"
-    "         scenes:   simple,complex,complex_hard (default all)\n"
+    "         scenes:   simple,complex,complex_hard,complex_occluded (default: the first three)\n"
     "         criteria: reference,physical: which success criterion decides each episode and\n"
     "                   its retries, one cell per policy each (default reference; both are\n"
     "                   scored and stored either way)\n"
     "         detectors: geometric,vgn: the policies' grasp detector, one cell per policy each\n"
     "                   (default geometric; vgn cells are labelled \"actpermoma vgn\" and run the\n"
     "                   weights models/vgn/actpermoma_vgn.vgnw found like the robot data)\n"
+    "         presets: reference,robot: the episodes' setup, one cell per policy each (default\n"
+    "                   reference: the authors' experiment; robot cells are labelled\n"
+    "                   \"actpermoma robot\")\n"
+    "         setup overrides: --views N, --grasp-rules any,side_only,actpermoma_side_only,\n"
+    "                   --baseline-arms reference,ranked, --exec-check on,off\n"
     "         each override value adds one cell per policy (Table I's rows); an override flag\n"
     "         takes a list and may be repeated; episodes already\n"
     "         in the database are skipped, so rerunning a command resumes it\n"
@@ -58,8 +64,9 @@ struct UsageError : std::invalid_argument {
 // ("--quality 0.7,0.9"): repeats are joined into one list before the strict parser, which
 // rejects every other flag given twice.
 std::vector<std::string> joinRepeatedOverrides(const std::vector<std::string>& args) {
-  static const std::vector<std::string> kRepeatable = {"quality", "stable-window", "ig-weight",
-                                                       "momentum"};
+  static const std::vector<std::string> kRepeatable = {
+      "quality", "stable-window", "ig-weight", "momentum", "views", "grasp-rules", "baseline-arms",
+      "exec-check"};
   std::vector<std::string> out;
   std::map<std::string, std::size_t> slot;  // flag -> index of its value in `out`
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -107,6 +114,10 @@ std::vector<std::string> splitList(const CommandLine& cl, const std::string& fla
   }
 }
 
+std::vector<std::string> listOrEmpty(const CommandLine& cl, const std::string& flag) {
+  return cl.flags.count(flag) ? splitList(cl, flag) : std::vector<std::string>{};
+}
+
 // Each list item through the same checks (and messages) as a single-valued flag.
 std::vector<double> doubleList(const CommandLine& cl, const std::string& flag, double lo, double hi) {
   std::vector<double> values;
@@ -143,6 +154,16 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
+// A named value of a list flag, the flag named in its error.
+template <class T>
+T named(const std::string& value, const char* flag, T (*fromString)(const std::string&)) {
+  try {
+    return fromString(value);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--") + flag + ": " + e.what());
+  }
+}
+
 ex::SweepGrid gridFrom(const CommandLine& cl) {
   ex::SweepGrid grid;
   grid.policies = {"naive", "random", "breyer", "actpermoma"};
@@ -161,7 +182,7 @@ ex::SweepGrid gridFrom(const CommandLine& cl) {
       try {
         grid.scene_kinds.push_back(sim::sceneKindFromName(s));
       } catch (const std::invalid_argument&) {
-        throw UsageError("--scenes: unknown scene kind '" + s + "' (known: simple, complex, complex_hard)");
+        throw UsageError("--scenes: unknown scene kind '" + s + "' (known: simple, complex, complex_hard, complex_occluded)");
       }
     }
   }
@@ -185,6 +206,10 @@ ex::SweepGrid gridFrom(const CommandLine& cl) {
       }
     }
   }
+  if (cl.flags.count("presets")) {
+    grid.presets.clear();
+    for (const std::string& p : splitList(cl, "presets")) grid.presets.push_back(named(p, "presets", ex::presetFromString));
+  }
   if (!cl.flags.count("episodes")) throw UsageError("run needs --episodes N (seeds per cell)");
   grid.seeds = static_cast<std::uint64_t>(*intFlag(cl, "episodes", 1, 100'000'000));
   grid.seed_start = static_cast<std::uint64_t>(
@@ -205,6 +230,20 @@ ex::SweepGrid gridFrom(const CommandLine& cl) {
     cell([w](ex::PolicyOverrides& o) { o.ig_weight = w; });
   for (const double m : doubleList(cl, "momentum", 0.0, 1e9))
     cell([m](ex::PolicyOverrides& o) { o.momentum = m; });
+  for (const int v : intList(cl, "views", 1, 1000))
+    cell([v](ex::PolicyOverrides& o) { o.max_views = v; });
+  for (const std::string& r : listOrEmpty(cl, "grasp-rules")) {
+    const ex::GraspRule rule = named(r, "grasp-rules", ex::graspRuleFromString);
+    cell([rule](ex::PolicyOverrides& o) { o.grasp_rule = rule; });
+  }
+  for (const std::string& a : listOrEmpty(cl, "baseline-arms")) {
+    const ex::BaselineArms arms = named(a, "baseline-arms", ex::baselineArmsFromString);
+    cell([arms](ex::PolicyOverrides& o) { o.baseline_arms = arms; });
+  }
+  for (const std::string& e : listOrEmpty(cl, "exec-check")) {
+    if (e != "on" && e != "off") throw UsageError("--exec-check: '" + e + "' (expected on or off)");
+    cell([on = e == "on"](ex::PolicyOverrides& o) { o.exec_check = on; });
+  }
   if (std::string e = grid.validate(); !e.empty()) throw UsageError(e);
   return grid;
 }
@@ -347,7 +386,8 @@ int statusCommand(const CommandLine& cl, std::ostream& out) {
 const std::map<std::string, std::vector<std::string>>& commandFlags() {
   static const std::map<std::string, std::vector<std::string>> flags = {
       {"run", {"db", "episodes", "policies", "scenes", "seed-start", "threads", "quality",
-               "stable-window", "ig-weight", "momentum", "criteria", "detectors"}},
+               "stable-window", "ig-weight", "momentum", "views", "grasp-rules", "baseline-arms",
+               "exec-check", "criteria", "detectors", "presets"}},
       {"report", {"db", "out"}},
       {"status", {"db"}},
   };

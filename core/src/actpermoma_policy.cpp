@@ -3,13 +3,16 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
-#include "apm/core/top_grasp_filter.hpp"
-
 namespace apm::core {
 namespace {
+
+bool anyReach(const std::vector<ExecUtility>& exec) {
+  return std::any_of(exec.begin(), exec.end(), [](const ExecUtility& e) { return e.j_exec > 0.0; });
+}
 
 // Views along different paths through the same cell have bit-identical look-at poses, so the
 // camera position (quantised to 1 um) identifies a view.
@@ -38,8 +41,6 @@ std::string ActPerMoMaConfig::validate() const {
   if (!(arm_activation_radius_m >= 0.0)) err += "arm_activation_radius_m ";
   if (max_views < 1) err += "max_views ";
   if (!(ig_only_grasp_radius_m >= 0.0)) err += "ig_only_grasp_radius_m ";
-  if (!(top_grasp_max_angle_rad >= 0.0 && top_grasp_max_angle_rad <= std::numbers::pi / 2.0))
-    err += "top_grasp_max_angle_rad ";
   return err;
 }
 
@@ -82,7 +83,7 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
   const Eigen::Vector3d& target_W = start.target_W;
   const Eigen::Vector2d& target_xy = start.target_xy;
   const Eigen::Vector2d& robot_xy = start.robot_xy;
-  const GraspDetection det = withoutTopGrasps(start.detection, config_.top_grasp_max_angle_rad);
+  const GraspDetection& det = start.detection;
   snap.grasps = snapshotGrasps(det.detected, det.stable);
 
   // 1-2. Perception.
@@ -196,9 +197,20 @@ Decision ActPerMoMaPolicy::step(const Observation& obs, StepSnapshot& snap) {
     const BaseGoal& goal = goals[path_goal[c]];
     bool grasp = false;
     ExecUtility here;  // the grasp's utility from where the robot stands
-    if (!config_.ig_only) {
-      grasp = use_exec && sp.best_grasp_index >= 0 && sp.j_exec > config_.exec_threshold &&
-              (goal.pose_W.position() - robot_xy).norm() <= config_.arm_activation_radius_m;
+    const bool at_goal =
+        (goal.pose_W.position() - robot_xy).norm() <= config_.arm_activation_radius_m;
+    if (!config_.ig_only && config_.activate_on_any_reach) {
+      // The authors': at tau*'s goal once any path reaches a grasp; tau*'s best-reach grasp,
+      // else the best-quality one (their argmax over all-zero scores).
+      grasp = use_exec && at_goal && anyReach(exec) && !det.stable_grasps.empty();
+      here = exec[c];
+      if (grasp) {
+        const auto k = static_cast<std::size_t>(std::max(here.best_grasp, 0));
+        d.grasp = det.stable_grasps[k];
+        d.grasp_index = det.stable_to_detected[k];
+      }
+    } else if (!config_.ig_only) {
+      grasp = use_exec && sp.best_grasp_index >= 0 && sp.j_exec > config_.exec_threshold && at_goal;
       // The goal's grasp, or (checking) the best grasp executable from where the robot stands.
       here = grasp && check_exec ? execUtility(robot_xy, 0.0) : exec[c];
       grasp = grasp && here.best_grasp >= 0;

@@ -149,7 +149,8 @@ class Grid {
 
   enum class Cell : std::uint8_t { kFree, kUnknown, kOccupied };
   // The voxel nearest to grid coordinates g; outside the grid counts as free (the grid covers
-  // the target region only; the height filter keeps fingers off the table below it).
+  // the target region only; the height filter keeps the finger base off the table below it, and
+  // with it the fingertips unless the approach is steep: grasp_admissibility.hpp).
   [[nodiscard]] Cell nearestCell(const Eigen::Vector3d& g) const {
     const int i = static_cast<int>(std::floor(g.x() + 0.5));
     const int j = static_cast<int>(std::floor(g.y() + 0.5));
@@ -508,15 +509,30 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
   const GripperModel& gripper = cfg.gripper;
   const double max_width = gripper.maxWidth_m();
   const double cone_rad = std::atan(cfg.friction_coefficient);
-  const double min_centre_z = tsdf.origin_W().z() + cfg.min_height_above_origin_m;
+  const GraspFilters filters{.gripper = gripper,
+                             .points = cfg.filter_points,
+                             .min_z_W = tsdf.origin_W().z() + cfg.min_height_above_origin_m,
+                             .max_approach_up_z = cfg.max_approach_up_z,
+                             .reject_top_grasps = cfg.reject_top_grasps,
+                             .top_grasp_min_down_z = cfg.top_grasp_min_down_z};
+  // Where a pair's centre may lie for some orientation to pass the filters: the Reference points
+  // sit t ahead of the centre (box) and d - t behind it (height) along the approach, so a centre
+  // may lie up to t outside the box and up to d - t below the height limit. Exact for
+  // ContactCentre; the orientations are filtered exactly in step 3.
+  const bool reference_points = cfg.filter_points == GraspFilterPoints::Reference;
+  const double box_slack = reference_points ? gripper.fingertip_past_centre_m : 0.0;
+  const double height_slack =
+      reference_points ? gripper.finger_depth_m - gripper.fingertip_past_centre_m : 0.0;
+  const Aabb centre_box_W = target_box_W.inflated(Eigen::Vector3d::Constant(box_slack));
+  const double min_centre_z = filters.min_z_W - height_slack;
   Detail local;
   Detail& d = detail ? *detail : local;
   d = Detail{};
 
-  // Voxel blocks: C may hold a grasp centre (the target box), L a label (C grown by the label
+  // Voxel blocks: C may hold a grasp centre (the centre box), L a label (C grown by the label
   // radius), F the smoothing (L grown by its radius, zeros there), M the mask's surface voxels.
-  const Eigen::Vector3i box_lo = tsdf.worldToVoxel(target_box_W.min_m);
-  const Eigen::Vector3i box_hi = tsdf.worldToVoxel(target_box_W.max_m);
+  const Eigen::Vector3i box_lo = tsdf.worldToVoxel(centre_box_W.min_m);
+  const Eigen::Vector3i box_hi = tsdf.worldToVoxel(centre_box_W.max_m);
   if ((box_hi.array() < 0).any() || (box_lo.array() > r - 1).any() ||
       (box_lo.array() > box_hi.array()).any())
     return {};
@@ -526,8 +542,8 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
   const int mask_radius = static_cast<int>(std::ceil(cfg.mask_distance_m / voxel - 1e-9));
   const Block mask_block = label_block.grown(mask_radius, r);
 
-  // 1. Contacts near the target box: a centre inside it lies at most max_width / 2 from them.
-  const Aabb contact_region = target_box_W.inflated(Eigen::Vector3d::Constant(0.5 * max_width + voxel));
+  // 1. Contacts near the centre box: a centre inside it lies at most max_width / 2 from them.
+  const Aabb contact_region = centre_box_W.inflated(Eigen::Vector3d::Constant(0.5 * max_width + voxel));
   const Block scan_block = Block{tsdf.worldToVoxel(contact_region.min_m).cwiseMax(0),
                                  tsdf.worldToVoxel(contact_region.max_m).cwiseMin(r - 1)}
                                .grown(0, r);
@@ -624,7 +640,7 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
     }
     if (!ok || width < cfg.min_width_m || width > max_width) continue;
     const Eigen::Vector3d centre = 0.5 * (p1 + p2);
-    if (!target_box_W.contains(centre) || !(centre.z() > min_centre_z)) continue;
+    if (!centre_box_W.contains(centre) || !(centre.z() > min_centre_z)) continue;
     if (!onTarget(p1, n1) || !onTarget(p2, n2)) continue;  // would close on a neighbour
     const double angle1 = std::acos(std::clamp(-n1.dot(y), -1.0, 1.0));
     const double angle2 = std::acos(std::clamp(n2.dot(y), -1.0, 1.0));
@@ -734,8 +750,11 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
     for (int k = 0; k < cfg.approach_count; ++k) {
       const double phi = 2.0 * std::numbers::pi * k / cfg.approach_count;
       const Eigen::Vector3d z = std::cos(phi) * z0 + std::sin(phi) * x0;
-      if (z.z() > cfg.max_approach_up_z) continue;                               // from below
-      if (cfg.reject_top_grasps && z.z() < -cfg.top_grasp_min_down_z) continue;  // top grasp
+      // Per orientation: the filtered points move with the approach.
+      Eigen::Isometry3d T_W_G = Eigen::Isometry3d::Identity();
+      T_W_G.linear() << y.cross(z), y, z;
+      T_W_G.translation() = pair.centre_W;
+      if (!graspAdmissible(T_W_G, target_box_W, filters)) continue;
       const int c = channelOf(z);
       int& ok = raisable[static_cast<std::size_t>(c)];
       if (ok < 0) ok = canRaise(c) ? 1 : 0;

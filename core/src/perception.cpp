@@ -1,9 +1,11 @@
 #include "apm/core/perception.hpp"
 
 #include <chrono>
+#include <numbers>
 #include <stdexcept>
 
 #include "apm/core/antipodal_grasp_detector.hpp"
+#include "apm/core/top_grasp_filter.hpp"
 
 namespace apm::core {
 namespace {
@@ -38,6 +40,8 @@ std::string PerceptionConfig::validate() const {
   if (auto e = stability.validate(); !e.empty()) err += "stability: " + e + " ";
   if (auto e = support_plane.validate(); !e.empty()) err += "support_plane: " + e + " ";
   if (!(base_free_radius_m >= 0.0)) err += "base_free_radius_m ";
+  if (!(top_grasp_max_angle_rad >= 0.0 && top_grasp_max_angle_rad <= std::numbers::pi / 2.0))
+    err += "top_grasp_max_angle_rad ";
   return err;
 }
 
@@ -69,7 +73,7 @@ double Perception::integrate(const Observation& obs) {
 GraspDetection Perception::detect() {
   const auto t0 = Clock::now();
   GraspDetection out;
-  out.detected = detector_->detect(tsdf_, target_W_);
+  out.detected = withoutTopGrasps(detector_->detect(tsdf_, target_W_), config_.top_grasp_max_angle_rad);
   out.stable_grasps = stability_.update(out.detected);
   // Stable grasps are detected grasps (same voxel and pose): flag them.
   out.stable.assign(out.detected.size(), false);

@@ -37,27 +37,27 @@ Grasp toGrasp(const VgnVoxelGrasp& v, const TsdfVolume& tsdf, const GripperModel
   return g;
 }
 
-bool admissible(const Grasp& g, const Aabb& target_box_W, double min_centre_z,
-                const VgnGraspDetectorConfig& c) {
-  const Eigen::Vector3d centre = g.T_W_G.translation();
-  const double approach_z = g.T_W_G.linear().col(2).z();
-  if (!target_box_W.contains(centre) || !(centre.z() > min_centre_z)) return false;
-  if (approach_z > c.max_approach_up_z) return false;  // from below
-  return !(c.reject_top_grasps && approach_z < -c.top_grasp_min_down_z);
+GraspFilters filtersOf(const VgnGraspDetectorConfig& c, const TsdfVolume& tsdf) {
+  return {.gripper = c.gripper,
+          .points = c.filter_points,
+          .min_z_W = tsdf.origin_W().z() + c.min_height_above_origin_m,
+          .max_approach_up_z = c.max_approach_up_z,
+          .reject_top_grasps = c.reject_top_grasps,
+          .top_grasp_min_down_z = c.top_grasp_min_down_z};
 }
 
 // Zeroes the voxels at or above q_th whose grasp is inadmissible (below it select() drops them).
 void maskInadmissible(std::vector<float>& quality, const VgnOutput& out, const TsdfVolume& tsdf,
-                      const Aabb& target_box_W, double min_centre_z, const VgnGraspDetectorConfig& c) {
+                      const Aabb& target_box_W, const VgnGraspDetectorConfig& c,
+                      const GraspFilters& filters) {
   const auto threshold = static_cast<float>(c.postprocess.quality_threshold);
   for (int i = 0; i < kVgnResolution; ++i)
     for (int j = 0; j < kVgnResolution; ++j)
       for (int k = 0; k < kVgnResolution; ++k) {
         float& q = quality[tsdf.index(i, j, k)];
         if (q < threshold) continue;
-        if (!admissible(toGrasp(vgnVoxelGraspAt(out, {i, j, k}, q), tsdf, c.gripper),
-                        target_box_W, min_centre_z, c))
-          q = 0.0f;
+        const Grasp g = toGrasp(vgnVoxelGraspAt(out, {i, j, k}, q), tsdf, c.gripper);
+        if (!graspAdmissible(g.T_W_G, target_box_W, filters)) q = 0.0f;
       }
 }
 
@@ -102,14 +102,14 @@ std::vector<Grasp> VgnGraspDetector::detect(const TsdfVolume& tsdf, const Aabb& 
   d.grid = vgnGrid(tsdf);
   const VgnOutput out = network_->forward(d.grid);
   d.quality = vgnProcessQuality(d.grid, out, config_.postprocess);
-  const double min_centre_z = tsdf.origin_W().z() + config_.min_height_above_origin_m;
+  const GraspFilters filters = filtersOf(config_, tsdf);
   if (config_.filter_before_selection)
-    maskInadmissible(d.quality, out, tsdf, target_box_W, min_centre_z, config_);
+    maskInadmissible(d.quality, out, tsdf, target_box_W, config_, filters);
   d.selected = vgnSelectGrasps(d.quality, out, config_.postprocess);
   std::vector<Grasp> grasps;
   for (const VgnVoxelGrasp& v : d.selected) {
     const Grasp g = toGrasp(v, tsdf, config_.gripper);
-    if (admissible(g, target_box_W, min_centre_z, config_)) grasps.push_back(g);
+    if (graspAdmissible(g.T_W_G, target_box_W, filters)) grasps.push_back(g);
   }
   std::stable_sort(grasps.begin(), grasps.end(), [&](const Grasp& a, const Grasp& b) {
     if (a.quality != b.quality) return a.quality > b.quality;

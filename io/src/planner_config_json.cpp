@@ -30,6 +30,11 @@ constexpr std::array<EnumName<core::GraspStabilityConfig::Rule>, 2> kStabilityRu
     {core::GraspStabilityConfig::Rule::kEveryStep, "every_step"},
     {core::GraspStabilityConfig::Rule::kWindowMean, "window_mean"},
 }};
+// core::toString(GraspFilterPoints)'s names.
+constexpr std::array<EnumName<core::GraspFilterPoints>, 2> kGraspFilterPoints{{
+    {core::GraspFilterPoints::Reference, "reference"},
+    {core::GraspFilterPoints::ContactCentre, "contact_centre"},
+}};
 
 json vec3Json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
@@ -128,6 +133,7 @@ void read(FieldReader& r, core::PerceptionConfig& c) {
   nested(r, "stability", c.stability);
   nested(r, "support_plane", c.support_plane);
   r.number("base_free_radius_m", c.base_free_radius_m);
+  r.number("top_grasp_max_angle_rad", c.top_grasp_max_angle_rad);
 }
 
 void read(FieldReader& r, core::PathUtilityConfig& c) {
@@ -172,6 +178,7 @@ void read(FieldReader& r, core::AntipodalGraspDetectorConfig& c) {
   r.number("max_approach_up_z", c.max_approach_up_z);
   r.boolean("reject_top_grasps", c.reject_top_grasps);
   r.number("top_grasp_min_down_z", c.top_grasp_min_down_z);
+  r.enumeration("filter_points", c.filter_points, kGraspFilterPoints);
   r.integer("surface_stride", c.surface_stride);
   r.boolean("target_contacts_only", c.target_contacts_only);
   nested(r, "target_segmentation", c.target_segmentation);
@@ -235,7 +242,7 @@ void read(FieldReader& r, core::ActPerMoMaConfig& c) {
   r.boolean("ig_only", c.ig_only);
   r.number("ig_only_grasp_radius_m", c.ig_only_grasp_radius_m);
   r.boolean("no_weights", c.no_weights);
-  r.number("top_grasp_max_angle_rad", c.top_grasp_max_angle_rad);
+  r.boolean("activate_on_any_reach", c.activate_on_any_reach);
 }
 
 void read(FieldReader& r, core::BreyerPolicyConfig& c) {
@@ -296,6 +303,7 @@ void read(FieldReader& r, core::VgnGraspDetectorConfig& c) {
   r.number("max_approach_up_z", c.max_approach_up_z);
   r.boolean("reject_top_grasps", c.reject_top_grasps);
   r.number("top_grasp_min_down_z", c.top_grasp_min_down_z);
+  r.enumeration("filter_points", c.filter_points, kGraspFilterPoints);
   r.boolean("filter_before_selection", c.filter_before_selection);
 }
 
@@ -385,7 +393,8 @@ json toJson(const core::PerceptionConfig& c) {
           {"navigation", toJson(c.navigation)},
           {"stability", toJson(c.stability)},
           {"support_plane", toJson(c.support_plane)},
-          {"base_free_radius_m", c.base_free_radius_m}};
+          {"base_free_radius_m", c.base_free_radius_m},
+          {"top_grasp_max_angle_rad", c.top_grasp_max_angle_rad}};
 }
 
 json toJson(const core::PathUtilityConfig& c) {
@@ -430,6 +439,7 @@ json toJson(const core::AntipodalGraspDetectorConfig& c) {
           {"max_approach_up_z", c.max_approach_up_z},
           {"reject_top_grasps", c.reject_top_grasps},
           {"top_grasp_min_down_z", c.top_grasp_min_down_z},
+          {"filter_points", enumName(c.filter_points, kGraspFilterPoints)},
           {"surface_stride", c.surface_stride},
           {"target_contacts_only", c.target_contacts_only},
           {"target_segmentation", toJson(c.target_segmentation)}};
@@ -490,7 +500,7 @@ json toJson(const core::ActPerMoMaConfig& c) {
           {"ig_only", c.ig_only},
           {"ig_only_grasp_radius_m", c.ig_only_grasp_radius_m},
           {"no_weights", c.no_weights},
-          {"top_grasp_max_angle_rad", c.top_grasp_max_angle_rad}};
+          {"activate_on_any_reach", c.activate_on_any_reach}};
 }
 
 json toJson(const core::BreyerPolicyConfig& c) {
@@ -636,6 +646,7 @@ json toJson(const core::VgnGraspDetectorConfig& c) {
           {"max_approach_up_z", c.max_approach_up_z},
           {"reject_top_grasps", c.reject_top_grasps},
           {"top_grasp_min_down_z", c.top_grasp_min_down_z},
+          {"filter_points", enumName(c.filter_points, kGraspFilterPoints)},
           {"filter_before_selection", c.filter_before_selection}};
 }
 

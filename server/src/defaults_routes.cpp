@@ -7,13 +7,14 @@
 namespace apm::server {
 namespace {
 
-// The backend's table (policies with their parameters, criteria, judge) plus what the server
-// itself decides: the request's defaults and the scene kinds.
+// The backend's table (policies with their parameters, criteria, presets, judge) plus what the
+// server itself decides: the request's defaults and the scene kinds.
 nlohmann::json defaultsOf(const ApiContext& c) {
   nlohmann::json d = c.episodes->backend().defaults();
   const EpisodeRequest request;
   d["default_policy"] = request.policy;
   d["default_criterion"] = request.criterion;
+  d["default_preset"] = request.preset;
   d["scene_kinds"] = c.scenes->source().kinds();
   return d;
 }
@@ -39,6 +40,34 @@ nlohmann::json parameterSchema() {
   return {{"type", "object"},
           {"required", {"path", "type", "default", "unit", "description"}},
           {"properties", p}};
+}
+
+nlohmann::json namedSchema() {
+  return {{"type", "object"},
+          {"required", {"name", "description"}},
+          {"properties", {{"name", {{"type", "string"}}}, {"description", {{"type", "string"}}}}}};
+}
+
+// The presets with their setups, which preset episodes and sweeps default to, and the values a
+// request may override a setup with.
+void addPresetSchemas(nlohmann::json& p) {
+  const nlohmann::json setup{
+      {"type", "object"},
+      {"description", "the episode's setup: grasp_rule, baseline_arms, exec_check, max_views, "
+                      "top_grasps_dropped_in_detector, vgn_reference_postprocess"}};
+  nlohmann::json preset = namedSchema();
+  preset["required"].push_back("setups");
+  preset["properties"]["setups"] = {{"type", "object"},
+                                    {"description", "by scene kind: the preset's setup there"},
+                                    {"additionalProperties", setup}};
+  p["presets"] = {{"type", "array"}, {"items", preset}};
+  p["default_preset"] = {{"type", "string"},
+                         {"description", "what POST /api/episodes runs without a preset"}};
+  p["default_sweep_presets"] = {{"type", "array"},
+                                {"items", {{"type", "string"}}},
+                                {"description", "what POST /api/sweeps runs without presets"}};
+  p["grasp_rules"] = {{"type", "array"}, {"items", namedSchema()}};
+  p["baseline_arms"] = {{"type", "array"}, {"items", namedSchema()}};
 }
 
 nlohmann::json defaultsSchema() {
@@ -71,6 +100,7 @@ nlohmann::json defaultsSchema() {
       {"properties",
        {{"name", {{"type", "string"}}}, {"description", {{"type", "string"}}}, {"config", config}}}};
   p["detectors"] = {{"type", "array"}, {"items", detector}};
+  addPresetSchemas(p);
   p["judge"] = {{"type", "object"},
                 {"properties",
                  {{"config", config}, {"params", params}, {"description", {{"type", "string"}}}}}};
@@ -79,7 +109,7 @@ nlohmann::json defaultsSchema() {
   p["scene_kinds"] = {{"type", "array"}, {"items", {{"type", "string"}}}};
   return {{"type", "object"},
           {"required", {"policies", "criteria", "judge", "default_policy", "default_criterion",
-                        "scene_kinds"}},
+                        "default_preset", "scene_kinds"}},
           {"properties", p}};
 }
 
@@ -97,7 +127,8 @@ void addDefaultsRoutes(Router& router, const ApiContext& context) {
 void documentDefaultsRoutes(nlohmann::json& paths) {
   paths["/api/defaults"]["get"] = {
       {"summary", "Every parameter a POST /api/episodes may set (params, judge), with its "
-                  "default, range, unit and meaning; the criteria, policies and scene kinds"},
+                  "default, range, unit and meaning; the criteria, policies, presets (with "
+                  "their setups per scene kind) and scene kinds"},
       {"responses",
        {{"200",
          {{"description", "the parameters"},

@@ -15,7 +15,11 @@ nlohmann::json toJson(const EpisodeRequest& request) {
   nlohmann::json j{{"scene", request.scene},
                    {"policy", request.policy},
                    {"criterion", request.criterion},
+                   {"preset", request.preset},
                    {"seed", request.seed}};
+  if (request.grasp_rule) j["grasp_rule"] = *request.grasp_rule;
+  if (request.baseline_arms) j["baseline_arms"] = *request.baseline_arms;
+  if (request.exec_check) j["exec_check"] = *request.exec_check;
   if (request.target) j["target"] = targetJson(*request.target);
   // Left out when empty, so a request without overrides is stored as it always was.
   if (!request.params.empty()) j["params"] = request.params;

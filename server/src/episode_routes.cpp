@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "apm/server/api_error.hpp"
 #include "apm/server/request_json.hpp"
@@ -84,9 +87,32 @@ nlohmann::json overridesOf(const nlohmann::json& body, const char* field) {
   return *it;
 }
 
+std::optional<bool> optionalBoolean(const nlohmann::json& body, const char* field) {
+  const auto it = body.find(field);
+  if (it == body.end()) return std::nullopt;
+  if (!it->is_boolean())
+    throw ApiError(400, "bad_request", std::string(field) + " must be a boolean", field);
+  return it->get<bool>();
+}
+
+std::optional<std::string> optionalString(const nlohmann::json& body, const char* field) {
+  if (!body.contains(field)) return std::nullopt;
+  return requiredString(body, field);
+}
+
+// The preset and the overrides of its setup, type-checked here; the backend knows their names
+// (422 naming the field), so another backend may offer other presets.
+void readSetup(const nlohmann::json& body, EpisodeRequest& request) {
+  if (auto preset = optionalString(body, "preset")) request.preset = std::move(*preset);
+  request.grasp_rule = optionalString(body, "grasp_rule");
+  request.baseline_arms = optionalString(body, "baseline_arms");
+  request.exec_check = optionalBoolean(body, "exec_check");
+}
+
 Response createEpisode(const Request& r, const ApiContext& c) {
   const nlohmann::json body = parseBodyObject(
-      r.body, {"scene_id", "scene", "policy", "criterion", "seed", "manual", "target", "params", "judge"});
+      r.body, {"scene_id", "scene", "policy", "criterion", "preset", "grasp_rule", "baseline_arms",
+               "exec_check", "seed", "manual", "target", "params", "judge"});
   const SceneRecord scene = sceneOf(body, *c.scenes);
   EpisodeRequest request;
   request.scene = scene.scene;
@@ -98,19 +124,17 @@ Response createEpisode(const Request& r, const ApiContext& c) {
   if (body.contains("criterion")) request.criterion = requiredString(body, "criterion");
   if (request.criterion != "reference" && request.criterion != "physical")
     throw ApiError(422, "out_of_range", "criterion must be reference or physical", "criterion");
+  readSetup(body, request);
   if (body.contains("seed"))
     request.seed = static_cast<std::uint64_t>(requiredInteger(body, "seed", 0, kMaxSeed));
   if (body.contains("target")) request.target = targetOf(body["target"]);
   request.params = overridesOf(body, "params");
   request.judge = overridesOf(body, "judge");
-  bool manual = false;
-  if (const auto it = body.find("manual"); it != body.end()) {
-    if (!it->is_boolean()) throw ApiError(400, "bad_request", "manual must be a boolean", "manual");
-    manual = it->get<bool>();
-  }
+  const bool manual = optionalBoolean(body, "manual").value_or(false);
   nlohmann::json labels{{"policy", request.policy}, {"criterion", request.criterion},
-                        {"scene_id", scene.id},     {"scene_kind", scene.kind},
-                        {"scene_seed", scene.seed}, {"seed", request.seed}};
+                        {"preset", request.preset}, {"scene_id", scene.id},
+                        {"scene_kind", scene.kind}, {"scene_seed", scene.seed},
+                        {"seed", request.seed}};
   if (request.target) labels["target"] = body["target"];  // as given, checked by targetOf
   return jsonReply(201, c.episodes->create(request, labels, manual));
 }
@@ -163,6 +187,31 @@ nlohmann::json targetDoc() {
   return t;
 }
 
+// The preset and its setup's overrides, beside criterion (GET /api/defaults lists the presets'
+// setups per scene kind).
+void addSetupDoc(nlohmann::json& p) {
+  p["preset"] = {{"type", "string"},
+                 {"enum", {"reference", "robot"}},
+                 {"default", EpisodeRequest{}.preset},
+                 {"description", "how the episode is set up: robot, what serves a real robot (both "
+                                 "arms ranked by the reachability map, the executability check on, "
+                                 "top grasps dropped inside the detector), or reference, the "
+                                 "authors' experiment (Tables I-II)"}};
+  p["grasp_rule"] = {{"type", "string"},
+                     {"enum", {"any", "side_only", "actpermoma_side_only"}},
+                     {"description", "overrides the preset's grasp rule: which grasps the policies "
+                                     "may take (side_only: none more than 45 deg below the "
+                                     "horizontal)"}};
+  p["baseline_arms"] = {{"type", "string"},
+                        {"enum", {"reference", "ranked"}},
+                        {"description", "overrides how the baselines execute a grasp: the left arm "
+                                        "at the base's own yaw (reference) or both arms ranked by "
+                                        "the reachability map"}};
+  p["exec_check"] = {{"type", "boolean"},
+                     {"description", "overrides whether ActPerMoMa checks executability in its "
+                                     "utility"}};
+}
+
 nlohmann::json createEpisodeBodyDoc() {
   nlohmann::json p;
   p["scene_id"] = {{"type", "string"}};
@@ -170,6 +219,7 @@ nlohmann::json createEpisodeBodyDoc() {
                 {"properties", {{"kind", {{"type", "string"}}}, {"seed", {{"type", "integer"}}}}}};
   p["policy"] = {{"type", "string"}, {"default", "actpermoma"}};
   p["criterion"] = {{"type", "string"}, {"enum", {"reference", "physical"}}};
+  addSetupDoc(p);
   p["seed"] = {{"type", "integer"}, {"minimum", 0}};
   p["manual"] = {{"type", "boolean"}, {"default", false}};
   p["params"] = {{"type", "object"},
@@ -194,7 +244,7 @@ nlohmann::json listParametersDoc() {
   };
   text("status", "queued, running, paused, finished, stopped or error");
   text("policy", "the policy's name");
-  text("scene_kind", "simple, complex or complex_hard");
+  text("scene_kind", "simple, complex, complex_hard or complex_occluded");
   text("outcome", "the episode's outcome: success, abort, collided, ...");
   params.push_back({{"name", "offset"}, {"in", "query"},
                     {"schema", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}}});
@@ -207,13 +257,15 @@ nlohmann::json listParametersDoc() {
 
 void documentEpisodeRoutes(nlohmann::json& paths) {
   const nlohmann::json episode{{"description", "the episode: id, status (queued, running, paused, "
-                                               "finished, stopped, error), manual, labels, steps, "
-                                               "result (the episode record), last_snapshot"}};
+                                               "finished, stopped, error), manual, labels (policy, "
+                                               "criterion, preset, scene, seed), steps, result "
+                                               "(the episode record: its spec has the preset), "
+                                               "last_snapshot"}};
   const nlohmann::json id_param = idPathParameterDoc();
   const nlohmann::json bearer = nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
   paths["/api/episodes"]["post"] = {
-      {"summary", "Start an episode on a scene (scene_id, or scene {kind, seed}); manual waits "
-                  "for steps"},
+      {"summary", "Start an episode on a scene (scene_id, or scene {kind, seed}) with a preset "
+                  "(default robot); manual waits for steps"},
       {"security", bearer},
       {"requestBody",
        {{"required", true},
@@ -224,8 +276,9 @@ void documentEpisodeRoutes(nlohmann::json& paths) {
                                  "type")},
         {"401", errorResponseDoc("a token is set and the request lacks it")},
         {"404", errorResponseDoc("no such scene_id")},
-        {"422", errorResponseDoc("unknown policy or criterion; seed, target, params or judge out of "
-                                 "range; no object at the target")},
+        {"422", errorResponseDoc("unknown policy, criterion, preset, grasp_rule or baseline_arms; "
+                                 "seed, target, params or judge out of range; no object at the "
+                                 "target")},
         {"429", errorResponseDoc("too many active episodes")}}}};
   paths["/api/episodes"]["get"] = {
       {"summary", "Episodes, newest first, filtered by status, policy, scene kind and outcome, paged"},

@@ -70,9 +70,15 @@ nlohmann::json sweepBodyDoc() {
   p["detectors"] = strings;
   p["detectors"]["description"] =
       "the policies' grasp detector, one cell per policy each: geometric, vgn (default geometric)";
+  p["presets"] = strings;
+  p["presets"]["description"] =
+      "how the episodes are set up, one cell per policy each: reference (the authors' "
+      "experiment), robot (what serves a real robot); default reference, so a sweep reproduces "
+      "the paper";
   p["overrides"] = {{"type", "array"},
                     {"description", "each object one more cell per policy (a Table I row): "
-                                    "quality_threshold, stable_window, ig_weight, momentum"},
+                                    "quality_threshold, stable_window, ig_weight, momentum, and "
+                                    "the setup's max_views, grasp_rule, baseline_arms, exec_check"},
                     {"items", {{"type", "object"}}}};
   p["threads"] = {{"type", "integer"}, {"minimum", 1}, {"description", "default: every core"}};
   return {{"type", "object"}, {"required", {"episodes"}}, {"additionalProperties", false}, {"properties", p}};
@@ -89,8 +95,8 @@ void documentSweepRoutes(nlohmann::json& paths) {
   const nlohmann::json bearer = nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
   const nlohmann::json none = errorResponseDoc("this server runs no sweeps");
   paths["/api/sweeps"]["post"] = {
-      {"summary", "Queue a sweep: policies x scene kinds x seeds x override sets; resumes over "
-                  "episodes already stored"},
+      {"summary", "Queue a sweep: policies x scene kinds x seeds x override sets x criteria x "
+                  "detectors x presets; resumes over episodes already stored"},
       {"security", bearer},
       {"requestBody",
        {{"required", true}, {"content", {{"application/json", {{"schema", sweepBodyDoc()}}}}}}},

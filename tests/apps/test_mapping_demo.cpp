@@ -76,7 +76,7 @@ TEST(MappingDemo, SameSeedGivesIdenticalFiles) {
 TEST(MappingDemoConfig, JsonRoundTripAndErrorsNameTheField) {
   MappingDemoConfig config;
   config.view_count = 9;
-  config.scene.kind = sim::SceneKind::ComplexHard;
+  config.scene.kind = sim::SceneKind::ComplexOccluded;
   config.noise.enabled = true;
   const MappingDemoConfig back = mappingDemoConfigFromJson(toJson(config));
   EXPECT_EQ(toJson(back), toJson(config));

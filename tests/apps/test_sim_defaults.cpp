@@ -1,6 +1,6 @@
 // The simulator backend's parameter table (GET /api/defaults) against the code it describes:
 // each policy's listed configuration is its config struct's in-class defaults with the
-// deterministic settings, the judge's is GraspJudgeConfig's; the sweep's knobs' defaults are the
+// deterministic settings and the server's default setup, the judge's is GraspJudgeConfig's; the sweep's knobs' defaults are the
 // structs'; each listed bound (policy and judge) is the policy factory's, the runner's and the
 // configs' validators' (just outside: the backend says 422 naming the field and the runner itself
 // refuses it; just inside: the episode opens). Overrides of the wrong type or unknown are 400
@@ -23,6 +23,7 @@
 #include "apm/core/breyer_policy.hpp"
 #include "apm/core/naive_policy.hpp"
 #include "apm/core/random_policy.hpp"
+#include "apm/experiments/episode_setup.hpp"
 #include "apm/experiments/judge_config_json.hpp"
 #include "apm/io/planner_config_json.hpp"
 #include "apm/server/api_error.hpp"
@@ -143,8 +144,12 @@ nlohmann::json valueOf(double v, bool integer) {
 }
 
 // The config struct's in-class defaults as every episode runs them: no wall-clock A* budget,
-// one IG thread, the variant's flags, Random's seed derived from the episode's (seed 0 here).
+// one IG thread, the variant's flags, Random's seed derived from the episode's (seed 0 here),
+// and the server's default setup (the robot preset in a simple scene): its executability check,
+// its grasp rule (any: no top grasp dropped), the rule's top-grasp angle in the detector.
 nlohmann::json expectedConfig(const std::string& policy) {
+  const experiments::EpisodeSetup setup =
+      experiments::presetSetup(experiments::Preset::Robot, sim::SceneKind::Simple);
   nlohmann::json c;
   if (policy == "naive") c = io::toJson(core::NaivePolicyConfig{});
   if (policy == "random") c = io::toJson(core::RandomPolicyConfig{});
@@ -155,7 +160,12 @@ nlohmann::json expectedConfig(const std::string& policy) {
   if (policy == "random") c["seed"] = 0x72616e646f6dULL;
   if (policy == "actpermoma_ig_only") c["ig_only"] = true;
   if (policy == "actpermoma_no_weights") c["no_weights"] = true;
+  if (isActPerMoMa(policy)) c["exec_check"]["enabled"] = setup.exec_check;
+  const bool drops = experiments::dropsTopGrasps(setup.grasp_rule, policy);
+  c["perception"]["top_grasp_max_angle_rad"] = drops ? experiments::kTopGraspAngleFromDownRad : 0.0;
   c["grasp_detector"] = io::toJson(core::AntipodalGraspDetectorConfig{});
+  c["grasp_detector"]["reject_top_grasps"] = drops && setup.top_grasps_dropped_in_detector;
+  c["grasp_detector"]["top_grasp_min_down_z"] = std::cos(experiments::kTopGraspAngleFromDownRad);
   c["detector"] = "geometric";
   return c;
 }
@@ -283,10 +293,10 @@ TEST(SimDefaults, EachListedBoundIsTheRunnersJustOutsideRefusedJustInsideOpened)
     expected += p.contains("max") ? 4 : 2;
   }
   EXPECT_EQ(probes, expected);
-  // The table as it stands: 6 policies x (9 two-sided, 5 of them the server's memory bounds, + 2
-  // one-sided common parameters), the IG step (two-sided) for 4, ActPerMoMa's 6 (one two-sided)
-  // for 3, Breyer's 4 and Random's 2 (one-sided); the judge's 19 (10 two-sided).
-  EXPECT_EQ(probes, 6 * 40 + 4 * 4 + 3 * 14 + 8 + 4 + (10 * 4 + 9 * 2));
+  // The table as it stands: 6 policies x (10 two-sided, 5 of them the server's memory bounds, + 2
+  // one-sided common parameters), the IG step (two-sided) for 4, ActPerMoMa's 5 (one-sided) for
+  // 3, Breyer's 4 and Random's 2 (one-sided); the judge's 19 (10 two-sided).
+  EXPECT_EQ(probes, 6 * 44 + 4 * 4 + 3 * 10 + 8 + 4 + (10 * 4 + 9 * 2));
 }
 
 TEST(SimDefaults, UnknownMistypedFixedOrRefusedOverridesNameTheField) {

@@ -1,11 +1,14 @@
 // The server's simulator backend over HTTP: an episode created by REST on a generated scene runs
-// to the end on a worker and gives the record run() gives for the same spec; a manual one steps.
+// to the end on a worker and gives the record run() gives for the same spec (the robot preset
+// unless the request names one); a manual one steps; GET /api/defaults lists the presets.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <string>
 #include <cmath>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "../episode/episode_test_util.hpp"
 #include "../server/http_client.hpp"
@@ -55,6 +58,16 @@ struct SimServer {
   server::HttpServer http;
 };
 
+// The spec of a REST episode on simple scene 7 without a preset: the server's default, robot.
+experiments::EpisodeSpec serverDefaultSpec() {
+  experiments::EpisodeSpec spec;
+  spec.policy = "actpermoma";
+  spec.scene_kind = sim::SceneKind::Simple;
+  spec.seed = 7;
+  spec.preset = experiments::Preset::Robot;
+  return spec;
+}
+
 TEST(SimEpisodeBackend, ARestEpisodeIsTheEpisodeRunGives) {
   SimServer s;
   const auto created =
@@ -67,11 +80,8 @@ TEST(SimEpisodeBackend, ARestEpisodeIsTheEpisodeRunGives) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_EQ(e["status"], "finished") << e.dump();
-  experiments::EpisodeSpec spec;
-  spec.policy = "actpermoma";
-  spec.scene_kind = sim::SceneKind::Simple;
-  spec.seed = 7;
-  const experiments::EpisodeResult expected = experiments::test::runner().run(spec);
+  EXPECT_EQ(e["result"]["spec"]["preset"], "robot");
+  const experiments::EpisodeResult expected = experiments::test::runner().run(serverDefaultSpec());
   EXPECT_EQ(e["result"]["outcome"], experiments::toString(expected.outcome));
   EXPECT_EQ(e["result"]["steps"], expected.steps);
   EXPECT_EQ(e["result"]["base_distance_m"].get<double>(), expected.base_distance_m);
@@ -109,10 +119,7 @@ TEST(SimEpisodeBackend, AParamsOverrideReachesTheEpisode) {
   EXPECT_EQ(config["policy"]["perception"]["stability"]["quality_threshold"], 0.99);
   EXPECT_EQ(config["policy"]["grasp_detector"]["quality_threshold"], 0.99);
 
-  experiments::EpisodeSpec spec;
-  spec.policy = "actpermoma";
-  spec.scene_kind = sim::SceneKind::Simple;
-  spec.seed = 7;
+  experiments::EpisodeSpec spec = serverDefaultSpec();
   const experiments::EpisodeResult plain = experiments::test::runner().run(spec);
   spec.overrides.quality_threshold = 0.99;
   const experiments::EpisodeResult strict = experiments::test::runner().run(spec);
@@ -153,10 +160,7 @@ TEST(SimEpisodeBackend, AnOverrideOfAnyFieldAndOfTheJudgeReachesTheEpisode) {
   EXPECT_EQ(config["grasp_execution"]["judge"]["finger_force_n"], 20.0);
   EXPECT_LE(result["steps"].get<int>(), 3);
 
-  experiments::EpisodeSpec spec;
-  spec.policy = "actpermoma";
-  spec.scene_kind = sim::SceneKind::Simple;
-  spec.seed = 7;
+  const experiments::EpisodeSpec spec = serverDefaultSpec();
   EXPECT_GT(experiments::test::runner().run(spec).steps, 3);
   sim::SceneGenConfig gen = experiments::test::runner().config().scene;
   gen.kind = spec.scene_kind;
@@ -248,6 +252,103 @@ TEST(SimEpisodeBackend, AUserBoxPicksTheObjectAndBecomesTheRoughTarget) {
       s.http.port(), "POST", "/api/episodes",
       nlohmann::json{{"scene_id", scene["id"]}, {"target", inverted}}.dump());
   EXPECT_EQ(bad.status, 422);
+}
+
+// A manual episode's view right after it was created (its spec and config are set at opening).
+nlohmann::json openedEpisode(SimServer& s, const nlohmann::json& setup) {
+  nlohmann::json body{{"scene", {{"kind", "simple"}, {"seed", 7}}}, {"policy", "actpermoma"},
+                      {"manual", true}};
+  body.update(setup);
+  const auto created = s.post("/api/episodes", body.dump());
+  EXPECT_TRUE(created.contains("id")) << created.dump();
+  (void)s.post("/api/episodes/" + created.value("id", "") + "/stop", "{}");
+  return created;
+}
+
+nlohmann::json setupOf(const experiments::EpisodeSpec& spec) {
+  return experiments::toJson(experiments::resolvedSetup(spec));
+}
+
+// Without a preset the episode runs the robot preset, stored in its spec and its config with the
+// setup it resolves to; "reference" and the setup's overrides reach the spec the same way.
+TEST(SimEpisodeBackend, ThePresetIsRobotByDefaultAndTheRequestsWhenGiven) {
+  SimServer s;
+  const auto plain = openedEpisode(s, nlohmann::json::object());
+  EXPECT_EQ(plain["result"]["spec"]["preset"], "robot") << plain["result"]["spec"].dump();
+  EXPECT_EQ(plain["labels"]["preset"], "robot");
+  auto config = nlohmann::json::parse(plain["result"]["config_json"].get<std::string>());
+  EXPECT_EQ(config["preset"], "robot");
+  EXPECT_EQ(config["setup"], setupOf(serverDefaultSpec()));
+  EXPECT_EQ(config["setup"]["exec_check"], true);
+
+  const auto reference = openedEpisode(s, {{"preset", "reference"}});
+  EXPECT_EQ(reference["result"]["spec"]["preset"], "reference");
+  EXPECT_EQ(reference["labels"]["preset"], "reference");
+  experiments::EpisodeSpec spec = serverDefaultSpec();
+  spec.preset = experiments::Preset::Reference;
+  config = nlohmann::json::parse(reference["result"]["config_json"].get<std::string>());
+  EXPECT_EQ(config["preset"], "reference");
+  EXPECT_EQ(config["setup"], setupOf(spec));
+  EXPECT_EQ(config["setup"]["exec_check"], false);
+
+  const auto overridden = openedEpisode(
+      s, {{"preset", "reference"}, {"grasp_rule", "side_only"}, {"baseline_arms", "ranked"},
+          {"exec_check", true}});
+  const auto& o = overridden["result"]["spec"]["overrides"];
+  EXPECT_EQ(o, nlohmann::json::parse(
+                   R"({"grasp_rule": "side_only", "baseline_arms": "ranked", "exec_check": true})"));
+  config = nlohmann::json::parse(overridden["result"]["config_json"].get<std::string>());
+  EXPECT_EQ(config["setup"]["grasp_rule"], "side_only");
+  EXPECT_EQ(config["setup"]["baseline_arms"], "ranked");
+  EXPECT_EQ(config["setup"]["exec_check"], true);
+  // The rule reaches the policy: it drops top grasps at pi/4.
+  EXPECT_EQ(config["policy"]["perception"]["top_grasp_max_angle_rad"],
+            experiments::kTopGraspAngleFromDownRad);
+}
+
+TEST(SimEpisodeBackend, AnUnknownPresetOrSetupValueIs422NamingItsField) {
+  SimServer s;
+  for (const auto& [field, value] :
+       {std::pair{"preset", "lab"}, {"grasp_rule", "from_above"}, {"baseline_arms", "both"}}) {
+    const nlohmann::json body{{"scene", {{"kind", "simple"}, {"seed", 7}}}, {field, value}};
+    const auto r = server::test::request(s.http.port(), "POST", "/api/episodes", body.dump());
+    EXPECT_EQ(r.status, 422) << field << ": " << r.body;
+    const auto error = nlohmann::json::parse(r.body)["error"];
+    EXPECT_EQ(error["field"], field) << r.body;
+    EXPECT_NE(error["message"].get<std::string>().find(value), std::string::npos) << r.body;
+  }
+  const auto mistyped = server::test::request(s.http.port(), "POST", "/api/episodes",
+                                              R"({"scene": {"kind": "simple", "seed": 7}, "exec_check": 1})");
+  EXPECT_EQ(mistyped.status, 400) << mistyped.body;
+  EXPECT_EQ(nlohmann::json::parse(mistyped.body)["error"]["field"], "exec_check");
+}
+
+// GET /api/defaults lists both presets, each with a description and its setup for every scene
+// kind the server generates, and says which one episodes and sweeps run without asking.
+TEST(SimEpisodeBackend, TheDefaultsListBothPresetsWithTheirSetupPerSceneKind) {
+  SimServer s;
+  const auto d = s.get("/api/defaults");
+  EXPECT_EQ(d["default_preset"], "robot");
+  EXPECT_EQ(d["default_sweep_presets"], nlohmann::json({"reference"}));
+  ASSERT_EQ(d["presets"].size(), 2u) << d["presets"].dump();
+  const std::vector<std::pair<const char*, experiments::Preset>> presets{
+      {"reference", experiments::Preset::Reference}, {"robot", experiments::Preset::Robot}};
+  for (std::size_t i = 0; i < presets.size(); ++i) {
+    const auto& p = d["presets"][i];
+    EXPECT_EQ(p["name"], presets[i].first);
+    EXPECT_FALSE(p["description"].get<std::string>().empty());
+    ASSERT_EQ(p["setups"].size(), d["scene_kinds"].size()) << p.dump();
+    for (const auto& kind : d["scene_kinds"]) {
+      const auto setup = experiments::presetSetup(presets[i].second,
+                                                  sim::sceneKindFromName(kind.get<std::string>()));
+      EXPECT_EQ(p["setups"][kind.get<std::string>()], experiments::toJson(setup)) << kind;
+    }
+  }
+  EXPECT_EQ(d["presets"][1]["setups"]["complex_hard"]["grasp_rule"], "side_only");
+  EXPECT_EQ(d["presets"][0]["setups"]["simple"]["baseline_arms"], "reference");
+  EXPECT_EQ(d["presets"][1]["setups"]["simple"]["baseline_arms"], "ranked");
+  EXPECT_EQ(d["grasp_rules"].size(), experiments::graspRuleNames().size());
+  EXPECT_EQ(d["baseline_arms"].size(), experiments::baselineArmsNames().size());
 }
 
 TEST(SimEpisodeBackend, AnUnreadableSceneIs422NamingTheScene) {

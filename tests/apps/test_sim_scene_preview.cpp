@@ -116,7 +116,7 @@ double millisecondsPerCall(int calls, F&& f) {
 }
 
 TEST(SimScenePreview, FootprintsHoldEachObjectsTruePositionAndMeshesAreWellFormed) {
-  for (const auto kind : {sim::SceneKind::Simple, sim::SceneKind::Complex, sim::SceneKind::ComplexHard}) {
+  for (const auto kind : {sim::SceneKind::Simple, sim::SceneKind::Complex, sim::SceneKind::ComplexOccluded}) {
     const sim::Scene scene = sceneOf(kind, 4);
     const std::string text = preview().geometryJson(sim::sceneToJson(scene));
     EXPECT_LT(text.size(), 1'000'000u);

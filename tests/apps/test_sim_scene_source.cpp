@@ -8,7 +8,7 @@ namespace {
 
 TEST(SimSceneSource, KindsAndDeterministicScenesInTheSceneFormat) {
   const SimSceneSource source;
-  EXPECT_EQ(source.kinds(), (std::vector<std::string>{"simple", "complex", "complex_hard"}));
+  EXPECT_EQ(source.kinds(), (std::vector<std::string>{"simple", "complex", "complex_hard", "complex_occluded"}));
   const nlohmann::json a = source.generate("complex", 7);
   EXPECT_EQ(a, source.generate("complex", 7));
   EXPECT_NE(a, source.generate("complex", 8));

@@ -87,33 +87,41 @@ TEST(TopGraspFilter, TopMeansWithinTheAngleOfStraightDown) {
   EXPECT_FALSE(isTopGrasp(kTopGrasp, 0.0));  // 0 keeps every grasp
 }
 
-TEST(TopGraspFilter, KeepsTheDetectionConsistent) {
-  GraspDetection d;
-  d.detected = {kTopGrasp, kSideGrasp, kTopGrasp};
-  d.stable = {true, true, false};
-  d.stable_grasps = {kTopGrasp, kSideGrasp};
-  d.stable_to_detected = {0, 1};
-  const GraspDetection out = withoutTopGrasps(d, std::numbers::pi / 4.0);
-  ASSERT_EQ(out.detected.size(), 1u);
-  EXPECT_TRUE(out.detected[0].T_W_G.isApprox(kSideGrasp.T_W_G));
-  EXPECT_EQ(out.stable, std::vector<bool>{true});
-  ASSERT_EQ(out.stable_grasps.size(), 1u);
-  EXPECT_EQ(out.stable_to_detected, std::vector<int>{0});
+TEST(TopGraspFilter, DropsTopGraspsAndKeepsTheOrder) {
+  Grasp side_a = kSideGrasp, side_b = kSideGrasp;
+  side_a.quality = 0.9;
+  side_b.quality = 0.8;
+  const std::vector<Grasp> out =
+      withoutTopGrasps({kTopGrasp, side_a, kTopGrasp, side_b}, std::numbers::pi / 4.0);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].quality, 0.9);
+  EXPECT_EQ(out[1].quality, 0.8);
+  EXPECT_EQ(withoutTopGrasps({kTopGrasp, side_a}, 0.0).size(), 2u);  // 0 keeps every grasp
 }
 
-TEST(BaselineRules, ActPerMoMaDropsATopGraspThatNaiveKeeps) {
+TEST(BaselineRules, ThePerceptionsTopGraspAngleDropsTopGraspsForEveryPolicy) {
   const Scene s;
   const Pose2 base = around(0.8, std::numbers::pi);
-  NaivePolicy naive(s.target, detecting({kTopGrasp}));
+  NaivePolicy naive(s.target, detecting({kTopGrasp}));  // keeps every grasp by default
   StepSnapshot naive_snap;
   EXPECT_EQ(naive.step(s.observe(base), naive_snap).kind, DecisionKind::Grasp);
   EXPECT_EQ(naive_snap.grasps.size(), 1u);
 
+  NaivePolicyConfig side_only_naive;
+  side_only_naive.perception.top_grasp_max_angle_rad = std::numbers::pi / 4.0;
+  NaivePolicy naive_side(s.target, detecting({kTopGrasp}), side_only_naive);
+  EXPECT_EQ(naive_side.step(s.observe(base), naive_snap).kind, DecisionKind::Abort);
+  EXPECT_TRUE(naive_snap.grasps.empty());
+
   ActPerMoMaConfig cfg;
   cfg.ig_only = true;  // grasps the best stable grasp in grasp mode, no reachability needed
   cfg.grasp_mode_min_coverage_rad = 0.0;
-  ActPerMoMaPolicy top_only(s.target, nullptr, detecting({kTopGrasp}), cfg);
+  ActPerMoMaPolicy any(s.target, nullptr, detecting({kTopGrasp}), cfg);
   StepSnapshot snap;
+  EXPECT_EQ(any.step(s.observe(base), snap).kind, DecisionKind::Grasp);
+
+  cfg.perception.top_grasp_max_angle_rad = std::numbers::pi / 4.0;
+  ActPerMoMaPolicy top_only(s.target, nullptr, detecting({kTopGrasp}), cfg);
   EXPECT_NE(top_only.step(s.observe(base), snap).kind, DecisionKind::Grasp);
   EXPECT_TRUE(snap.grasps.empty());
   EXPECT_EQ(snap.mode, GoalMode::Explore);

@@ -77,22 +77,33 @@ Eigen::Matrix3d sideApproach() {
   return R;
 }
 
-// What the detector must keep of a selected voxel grasp: its grasp frame and the filters.
+// What the detector must keep of a selected voxel grasp: its grasp frame and the filters. The
+// filtered points: VGN's frame origin (the finger base) for the height and that origin +
+// finger_depth_m along the approach (the fingertip) for the box, as the reference; or our grasp
+// centre for both (ContactCentre).
 struct Expected {
   Eigen::Isometry3d T_W_G;
+  Eigen::Vector3d height_point, box_point;
   bool admissible;
 };
 Expected expectedGrasp(const apm::core::VgnVoxelGrasp& v, const TsdfVolume& tsdf,
                        const apm::core::VgnGraspDetectorConfig& c, const Aabb& box) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = v.rotation.cast<double>().toRotationMatrix();
+  const Eigen::Vector3d z = T.linear().col(2);
+  const Eigen::Vector3d base = tsdf.origin_W() + tsdf.voxelSize_m() * v.voxel.cast<double>();
   const double offset = c.gripper.finger_depth_m - c.gripper.fingertip_past_centre_m;
-  T.translation() = tsdf.origin_W() + tsdf.voxelSize_m() * v.voxel.cast<double>() + offset * T.linear().col(2);
-  const Eigen::Vector3d p = T.translation();
+  T.translation() = base + offset * z;
+  const bool reference = c.filter_points == apm::core::GraspFilterPoints::Reference;
+  const Eigen::Vector3d centre = T.translation();
+  const Eigen::Vector3d tip = base + c.gripper.finger_depth_m * z;
+  const Eigen::Vector3d height_point = reference ? base : centre;
+  const Eigen::Vector3d box_point = reference ? tip : centre;
   const double zz = T.linear()(2, 2);
-  const bool ok = box.contains(p) && p.z() > tsdf.origin_W().z() + c.min_height_above_origin_m &&
+  const bool ok = box.contains(box_point) &&
+                  height_point.z() > tsdf.origin_W().z() + c.min_height_above_origin_m &&
                   zz <= c.max_approach_up_z && !(c.reject_top_grasps && zz < -c.top_grasp_min_down_z);
-  return {T, ok};
+  return {T, height_point, box_point, ok};
 }
 
 // In VGN's surface band: not observed inside, at most 2 six-neighbour steps from observed free
@@ -154,8 +165,8 @@ TEST(VgnGraspDetector, ConstantNetworkGivesItsPoseWidthAndQualityInTheSurfaceBan
     EXPECT_TRUE(inSurfaceBand(detail.grid, v.voxel)) << v.voxel.transpose();
     const Expected e = expectedGrasp(v, tsdf, cfg, kTargetBox);
     if (e.admissible) kept.push_back(&v);
-    too_low += e.T_W_G.translation().z() <= tsdf.origin_W().z() + cfg.min_height_above_origin_m;
-    outside += !kTargetBox.contains(e.T_W_G.translation());
+    too_low += e.height_point.z() <= tsdf.origin_W().z() + cfg.min_height_above_origin_m;
+    outside += !kTargetBox.contains(e.box_point);
   }
   EXPECT_GT(too_low, 0);  // near the floor: the height filter has work
   EXPECT_GT(outside, 0);  // the band reaches beyond the target box
@@ -174,12 +185,43 @@ TEST(VgnGraspDetector, ConstantNetworkGivesItsPoseWidthAndQualityInTheSurfaceBan
     EXPECT_NEAR((g.T_W_G.translation() - base).dot(R.col(2)), 0.03, 1e-6);
     EXPECT_NEAR(g.width_m, 5.0 * 0.0075, 1e-9);
     EXPECT_NEAR(g.quality, quality, 1e-6);
-    EXPECT_TRUE(kTargetBox.contains(g.T_W_G.translation()));
+    EXPECT_TRUE(kTargetBox.contains(e.box_point));
     if (n > 0) {
       const Eigen::Vector3i& prev = grasps[n - 1].voxel;
       EXPECT_LT(tsdf.index(prev.x(), prev.y(), prev.z()), tsdf.index(g.voxel.x(), g.voxel.y(), g.voxel.z()));
     }
   }
+}
+
+// Both rules keep exactly the selected grasps their points admit; the reference's points keep
+// some the contact centre drops (low ones, the side approach tilted down lifts the finger base)
+// and the two sets differ.
+TEST(VgnGraspDetector, FilterPointsDecideWhichPointsTheFiltersTest) {
+  const TsdfVolume tsdf = boxTsdf();
+  const auto net = constantNetwork(Eigen::Quaterniond(sideApproach()), 5.0f);
+  std::vector<std::vector<Eigen::Vector3i>> kept_by_rule;
+  for (const auto points : {apm::core::GraspFilterPoints::Reference, apm::core::GraspFilterPoints::ContactCentre}) {
+    VgnGraspDetector::Config cfg;
+    cfg.filter_before_selection = false;  // select() sees the same voxels under both rules
+    cfg.filter_points = points;
+    const VgnGraspDetector detector(net, cfg);
+    VgnGraspDetector::Detail detail;
+    const std::vector<Grasp> grasps = detector.detect(tsdf, kTargetBox, &detail);
+    std::vector<Eigen::Vector3i> expected;
+    for (const auto& v : detail.selected)
+      if (expectedGrasp(v, tsdf, cfg, kTargetBox).admissible) expected.push_back(v.voxel);
+    ASSERT_FALSE(expected.empty());
+    ASSERT_EQ(grasps.size(), expected.size());
+    for (std::size_t n = 0; n < grasps.size(); ++n) EXPECT_EQ(grasps[n].voxel, expected[n]);
+    kept_by_rule.push_back(expected);
+  }
+  const auto has = [](const std::vector<Eigen::Vector3i>& vs, const Eigen::Vector3i& v) {
+    return std::find(vs.begin(), vs.end(), v) != vs.end();
+  };
+  int reference_only = 0;
+  for (const auto& v : kept_by_rule[0]) reference_only += !has(kept_by_rule[1], v);
+  EXPECT_GT(reference_only, 0);
+  EXPECT_NE(kept_by_rule[0], kept_by_rule[1]);
 }
 
 TEST(VgnGraspDetector, TighterTargetBoxGivesTheSubsetInsideIt) {
@@ -192,7 +234,8 @@ TEST(VgnGraspDetector, TighterTargetBoxGivesTheSubsetInsideIt) {
   const std::vector<Grasp> tight = detector.detect(tsdf, upper);
   std::vector<Eigen::Vector3i> expected;
   for (const Grasp& g : all)
-    if (upper.contains(g.T_W_G.translation())) expected.push_back(g.voxel);
+    if (upper.contains(apm::core::fingertip_W(g.T_W_G, detector.config().gripper)))
+      expected.push_back(g.voxel);
   ASSERT_FALSE(expected.empty());
   EXPECT_LT(expected.size(), all.size());
   ASSERT_EQ(tight.size(), expected.size());
@@ -327,33 +370,38 @@ TEST(VgnGraspDetector, DeterministicAndSortedByQualityThenVoxel) {
 // Filtering before the NMS only removes inadmissible voxels, so every grasp the reference's order
 // returns is still a local maximum (its window's maximum can only fall), and more survive where
 // an inadmissible neighbour would have suppressed them. Seeded weights: qualities and rotations
-// vary from voxel to voxel, so top grasps (rejected here) sit beside side grasps.
+// vary from voxel to voxel, so top grasps (rejected here) sit beside side grasps. Under both
+// filter points (with the reference's, this network's selected grasps all fail the filters in
+// the reference's order: the inclusion is tested on the contact centre's).
 TEST(VgnGraspDetector, FilteringBeforeSelectionKeepsTheReferencesGraspsAndAddsAdmissibleOnes) {
   const TsdfVolume tsdf = boxTsdf();
-  VgnGraspDetector::Config before_cfg;
-  before_cfg.postprocess.quality_threshold = 0.01;  // random weights: let all through
-  before_cfg.postprocess.min_width_voxels = -1e9;
-  before_cfg.max_approach_up_z = 1.0;
-  before_cfg.reject_top_grasps = true;
-  VgnGraspDetector::Config after_cfg = before_cfg;
-  after_cfg.filter_before_selection = false;
   const auto net = std::make_shared<const VgnNetwork>(seededWeights(7));
-  const VgnGraspDetector before_detector(net, before_cfg), after_detector(net, after_cfg);
   const Aabb upper{{kBox.min_m.x(), kBox.min_m.y(), 0.06}, kBox.max_m};
   std::size_t reference_grasps = 0;
-  for (const Aabb& box : {kTargetBox, upper}) {
-    VgnGraspDetector::Detail detail;
-    const std::vector<Grasp> before = before_detector.detect(tsdf, box, &detail);
-    const std::vector<Grasp> reference = after_detector.detect(tsdf, box);
-    reference_grasps += reference.size();
-    for (const auto& v : detail.selected)
-      EXPECT_TRUE(expectedGrasp(v, tsdf, before_cfg, box).admissible);
-    EXPECT_EQ(before.size(), detail.selected.size());
-    for (const Grasp& g : reference)
-      EXPECT_TRUE(std::any_of(before.begin(), before.end(),
-                              [&](const Grasp& b) { return b.voxel == g.voxel; }))
-          << g.voxel.transpose();
-    EXPECT_GT(before.size(), reference.size());
+  for (const auto points : {apm::core::GraspFilterPoints::Reference, apm::core::GraspFilterPoints::ContactCentre}) {
+    VgnGraspDetector::Config before_cfg;
+    before_cfg.postprocess.quality_threshold = 0.01;  // random weights: let all through
+    before_cfg.postprocess.min_width_voxels = -1e9;
+    before_cfg.max_approach_up_z = 1.0;
+    before_cfg.reject_top_grasps = true;
+    before_cfg.filter_points = points;
+    VgnGraspDetector::Config after_cfg = before_cfg;
+    after_cfg.filter_before_selection = false;
+    const VgnGraspDetector before_detector(net, before_cfg), after_detector(net, after_cfg);
+    for (const Aabb& box : {kTargetBox, upper}) {
+      VgnGraspDetector::Detail detail;
+      const std::vector<Grasp> before = before_detector.detect(tsdf, box, &detail);
+      const std::vector<Grasp> reference = after_detector.detect(tsdf, box);
+      reference_grasps += reference.size();
+      for (const auto& v : detail.selected)
+        EXPECT_TRUE(expectedGrasp(v, tsdf, before_cfg, box).admissible) << v.voxel.transpose();
+      EXPECT_EQ(before.size(), detail.selected.size());
+      for (const Grasp& g : reference)
+        EXPECT_TRUE(std::any_of(before.begin(), before.end(),
+                                [&](const Grasp& b) { return b.voxel == g.voxel; }))
+            << g.voxel.transpose();
+      EXPECT_GT(before.size(), reference.size());
+    }
   }
   EXPECT_GT(reference_grasps, 0u);  // the inclusion above was tested on something
 }

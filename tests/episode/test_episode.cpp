@@ -40,7 +40,7 @@ TEST(Episode, ActPerMoMaGraspsTheTargetInASimpleScene) {
   EXPECT_EQ(r.attempts[0].reference, EpisodeOutcome::Success) << r.attempts[0].reference_detail;
   EXPECT_EQ(r.attempts[0].step, r.steps - 1);
   EXPECT_GE(r.views, 2);
-  EXPECT_LE(r.views, runner().config().max_views);
+  EXPECT_LE(r.views, resolvedSetup(r.spec).max_views);
   EXPECT_GT(r.base_distance_m, 0.0);
   EXPECT_GT(r.lastGraspQuality(), 0.0);
   ASSERT_EQ(log.steps.size(), static_cast<std::size_t>(r.steps));
@@ -76,7 +76,7 @@ TEST(Episode, WalledOffTargetAbortsWithinBudget) {
   const EpisodeResult r = runner().runScene(scene, spec("actpermoma", cfg.kind, cfg.seed));
   EXPECT_EQ(r.outcome, EpisodeOutcome::Abort) << r.detail;
   EXPECT_EQ(r.graspAttempts(), 0);
-  EXPECT_LE(r.views, runner().config().max_views);
+  EXPECT_LE(r.views, resolvedSetup(r.spec).max_views);
 }
 
 TEST(Episode, UnknownPolicyAndBadOverridesAreErrors) {

@@ -43,7 +43,7 @@ core::StepSnapshot firstStep(const EpisodeRunnerConfig& config, const sim::Scene
 TEST(FirstView, IsWhereTheEpisodeTakesItsFirstPictureBitForBit) {
   EpisodeRunnerConfig far;
   far.start_distance_m = 2.7;
-  for (const auto& [kind, seed] : {std::pair{sim::SceneKind::Simple, 2u}, std::pair{sim::SceneKind::ComplexHard, 6u}})
+  for (const auto& [kind, seed] : {std::pair{sim::SceneKind::Simple, 2u}, std::pair{sim::SceneKind::ComplexOccluded, 6u}})
     for (const EpisodeRunnerConfig& config : {EpisodeRunnerConfig{}, far}) {
       const sim::Scene scene = sceneOf(kind, seed);
       core::Aabb picked = scene.target_rough_box;  // a user's pick, 3 cm off the scene's

@@ -62,6 +62,15 @@ TEST(EpisodeJson, SpecRoundTripsAndOverridesAreOptional) {
   s.seed = 12;
   s.overrides.momentum = 0.0;
   EXPECT_EQ(episodeSpecFromJson(toJson(s)), s);
+  s.preset = Preset::Robot;
+  s.overrides.max_views = 40;
+  s.overrides.grasp_rule = GraspRule::ActPerMoMaSideOnly;
+  s.overrides.baseline_arms = BaselineArms::Ranked;
+  s.overrides.exec_check = false;
+  EXPECT_EQ(toJson(s).at("preset"), "robot");
+  EXPECT_EQ(toJson(s).at("overrides").at("grasp_rule"), "actpermoma_side_only");
+  EXPECT_EQ(episodeSpecFromJson(toJson(s)), s);
+  EXPECT_EQ(episodeSpecFromJson(json::parse(toJson(s).dump())), s);
   const EpisodeSpec plain =
       episodeSpecFromJson(json::parse(R"({"policy":"naive","scene_kind":"simple","seed":3})"));
   EXPECT_EQ(plain.policy, "naive");
@@ -106,6 +115,11 @@ TEST(EpisodeJson, MalformedInputNamesTheField) {
       {with("/attempts/0/physical", "exploded"), "EpisodeResult.attempts[0].physical: unknown episode outcome 'exploded'"},
       {with("/attempts/1/step", 99), "EpisodeResult.attempts[1].step: must be in [0, steps)"},
       {with("/spec/criterion", "lenient"), "EpisodeResult.spec.criterion: unknown success criterion 'lenient'"},
+      {with("/spec/preset", "paper"), "EpisodeResult.spec.preset: unknown preset 'paper'"},
+      {with("/spec/overrides/grasp_rule", "top"), "EpisodeResult.spec.overrides.grasp_rule: unknown grasp rule 'top'"},
+      {with("/spec/overrides/baseline_arms", 1), "EpisodeResult.spec.overrides.baseline_arms: expected a string"},
+      {with("/spec/overrides/exec_check", "on"), "EpisodeResult.spec.overrides.exec_check: expected"},
+      {with("/spec/overrides/max_views", 0), "EpisodeResult.spec.overrides.max_views: must be in [1, 1000]"},
       {with("/spec", json::array()), "EpisodeResult.spec: expected a JSON object"},
       {json::array(), "EpisodeResult: expected a JSON object"},
   };

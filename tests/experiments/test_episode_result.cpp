@@ -63,6 +63,81 @@ TEST(CellLabel, DocumentedFormat) {
   EXPECT_EQ(cellLabel(s), "naive momentum=700");
 }
 
+TEST(CellLabel, SetupOverridesThenPresetThenCriterionThenDetector) {
+  EpisodeSpec s;
+  s.overrides.max_views = 40;
+  s.overrides.grasp_rule = GraspRule::SideOnly;
+  s.overrides.baseline_arms = BaselineArms::Ranked;
+  s.overrides.exec_check = false;
+  s.overrides.quality_threshold = 0.7;
+  EXPECT_EQ(cellLabel(s), "actpermoma q=0.7 views=40 rule=side_only arms=ranked exec_check=off");
+  s.overrides = {};
+  s.preset = Preset::Robot;
+  s.criterion = SuccessCriterion::Physical;
+  s.detector = GraspDetectorKind::Vgn;
+  s.overrides.exec_check = true;
+  EXPECT_EQ(cellLabel(s), "actpermoma exec_check=on robot physical vgn");
+}
+
+TEST(EpisodeSetup, PresetsPerSceneKindAndOverridesOverThem) {
+  using enum sim::SceneKind;
+  for (const Preset p : {Preset::Reference, Preset::Robot}) {
+    // The hard cell is side grasps only with 40 views, whatever the preset: that is the kind.
+    EXPECT_EQ(presetSetup(p, ComplexHard).grasp_rule, GraspRule::SideOnly);
+    EXPECT_EQ(presetSetup(p, ComplexHard).max_views, 40);
+    for (const auto kind : {Simple, Complex, ComplexOccluded}) {
+      EXPECT_EQ(presetSetup(p, kind).grasp_rule, GraspRule::Any);
+      EXPECT_EQ(presetSetup(p, kind).max_views, 30);
+    }
+  }
+  const EpisodeSetup ref = presetSetup(Preset::Reference, Complex);
+  EXPECT_EQ(ref.baseline_arms, BaselineArms::Reference);
+  EXPECT_FALSE(ref.exec_check);
+  EXPECT_FALSE(ref.top_grasps_dropped_in_detector);
+  EXPECT_TRUE(ref.vgn_reference_postprocess);
+  const EpisodeSetup robot = presetSetup(Preset::Robot, Complex);
+  EXPECT_EQ(robot.baseline_arms, BaselineArms::Ranked);
+  EXPECT_TRUE(robot.exec_check);
+  EXPECT_TRUE(robot.top_grasps_dropped_in_detector);
+  EXPECT_FALSE(robot.vgn_reference_postprocess);
+
+  EpisodeSpec spec;
+  spec.scene_kind = ComplexHard;
+  EXPECT_EQ(resolvedSetup(spec), presetSetup(Preset::Reference, ComplexHard));
+  spec.overrides.grasp_rule = GraspRule::Any;
+  spec.overrides.max_views = 30;
+  spec.overrides.exec_check = true;
+  spec.overrides.baseline_arms = BaselineArms::Ranked;
+  const EpisodeSetup s = resolvedSetup(spec);
+  EXPECT_EQ(s.grasp_rule, GraspRule::Any);
+  EXPECT_EQ(s.max_views, 30);
+  EXPECT_TRUE(s.exec_check);
+  EXPECT_EQ(s.baseline_arms, BaselineArms::Ranked);
+}
+
+TEST(EpisodeSetup, TheGraspRuleSaysWhichPoliciesDropTopGrasps) {
+  for (const std::string& p : policyNames()) {
+    EXPECT_FALSE(dropsTopGrasps(GraspRule::Any, p)) << p;
+    EXPECT_TRUE(dropsTopGrasps(GraspRule::SideOnly, p)) << p;
+    EXPECT_EQ(dropsTopGrasps(GraspRule::ActPerMoMaSideOnly, p), p.rfind("actpermoma", 0) == 0) << p;
+  }
+}
+
+TEST(EpisodeSetup, NamesRoundTripAndUnknownNamesAreNamed) {
+  for (const std::string& n : graspRuleNames()) EXPECT_EQ(toString(graspRuleFromString(n)), n);
+  for (const std::string& n : baselineArmsNames()) EXPECT_EQ(toString(baselineArmsFromString(n)), n);
+  for (const std::string& n : presetNames()) EXPECT_EQ(toString(presetFromString(n)), n);
+  try {
+    (void)graspRuleFromString("top_only");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "unknown grasp rule 'top_only' (known: any, side_only, actpermoma_side_only)");
+  }
+  EXPECT_THROW((void)presetFromString("paper"), std::invalid_argument);
+  EXPECT_THROW((void)baselineArmsFromString(""), std::invalid_argument);
+}
+
 TEST(CellLabel, ShortestRoundTripDecimals) {
   EpisodeSpec s;
   s.overrides.quality_threshold = 0.1 + 0.2;  // 0.30000000000000004: a different cell than 0.3
@@ -94,6 +169,18 @@ TEST(EpisodeValidation, SpecsAndResults) {
   s.overrides = {};
   s.overrides.momentum = std::numeric_limits<double>::infinity();
   EXPECT_NE(validateEpisodeSpec(s).find("momentum"), std::string::npos);
+  s.overrides = {};
+  s.overrides.max_views = 0;
+  EXPECT_NE(validateEpisodeSpec(s).find("overrides.max_views"), std::string::npos);
+  s.overrides.max_views = 1001;
+  EXPECT_NE(validateEpisodeSpec(s).find("overrides.max_views"), std::string::npos);
+  s.overrides = {};
+  s.overrides.grasp_rule = static_cast<GraspRule>(9);
+  EXPECT_NE(validateEpisodeSpec(s).find("overrides.grasp_rule"), std::string::npos);
+  s.overrides = {};
+  s.preset = static_cast<Preset>(5);
+  EXPECT_NE(validateEpisodeSpec(s).find("preset"), std::string::npos);
+  s.preset = Preset::Reference;
 
   EpisodeResult r;
   EXPECT_EQ(validateEpisodeResult(r), "");

@@ -135,27 +135,38 @@ TEST(SweepWithDetectors, TheStoreKeepsTheCellsApartAndReadsTheDetectorBack) {
 TEST(ResultStoreSchema, AVersion2FileIsUpgradedItsRowsGeometric) {
   const TempDir dir;
   const auto path = dir / "v2.db";
+  // What version 2 wrote: the table without the detector (and setup) columns.
+  execSql(path, R"sql(
+CREATE TABLE episodes (
+  id INTEGER PRIMARY KEY, sweep_key TEXT NOT NULL, cell_label TEXT NOT NULL, policy TEXT NOT NULL,
+  scene_kind TEXT NOT NULL, seed INTEGER NOT NULL, quality_threshold REAL, stable_window INTEGER,
+  ig_weight REAL, momentum REAL, outcome TEXT NOT NULL, detail TEXT NOT NULL,
+  views INTEGER NOT NULL, base_distance_m REAL NOT NULL, steps INTEGER NOT NULL,
+  grasp_attempts INTEGER NOT NULL, grasp_quality REAL NOT NULL, plan_ms_mean REAL NOT NULL,
+  plan_ms_max REAL NOT NULL, wall_s REAL NOT NULL, criterion TEXT NOT NULL,
+  attempts_json TEXT NOT NULL, config_json TEXT NOT NULL, UNIQUE (cell_label, scene_kind, seed));
+INSERT INTO episodes VALUES (1, 'k', 'naive', 'naive', 'simple', 9, NULL, NULL, NULL, NULL,
+  'success', 'lifted', 5, 1.0, 5, 0, 0.0, 1.0, 2.0, 3.0, 'reference', '[]', '{}');
+PRAGMA user_version = 2;
+)sql");
   EpisodeSpec spec;
   spec.policy = "naive";
   spec.seed = 9;
-  const EpisodeResult stored = syntheticEpisode(spec, false);
-  {
-    ResultStore store(path);
-    store.insert(stored, "k");
-  }
-  // What version 2 wrote: the same table without the detector column.
-  execSql(path, "ALTER TABLE episodes DROP COLUMN detector; PRAGMA user_version = 2;");
   {
     const ResultStore store(path, ResultStore::Open::ExistingOnly);
     const auto rows = store.all();
     ASSERT_EQ(rows.size(), 1U);
-    EXPECT_EQ(rows[0], stored);  // geometric, as every version-2 episode ran
+    EXPECT_EQ(rows[0].spec.detector, GraspDetectorKind::Geometric);  // as every version-2 episode ran
+    EXPECT_EQ(rows[0].spec.overrides.baseline_arms, BaselineArms::Ranked);
+    EXPECT_EQ(rows[0].outcome, EpisodeOutcome::Success);
+    EXPECT_EQ(rows[0].detail, "lifted");
   }
   ResultStore store(path);  // upgraded once: opens as the current version
   EpisodeSpec vgn = spec;
   vgn.detector = GraspDetectorKind::Vgn;
   store.insert(syntheticEpisode(vgn, false), "k");
   EXPECT_TRUE(store.contains(vgn));
+  EXPECT_FALSE(store.contains(spec));  // the old row ran another setup
   EXPECT_EQ(store.size(), 2U);
 }
 

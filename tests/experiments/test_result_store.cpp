@@ -170,6 +170,78 @@ TEST(ResultStore, WrongSchemaVersionIsRejectedAndLeftUntouched) {
   EXPECT_EQ(readBytes(path), before);
 }
 
+// Schema version 3 as that program created it (the table and two rows, written by hand).
+constexpr const char* kVersion3File = R"sql(
+CREATE TABLE episodes (
+  id INTEGER PRIMARY KEY, sweep_key TEXT NOT NULL, cell_label TEXT NOT NULL, policy TEXT NOT NULL,
+  scene_kind TEXT NOT NULL CHECK (scene_kind IN ('simple', 'complex', 'complex_hard')),
+  seed INTEGER NOT NULL, quality_threshold REAL, stable_window INTEGER, ig_weight REAL,
+  momentum REAL, outcome TEXT NOT NULL, detail TEXT NOT NULL, views INTEGER NOT NULL,
+  base_distance_m REAL NOT NULL, steps INTEGER NOT NULL, grasp_attempts INTEGER NOT NULL,
+  grasp_quality REAL NOT NULL, plan_ms_mean REAL NOT NULL, plan_ms_max REAL NOT NULL,
+  wall_s REAL NOT NULL, criterion TEXT NOT NULL, attempts_json TEXT NOT NULL,
+  config_json TEXT NOT NULL, detector TEXT NOT NULL DEFAULT 'geometric',
+  UNIQUE (cell_label, scene_kind, seed));
+INSERT INTO episodes VALUES (1, 'k1', 'actpermoma q=0.7', 'actpermoma', 'complex_hard', 5, 0.7,
+  NULL, NULL, NULL, 'abort', 'view budget', 30, 4.5, 30, 0, 0.0, 9.0, 12.0, 20.0, 'reference',
+  '[]', '{"commit":"old"}', 'geometric');
+INSERT INTO episodes VALUES (2, 'k1', 'naive physical', 'naive', 'simple', 6, NULL, NULL, NULL,
+  NULL, 'success', 'lifted', 5, 1.2, 5, 0, 0.0, 8.0, 9.0, 4.0, 'physical', '[]', '{}', 'geometric');
+PRAGMA user_version = 3;
+)sql";
+
+TEST(ResultStore, AVersion3FileIsUpgradedWithTheSetupItsEpisodesRanWith) {
+  const TempDir dir;
+  const auto path = dir / "v3.db";
+  execSql(path, kVersion3File);
+  {
+    ResultStore store(path);
+    const std::vector<EpisodeResult> rows = store.all();
+    ASSERT_EQ(rows.size(), 2u);
+    const EpisodeResult& naive = rows[0];  // simple sorts first
+    const EpisodeResult& act = rows[1];
+    // The old hard scenes were the occluder construction; ActPerMoMa alone refused top grasps
+    // and checked executability; the baselines were ranked by the map.
+    EXPECT_EQ(act.spec.scene_kind, sim::SceneKind::ComplexOccluded);
+    EXPECT_EQ(act.spec.preset, Preset::Reference);
+    EXPECT_EQ(act.spec.overrides.grasp_rule, GraspRule::ActPerMoMaSideOnly);
+    EXPECT_EQ(act.spec.overrides.exec_check, true);
+    EXPECT_EQ(act.spec.overrides.baseline_arms, std::nullopt);
+    EXPECT_EQ(act.spec.overrides.quality_threshold, 0.7);
+    EXPECT_EQ(act.config_json, "{\"commit\":\"old\"}");
+    EXPECT_EQ(cellLabel(act.spec), "actpermoma q=0.7 rule=actpermoma_side_only exec_check=on");
+    EXPECT_EQ(naive.spec.overrides.baseline_arms, BaselineArms::Ranked);
+    EXPECT_EQ(naive.spec.overrides.exec_check, std::nullopt);
+    EXPECT_EQ(cellLabel(naive.spec), "naive rule=actpermoma_side_only arms=ranked physical");
+    // A new sweep's episode of the same policy, scene and seed is not taken for an old one.
+    EpisodeSpec fresh = spec("naive", sim::SceneKind::Simple, 6);
+    fresh.criterion = SuccessCriterion::Physical;
+    EXPECT_FALSE(store.contains(fresh));
+    EXPECT_TRUE(store.contains(naive.spec));
+    EXPECT_NO_THROW(store.insert(syntheticEpisode(fresh, false)));
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT sweep_key FROM episodes WHERE seed = 5", -1, &st, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "k1");
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  EXPECT_EQ(ResultStore(path).size(), 3u);
+}
+
+TEST(ResultStore, AVersion3FileWithOtherColumnsIsRejectedAndLeftUntouched) {
+  const TempDir dir;
+  const auto path = dir / "v3.db";
+  execSql(path, "CREATE TABLE episodes (x INTEGER); PRAGMA user_version = 3;");
+  const std::string before = readBytes(path);
+  const std::string err = openError(path);
+  EXPECT_NE(err.find("other columns than schema version 3"), std::string::npos) << err;
+  EXPECT_EQ(readBytes(path), before);
+}
+
 TEST(ResultStore, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
   const TempDir dir;
   const auto path = dir / "other.db";

@@ -43,6 +43,20 @@ TEST(SweepPlan, ProductInSeedMajorOrder) {
   EXPECT_EQ(keys.size(), plan.size());
 }
 
+TEST(SweepPlan, PresetsAreADimensionOfTheirOwn) {
+  SweepGrid g = smallGrid(1);
+  g.presets = {Preset::Reference, Preset::Robot, Preset::Robot};
+  const SweepPlan plan = SweepPlan::fromGrid(g);
+  ASSERT_EQ(plan.size(), 2U * 2U * 2U * 2U);
+  std::set<std::string> labels;
+  for (const auto& s : plan.specs) labels.insert(cellLabel(s));
+  EXPECT_TRUE(labels.count("actpermoma robot"));
+  EXPECT_TRUE(labels.count("naive q=0.7 robot"));
+  EXPECT_TRUE(labels.count("naive"));
+  g.presets.clear();
+  EXPECT_EQ(g.validate(), "no presets");
+}
+
 TEST(SweepPlan, DuplicatesDroppedAndBadGridsRejected) {
   SweepGrid g = smallGrid(2);
   g.override_sets.push_back(g.override_sets[1]);

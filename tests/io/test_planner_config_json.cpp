@@ -245,6 +245,7 @@ core::PerceptionConfig changedPerception() {
   c.stability = changedStability();
   c.support_plane = changedSupportPlane();
   c.base_free_radius_m = 0.3;
+  c.top_grasp_max_angle_rad = 0.5;
   return c;
 }
 
@@ -394,7 +395,7 @@ core::ActPerMoMaConfig changedActPerMoMa() {
   c.ig_only = true;
   c.ig_only_grasp_radius_m = 0.9;
   c.no_weights = true;
-  c.top_grasp_max_angle_rad = 0.5;
+  c.activate_on_any_reach = true;
   return c;
 }
 
@@ -531,8 +532,9 @@ TEST(PlannerConfigJson, OutOfRangeNamesTheFieldPath) {
             "BreyerPolicyConfig.min_gain: out of range");
   EXPECT_EQ(loadError<core::RandomPolicyConfig>(json{{"grasp_mode_min_coverage_rad", -0.1}}),
             "RandomPolicyConfig.grasp_mode_min_coverage_rad: out of range");
-  EXPECT_EQ(loadError<core::ActPerMoMaConfig>(json{{"top_grasp_max_angle_rad", 2.0}}),
-            "ActPerMoMaConfig.top_grasp_max_angle_rad: out of range");
+  EXPECT_EQ(loadError<core::NaivePolicyConfig>(
+                json{{"perception", {{"top_grasp_max_angle_rad", 2.0}}}}),
+            "NaivePolicyConfig.perception.top_grasp_max_angle_rad: out of range");
   EXPECT_EQ(loadError<core::NaivePolicyConfig>(json{{"astar", {{"inflation_radius_m", -1.0}}}}),
             "NaivePolicyConfig.astar.inflation_radius_m: inflation_radius_m must be >= 0");
   EXPECT_EQ(loadError<core::RandomPolicyConfig>(

@@ -96,12 +96,20 @@ std::vector<core::Grasp> timedDetect(const core::AntipodalGraspDetector& detecto
 // No occupied voxel centre inside a finger (or the palm) of any grasp; contract invariants.
 void expectValidGrasps(const std::vector<core::Grasp>& grasps, const core::TsdfVolume& tsdf,
                        const core::AntipodalGraspDetector::Config& cfg, const core::Aabb& box) {
+  // The filtered points: with the reference's, the fingertip (t past the centre along the
+  // approach) in the box and the finger base (d - t behind it) above the height limit.
+  const bool reference = cfg.filter_points == core::GraspFilterPoints::Reference;
+  const double ahead = reference ? cfg.gripper.fingertip_past_centre_m : 0.0;
+  const double behind =
+      reference ? cfg.gripper.finger_depth_m - cfg.gripper.fingertip_past_centre_m : 0.0;
   for (std::size_t g = 0; g < grasps.size(); ++g) {
     const core::Grasp& grasp = grasps[g];
     EXPECT_GE(grasp.quality, cfg.quality_threshold);
     EXPECT_LE(grasp.quality, 1.0);
     EXPECT_LE(grasp.width_m, cfg.gripper.max_opening_m);
-    EXPECT_TRUE(box.contains(grasp.T_W_G.translation()));
+    const Eigen::Vector3d centre = grasp.T_W_G.translation(), z = grasp.T_W_G.linear().col(2);
+    EXPECT_TRUE(box.contains(centre + ahead * z));
+    EXPECT_GT((centre - behind * z).z(), tsdf.origin_W().z() + cfg.min_height_above_origin_m);
     EXPECT_NEAR(grasp.T_W_G.linear().determinant(), 1.0, 1e-9);
     EXPECT_LE(grasp.T_W_G.linear().col(2).z(), cfg.max_approach_up_z + 1e-9);  // not from below
     if (g > 0) {
@@ -270,6 +278,72 @@ TEST(AntipodalGraspDetector, FiltersFollowTheReference) {
   away.min_m.x() += 0.5;
   away.max_m.x() += 0.5;
   EXPECT_TRUE(core::AntipodalGraspDetector().detect(tsdf, away).empty());
+}
+
+// A low object: a 36 mm high box (a banana's height) lying on the table. Every grasp centre lies
+// below the height limit (the TSDF origin 1 cm above the table + 3 cm = 4 cm), so the contact
+// centre rule admits none; the reference's finger base rises above the limit once the approach
+// tilts down enough (d - t = 3 cm behind the centre: by 2.1 cm at 45 deg). With top grasps
+// rejected (ActPerMoMa's 45 deg) that needs the 45 deg approach, which 24 approaches have.
+// A low object: a 36 mm thick cylinder lying on the table (a banana's height). Every grasp centre
+// lies below the height limit (the TSDF origin 1 cm above the table + 3 cm), so the contact centre
+// rule admits none. The reference's finger base, d - t = 3 cm behind the centre, rises above the
+// limit once the approach tilts down far enough: by 2.1 cm at 45 deg, just enough for a centre
+// at the cylinder's axis. With top grasps rejected (ActPerMoMa's: more than 45 deg down) that
+// takes the 45 deg approach, which 24 approaches have and 12 (30 deg steps) do not.
+// Not checked here: the open lower finger of such a grasp reaches a few mm below the table top,
+// which lies outside the grid (free to the detector).
+TEST(AntipodalGraspDetector, LowObjectHasGraspsTiltedDownUnderTheReferencePointsOnly) {
+  const double radius = 0.018;
+  Eigen::Isometry3d lying = Eigen::Isometry3d::Identity();
+  lying.linear() = Eigen::AngleAxisd(std::numbers::pi / 2.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Scene s = makeScene(sim::makeCylinderMesh(radius, 0.12, 64).transformed(lying), 2.0 * radius, kBoxYaw);
+  const auto tsdf = integrate(s, ringViews(s, 6, 0.2));
+  core::AntipodalGraspDetector::Config cfg;
+  const double limit_z = tsdf.origin_W().z() + cfg.min_height_above_origin_m;
+  ASSERT_NEAR(limit_z, kTableZ + 0.04, 1e-12);
+  ASSERT_EQ(cfg.filter_points, core::GraspFilterPoints::Reference);  // the defaults
+  ASSERT_EQ(cfg.approach_count, 24);
+  cfg.reject_top_grasps = true;
+  cfg.top_grasp_min_down_z = std::cos(std::numbers::pi / 4.0);
+  // The lying cylinder's support is thin (its observed faces curve away within a voxel or two):
+  // a lower q_th than the default 0.8, so the filters alone decide.
+  cfg.quality_threshold = 0.5;
+  const auto run = [&](core::GraspFilterPoints points, int approach_count, const std::string& name,
+                       core::AntipodalGraspDetector::Detail* detail) {
+    core::AntipodalGraspDetector::Config c = cfg;
+    c.filter_points = points;
+    c.approach_count = approach_count;
+    const core::AntipodalGraspDetector detector(c);
+    auto grasps = timedDetect(detector, tsdf, s.target_W, name);
+    (void)detector.detect(tsdf, s.target_W, detail);
+    return grasps;
+  };
+  core::AntipodalGraspDetector::Detail ref24, ref12, centre12, centre24;
+  const auto grasps = run(core::GraspFilterPoints::Reference, 24, "lying cylinder, reference, 24", &ref24);
+  ASSERT_GE(grasps.size(), 1u);
+  EXPECT_GT(ref24.candidates, 0u);
+  const core::GripperModel& gripper = cfg.gripper;
+  for (const auto& g : grasps) {
+    const Eigen::Vector3d centre = g.T_W_G.translation(), z = g.T_W_G.linear().col(2);
+    EXPECT_LT(centre.z(), limit_z);  // the contact centre rule would refuse it
+    EXPECT_GT((centre - (gripper.finger_depth_m - gripper.fingertip_past_centre_m) * z).z(), limit_z);
+    // Tilted down, at most 45 deg (top grasps rejected), more than 30 deg (the base must rise
+    // more than 1.5 cm to clear the limit from the axis).
+    EXPECT_GE(z.z(), -std::cos(std::numbers::pi / 4.0));
+    EXPECT_LT(z.z(), -0.5);
+    EXPECT_NEAR(g.width_m, 2.0 * radius, 0.01);
+  }
+  expectValidGrasps(grasps, tsdf, cfg, s.target_W);
+  // 30 deg steps: no admissible orientation for any pair.
+  EXPECT_TRUE(run(core::GraspFilterPoints::Reference, 12, "lying cylinder, reference, 12", &ref12).empty());
+  EXPECT_EQ(ref12.pairs, ref24.pairs);
+  EXPECT_EQ(ref12.pairs_evaluated, 0u);
+  // The contact centre rule: no pair's centre is high enough, whatever the approaches.
+  EXPECT_TRUE(run(core::GraspFilterPoints::ContactCentre, 12, "lying cylinder, contact centre, 12", &centre12).empty());
+  EXPECT_TRUE(run(core::GraspFilterPoints::ContactCentre, 24, "lying cylinder, contact centre, 24", &centre24).empty());
+  EXPECT_EQ(centre12.pairs, 0u);
+  EXPECT_EQ(centre24.pairs, 0u);
 }
 
 TEST(VoxelFilters, MatchScipyOnAnImpulse) {

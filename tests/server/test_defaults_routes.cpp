@@ -1,5 +1,5 @@
 // GET /api/defaults: the backend's parameter table with the server's own defaults (policy,
-// criterion) and the scene source's kinds; and its OpenAPI fragment.
+// criterion, preset) and the scene source's kinds; and its OpenAPI fragment.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -31,6 +31,7 @@ TEST(DefaultsRoutes, ServeTheBackendsTableWithTheRequestDefaultsAndSceneKinds) {
   EXPECT_EQ(d["judge"], backend["judge"]);
   EXPECT_EQ(d["default_policy"], EpisodeRequest{}.policy);
   EXPECT_EQ(d["default_criterion"], EpisodeRequest{}.criterion);
+  EXPECT_EQ(d["default_preset"], "robot");
   EXPECT_EQ(d["scene_kinds"], nlohmann::json({"simple", "complex"}));
   EXPECT_EQ(router.dispatch(get("/api/defaults/x"), "").status, 404);
 }
@@ -42,8 +43,12 @@ TEST(DefaultsRoutes, AreDocumentedWithTheirResponseSchema) {
   ASSERT_EQ(paths["/api/defaults"].size(), 1u);
   const auto& schema =
       paths["/api/defaults"]["get"]["responses"]["200"]["content"]["application/json"]["schema"];
-  for (const char* field : {"policies", "criteria", "judge", "default_policy", "scene_kinds"})
+  for (const char* field : {"policies", "criteria", "judge", "default_policy", "scene_kinds",
+                            "presets", "default_preset", "default_sweep_presets", "grasp_rules",
+                            "baseline_arms"})
     EXPECT_TRUE(schema["properties"].contains(field)) << field;
+  EXPECT_EQ(schema["properties"]["presets"]["items"]["required"],
+            nlohmann::json({"name", "description", "setups"}));
   const auto& parameter =
       schema["properties"]["judge"]["properties"]["params"]["items"]["required"];
   EXPECT_EQ(parameter, nlohmann::json({"path", "type", "default", "unit", "description"}));

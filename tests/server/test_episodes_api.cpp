@@ -182,7 +182,12 @@ TEST(EpisodesApi, BadRequestsAreJsonErrorsNamingTheField) {
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"point_m": [0, 0, 0], "min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]}})", 400, "target.point_m"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "params": 0.9})", 400, "params"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "params": [1]})", 400, "params"},
-                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "judge": "strict"})", 400, "judge"}}) {
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "judge": "strict"})", 400, "judge"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "preset": 1})", 400, "preset"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "grasp_rule": ["any"]})", 400, "grasp_rule"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "baseline_arms": null})", 400, "baseline_arms"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "exec_check": "on"})", 400, "exec_check"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "setup": {}})", 400, "setup"}}) {
     const auto r = s.post("/api/episodes", c.body);
     EXPECT_EQ(r.status, c.status) << c.body;
     const auto j = nlohmann::json::parse(r.body);
@@ -227,18 +232,69 @@ TEST(EpisodesApi, OverridesAndAPointTargetReachTheBackendAndAreStored) {
   EXPECT_EQ(plain_stored["target"], nlohmann::json::parse(R"({"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]})"));
 }
 
+// Without a preset the backend is asked for the server's default (robot, what serves a real
+// robot); a preset and the setup's overrides reach it as given, and the view's labels show the
+// preset asked for.
+TEST(EpisodesApi, ThePresetDefaultsToRobotAndItAndTheSetupsOverridesReachTheBackend) {
+  auto context = test::testContext();
+  HttpServer http(EpisodesServer::config(), makeApiRouter(context));
+  http.start();
+  const auto plain = request(http.port(), "POST", "/api/episodes",
+                             R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})");
+  ASSERT_EQ(plain.status, 201) << plain.body;
+  const auto plain_stored = context.episodes->log(idOf(plain)).request;
+  EXPECT_EQ(EpisodeRequest{}.preset, "robot");
+  EXPECT_EQ(plain_stored["preset"], "robot");
+  for (const char* field : {"grasp_rule", "baseline_arms", "exec_check"})
+    EXPECT_FALSE(plain_stored.contains(field)) << field;
+  EXPECT_EQ(nlohmann::json::parse(plain.body)["labels"]["preset"], "robot");
+
+  const auto chosen = request(http.port(), "POST", "/api/episodes", R"({
+      "scene": {"kind": "simple", "seed": 1}, "manual": true, "preset": "reference",
+      "grasp_rule": "side_only", "baseline_arms": "ranked", "exec_check": true})");
+  ASSERT_EQ(chosen.status, 201) << chosen.body;
+  const auto stored = context.episodes->log(idOf(chosen)).request;
+  EXPECT_EQ(stored["preset"], "reference");
+  EXPECT_EQ(stored["grasp_rule"], "side_only");
+  EXPECT_EQ(stored["baseline_arms"], "ranked");
+  EXPECT_EQ(stored["exec_check"], true);
+  const auto view = nlohmann::json::parse(request(http.port(), "GET", "/api/episodes/" + idOf(chosen)).body);
+  EXPECT_EQ(view["labels"]["preset"], "reference");
+}
+
+// The request body's OpenAPI schema documents the preset (its default the server's) and the
+// setup's overrides beside criterion.
+TEST(EpisodesApi, TheOpenApiDocumentDescribesThePresetAndTheSetupsOverrides) {
+  auto context = test::testContext();
+  HttpServer http(EpisodesServer::config(), makeApiRouter(context));
+  http.start();
+  const auto doc = nlohmann::json::parse(request(http.port(), "GET", "/api/openapi.json").body);
+  const auto& body = doc["paths"]["/api/episodes"]["post"]["requestBody"]["content"]["application/json"]["schema"];
+  const auto& p = body["properties"];
+  EXPECT_EQ(p["preset"]["enum"], nlohmann::json({"reference", "robot"}));
+  EXPECT_EQ(p["preset"]["default"], "robot");
+  EXPECT_EQ(p["grasp_rule"]["enum"], nlohmann::json({"any", "side_only", "actpermoma_side_only"}));
+  EXPECT_EQ(p["baseline_arms"]["enum"], nlohmann::json({"reference", "ranked"}));
+  EXPECT_EQ(p["exec_check"]["type"], "boolean");
+}
+
 TEST(EpisodeRequestJson, WritesEveryFieldOfARequest) {
   EpisodeRequest r;
   r.scene = {{"kind", "simple"}};
   r.policy = "naive";
   r.criterion = "physical";
+  r.preset = "reference";
+  r.grasp_rule = "any";
+  r.baseline_arms = "reference";
+  r.exec_check = false;
   r.seed = 5;
   r.params = {{"ig_weight", 1.5}};
   r.judge = {{"lift_m", 0.1}};
   r.target = TargetBox{{0, 0, 0}, {0.1, 0.2, 0.3}};
   EXPECT_EQ(toJson(r), nlohmann::json::parse(R"({"scene": {"kind": "simple"}, "policy": "naive",
-      "criterion": "physical", "seed": 5, "params": {"ig_weight": 1.5}, "judge": {"lift_m": 0.1},
-      "target": {"min_m": [0, 0, 0], "max_m": [0.1, 0.2, 0.3]}})"));
+      "criterion": "physical", "preset": "reference", "grasp_rule": "any",
+      "baseline_arms": "reference", "exec_check": false, "seed": 5, "params": {"ig_weight": 1.5},
+      "judge": {"lift_m": 0.1}, "target": {"min_m": [0, 0, 0], "max_m": [0.1, 0.2, 0.3]}})"));
   r.target = TargetPoint{{1, 2, 3}};
   EXPECT_EQ(toJson(r)["target"], nlohmann::json::parse(R"({"point_m": [1, 2, 3]})"));
 }

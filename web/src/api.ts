@@ -64,6 +64,10 @@ export interface EpisodeRequest {
   scene?: { kind: string; seed: number };
   policy: string;
   criterion?: string;
+  preset?: string;  // GET /api/defaults: presets, default_preset
+  grasp_rule?: string;
+  baseline_arms?: string;
+  exec_check?: boolean;
   seed?: number;
   manual?: boolean;
   params?: Record<string, unknown>;

@@ -56,7 +56,8 @@ nlohmann::json toJson(const RobotMotionConfig& c) {
 }
 
 nlohmann::json toJson(const GraspExecutionConfig& c) {
-  return {{"arm_planner", toJson(c.arm_planner)},
+  return {{"arm_candidates", toString(c.arm_candidates)},
+          {"arm_planner", toJson(c.arm_planner)},
           {"torso_ik", toJson(c.torso_ik)},
           {"arm_collision", toJson(c.arm_collision)},
           {"judge", toJson(c.judge)},
@@ -117,8 +118,7 @@ nlohmann::json toJson(const sim::SceneGenConfig& c) {
 }
 
 nlohmann::json toJson(const EpisodeRunnerConfig& c) {
-  return {{"max_views", c.max_views},
-          {"start_distance_m", c.start_distance_m},
+  return {{"start_distance_m", c.start_distance_m},
           {"back_off_m", c.back_off_m},
           {"arm_plan_budget_s", c.arm_plan_budget_s},
           {"scene", toJson(c.scene)},

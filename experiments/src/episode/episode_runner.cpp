@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "apm/experiments/build_commit.hpp"
+#include "apm/experiments/episode_json.hpp"
 #include "apm/experiments/episode_loop.hpp"
 #include "apm/experiments/first_view.hpp"
 #include "apm/experiments/judge_config_json.hpp"
@@ -80,13 +81,19 @@ void applyJudgeOverrides(const nlohmann::json& judge, sim::GraspJudgeConfig& con
   }
 }
 
-// The runner's configuration with this episode's view budget (the policy's, which params may
-// set), checked by the runner's own rule.
-EpisodeRunnerConfig withViewBudget(EpisodeRunnerConfig config, int max_views) {
-  config.max_views = max_views;
-  if (const auto err = config.validate(); !err.empty())
-    throw OverrideError("params.max_views", "params.max_views: " + err);
-  return config;
+// The view budget the policy was built with (the setup's, which params may set).
+int checkedViewBudget(int max_views) {
+  if (max_views < 1 || max_views > 1000)
+    throw OverrideError("params.max_views", "params.max_views: max_views must be in [1, 1000]");
+  return max_views;
+}
+
+// What an attempt's (arm, base yaw) candidates are: the authors' baselines take the left arm at
+// the base's own yaw unless the setup ranks them; ActPerMoMa always ranks by the map.
+ArmCandidates armCandidatesFor(const EpisodeSpec& spec) {
+  if (isActPerMoMaPolicy(spec.policy) || resolvedSetup(spec).baseline_arms == BaselineArms::Ranked)
+    return ArmCandidates::RankedByReachability;
+  return ArmCandidates::LeftArmOwnYawFirst;
 }
 
 }  // namespace
@@ -105,7 +112,6 @@ OverrideError OverrideError::fromReader(const std::string& message, const std::s
 
 std::string EpisodeRunnerConfig::validate() const {
   std::string err;
-  if (max_views < 1 || max_views > 1000) err += "max_views must be in [1, 1000]; ";
   if (!(start_distance_m >= 0.5 && start_distance_m <= 5.0))
     err += "start_distance_m must be in [0.5, 5]; ";
   if (!(back_off_m >= 0.0 && back_off_m <= 2.0)) err += "back_off_m must be in [0, 2]; ";
@@ -202,15 +208,19 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
   if (reachability_) reach = std::make_shared<robot::TiagoReachability>(reachability_);
   // Grasps count as executable only with an arm clear of what the robot observed.
   const auto exec = std::make_shared<robot::TiagoExecutability>(model_, reachability_);
-  s->built = makePolicy(spec, s->rough_W, reach, config_.max_views, exec, overrides.policy,
-                        config_.models_dir);
+  s->built = makePolicy(spec, s->rough_W, reach, exec, overrides.policy, config_.models_dir);
   s->spec.detector = s->built.detector;  // params.detector may choose another than the spec
-  const EpisodeRunnerConfig episode_config = withViewBudget(config_, s->built.max_views);
+  const int max_views = checkedViewBudget(s->built.max_views);
 
   SimRobotConfig robot_config = robotConfigOf(config_);
+  robot_config.grasp.arm_candidates = armCandidatesFor(spec);
   applyJudgeOverrides(overrides.judge, robot_config.grasp.judge);
+  nlohmann::json runner_json = toJson(config_);
+  runner_json["max_views"] = max_views;
   s->config_json = nlohmann::json{{"commit", buildCommit()},
-                                  {"runner", toJson(episode_config)},
+                                  {"preset", toString(spec.preset)},
+                                  {"setup", toJson(resolvedSetup(spec))},
+                                  {"runner", runner_json},
                                   {"camera", io::toJson(robot_config.camera)},
                                   {"motion", toJson(robot_config.motion)},
                                   {"grasp_execution", toJson(robot_config.grasp)},
@@ -222,7 +232,7 @@ std::unique_ptr<EpisodeSession> EpisodeRunner::open(
                                         robot_config);
   s->loop = std::make_unique<EpisodeLoop>(
       *s->robot, *s->built.policy, target_W,
-      EpisodeLoopConfig{episode_config.max_views, config_.back_off_m, spec.criterion});
+      EpisodeLoopConfig{max_views, config_.back_off_m, spec.criterion});
   s->busy_s = secondsSince(t_setup);
   return std::make_unique<EpisodeSession>(std::move(s));
 }

@@ -7,6 +7,8 @@
 #include <vector>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "apm/robot/arm_collision.hpp"
@@ -65,18 +67,32 @@ std::string describe(const Candidate& c, double torso_m) {
          " rad, torso " + std::to_string(torso_m) + " m";
 }
 
-// (arm, base yaw) pairs: the base turns in place to base_yaw_count yaws and the reachability map
-// orders them, best first (the policy's own yaw first on ties, then the right arm, the
-// reference's default); at most max_candidates, none the map rates unreachable.
-std::vector<Candidate> rankedCandidates(const robot::ReachabilityMap* reachability,
-                                        const core::Pose2& base, const Eigen::Isometry3d& T_W_T,
-                                        const GraspExecutionConfig& config) {
+// Offsets 0, +d, -d, +2d, ... of yaw k (d = 2 pi / count), so the base's own yaw comes first.
+core::Pose2 turnedInPlace(const core::Pose2& base, int k, int count) {
+  const int step = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
+  core::Pose2 b = base;
+  b.yaw_rad = core::wrapAngle(base.yaw_rad + step * 2.0 * std::numbers::pi / count);
+  return b;
+}
+
+// The authors' baselines: the left arm at every yaw, the base's own first. Their IK over base yaw
+// and arm starts at one yaw and restarts from random configurations, the yaw included, so every
+// yaw is tried in the end.
+std::vector<Candidate> leftArmOwnYawFirst(const core::Pose2& base, const GraspExecutionConfig& config) {
+  std::vector<Candidate> candidates;
+  for (int k = 0; k < config.base_yaw_count; ++k)
+    candidates.push_back({robot::Arm::Left, turnedInPlace(base, k, config.base_yaw_count), 0.0});
+  return candidates;
+}
+
+// The map orders both arms x the yaws, best first (the policy's own yaw first on ties, then the
+// right arm), none the map rates unreachable; at most max_candidates.
+std::vector<Candidate> rankedByReachability(const robot::ReachabilityMap* reachability,
+                                            const core::Pose2& base, const Eigen::Isometry3d& T_W_T,
+                                            const GraspExecutionConfig& config) {
   std::vector<Candidate> candidates;
   for (int k = 0; k < config.base_yaw_count; ++k) {
-    // Offsets 0, +d, -d, +2d, ... so the policy's yaw comes first.
-    const int step = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
-    core::Pose2 b = base;
-    b.yaw_rad = core::wrapAngle(base.yaw_rad + step * 2.0 * std::numbers::pi / config.base_yaw_count);
+    const core::Pose2 b = turnedInPlace(base, k, config.base_yaw_count);
     for (const robot::Arm arm : {robot::Arm::Right, robot::Arm::Left}) {
       const double score = reachability ? reachability->query(arm, T_W_T, b) : 0.0;
       if (reachability && !(score > 0.0)) continue;
@@ -88,6 +104,18 @@ std::vector<Candidate> rankedCandidates(const robot::ReachabilityMap* reachabili
   if (static_cast<int>(candidates.size()) > config.max_candidates)
     candidates.resize(static_cast<std::size_t>(config.max_candidates));
   return candidates;
+}
+
+// (arm, base yaw) pairs as config.arm_candidates says. A grasp the map rates unreachable from
+// every yaw is still tried as the authors' IK tries it (left arm, seeded at the base's yaw): the
+// map is a sampled approximation, the IK decides.
+std::vector<Candidate> armCandidates(const robot::ReachabilityMap* reachability,
+                                     const core::Pose2& base, const Eigen::Isometry3d& T_W_T,
+                                     const GraspExecutionConfig& config) {
+  if (config.arm_candidates == ArmCandidates::LeftArmOwnYawFirst)
+    return leftArmOwnYawFirst(base, config);
+  std::vector<Candidate> ranked = rankedByReachability(reachability, base, T_W_T, config);
+  return ranked.empty() ? leftArmOwnYawFirst(base, config) : ranked;
 }
 
 // The reference's arm placement: IK at the fixed torso, no collision model. Empty when no
@@ -153,6 +181,21 @@ core::GraspVerdict verdictOf(const std::string& who, const sim::GraspJudgeResult
 }
 }  // namespace
 
+const char* toString(ArmCandidates candidates) {
+  switch (candidates) {
+    case ArmCandidates::RankedByReachability: return "ranked_by_reachability";
+    case ArmCandidates::LeftArmOwnYawFirst: return "left_arm_own_yaw_first";
+  }
+  return "unknown";
+}
+
+ArmCandidates armCandidatesFromString(const std::string& name) {
+  for (const ArmCandidates c : {ArmCandidates::RankedByReachability, ArmCandidates::LeftArmOwnYawFirst})
+    if (name == toString(c)) return c;
+  throw std::invalid_argument("unknown arm_candidates '" + name +
+                              "' (known: ranked_by_reachability, left_arm_own_yaw_first)");
+}
+
 std::string GraspExecutionConfig::validate() const {
   std::string err;
   if (const auto e = arm_planner.validate(); !e.empty()) err += "arm_planner: " + e;
@@ -180,14 +223,8 @@ core::GraspReport executeGrasp(const std::shared_ptr<const robot::TiagoModel>& m
   Eigen::Isometry3d T_W_T = grasp.T_W_G;  // TIAGo grasping frame: x = approach
   T_W_T.linear() = grasp.T_W_G.linear() * robot::tiagoFromVgnGraspRotation();
 
-  const std::vector<Candidate> candidates = rankedCandidates(reachability, base, T_W_T, config);
+  const std::vector<Candidate> candidates = armCandidates(reachability, base, T_W_T, config);
   core::GraspReport result;
-  if (candidates.empty()) {
-    result.physical = {core::GraspOutcome::NoIk,
-                       "no IK: the reachability map rates the grasp unreachable from every base yaw"};
-    result.reference = result.physical;
-    return result;
-  }
   const std::optional<std::string> placed =
       referenceArmPlacement(*model, candidates, T_W_T, rng, config);
   result.reference = {core::GraspOutcome::NoIk,

@@ -1,7 +1,8 @@
 #pragma once
 // Executes a policy's Grasp in the simulator and scores it by both success criteria.
-// (arm, base yaw) candidates are ordered by the reachability map (the base turns in place, as the
-// reference solves IK over arm and base yaw). Then:
+// (arm, base yaw) candidates (the base turns in place, as the reference solves IK over arm and base
+// yaw) come either ordered by the reachability map (ActPerMoMa's machinery) or as the authors'
+// baselines take them (left arm, the base's own yaw first, no map). Then:
 //  - physical (ours): IK with the torso free to find the torso height (then the highest torso),
 //    OMPL + FCL arm motion from the home configuration to the pre-grasp (5 cm back) and on to the
 //    grasp against the simulator's true geometry (the target excluded: the gripper closes on it),
@@ -9,6 +10,7 @@
 //  - reference (the authors'): IK at the reference torso height without any collision check, the
 //    arm teleported there, fingers closed, 5 cm lift, success if the fingers did not close fully.
 // Both read one Bullet simulation of the grasp (the gripper is placed at the grasp pose either way).
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -28,7 +30,23 @@
 
 namespace apm::experiments {
 
+// Which (arm, base yaw) pairs an attempt tries, in order.
+enum class ArmCandidates : std::uint8_t {
+  // Both arms x base_yaw_count yaws, best reachability first; none the map rates unreachable
+  // (a grasp it rates unreachable from every yaw is tried as LeftArmOwnYawFirst: the IK decides).
+  RankedByReachability,
+  // The authors' baselines: the left arm alone at every one of the base_yaw_count yaws, the base's
+  // own first (offsets 0, +d, -d, +2d, ... with d = 2 pi / base_yaw_count: their IK over base yaw
+  // and arm restarts from random yaws), the reachability map not consulted.
+  LeftArmOwnYawFirst,
+};
+// "ranked_by_reachability", "left_arm_own_yaw_first".
+[[nodiscard]] const char* toString(ArmCandidates candidates);
+// Throws std::invalid_argument naming the string if unknown.
+[[nodiscard]] ArmCandidates armCandidatesFromString(const std::string& name);
+
 struct GraspExecutionConfig {
+  ArmCandidates arm_candidates = ArmCandidates::RankedByReachability;
   robot::ArmPlannerConfig arm_planner;  // RRTConnect budget, pre-grasp offset 0.05 m, IK
   robot::IkConfig torso_ik;             // IK over torso + arm, to choose the torso height
   // The robot model's default capsules (0.055 m + 0.01 m padding) are sized for free-space

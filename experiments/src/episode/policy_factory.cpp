@@ -37,14 +37,12 @@ struct PolicyConfigs {
   core::AntipodalGraspDetectorConfig detector;
   GraspDetectorKind kind = GraspDetectorKind::Geometric;
   std::optional<VgnChoice> vgn;  // set when kind is Vgn
+  EpisodeSetup setup;            // what the configs were made for
 };
 
 const std::string kFixedForSeed = "fixed so that the same seed gives the same episode";
 
-bool isActPerMoMa(const std::string& policy) {
-  return policy == "actpermoma" || policy == "actpermoma_ig_only" ||
-         policy == "actpermoma_no_weights";
-}
+bool isActPerMoMa(const std::string& policy) { return isActPerMoMaPolicy(policy); }
 
 // Bit-for-bit reruns: A* stops on its expansion budget only, never on the wall clock.
 void makeDeterministic(core::GridAStarConfig& astar) { astar.max_time_per_goal_s = 0.0; }
@@ -79,13 +77,27 @@ void applyPlannerOverrides(const PolicyOverrides& o, core::ActPerMoMaConfig& c) 
   }
 }
 
-// The defaults, the view budget, the deterministic settings and the spec's overrides.
-PolicyConfigs specConfigs(const EpisodeSpec& spec, int max_views) {
+// The setup's grasp rule: the policy drops top grasps after detection (before the stability
+// check, as the authors' ActPerMoMa) or, when the setup says so, inside the detector (before its
+// non-maximum suppression; the learnt detector takes the rule from the geometric config).
+void applyGraspRule(const EpisodeSetup& setup, const std::string& policy,
+                    core::PerceptionConfig& perception, core::AntipodalGraspDetectorConfig& detector) {
+  const bool drops = dropsTopGrasps(setup.grasp_rule, policy);
+  perception.top_grasp_max_angle_rad = drops ? kTopGraspAngleFromDownRad : 0.0;
+  detector.reject_top_grasps = drops && setup.top_grasps_dropped_in_detector;
+  if (detector.reject_top_grasps) detector.top_grasp_min_down_z = std::cos(kTopGraspAngleFromDownRad);
+}
+
+// The defaults, the setup (view budget, grasp rule, executability check), the deterministic
+// settings and the spec's overrides.
+PolicyConfigs specConfigs(const EpisodeSpec& spec, const EpisodeSetup& setup) {
   PolicyConfigs out;
+  out.setup = setup;
   const auto common = [&](auto& c) {
-    c.max_views = max_views;
+    c.max_views = setup.max_views;
     makeDeterministic(c.astar);
     applyPerceptionOverrides(spec.overrides, c.perception, out.detector);
+    applyGraspRule(setup, spec.policy, c.perception, out.detector);
   };
   if (spec.policy == "naive") {
     rejectPlannerOverrides(spec);
@@ -110,6 +122,10 @@ PolicyConfigs specConfigs(const EpisodeSpec& spec, int max_views) {
     c.ig.num_threads = 1;
     c.ig_only = spec.policy == "actpermoma_ig_only";
     c.no_weights = spec.policy == "actpermoma_no_weights";
+    // Without our executability check the policy is the authors': J_exec from the map alone and
+    // their arm activation.
+    c.exec_check.enabled = setup.exec_check;
+    c.activate_on_any_reach = !setup.exec_check;
     applyPlannerOverrides(spec.overrides, c);
     if (const auto e = c.validate(); !e.empty())
       throw std::invalid_argument("policy '" + spec.policy + "': " + e);
@@ -193,17 +209,18 @@ core::VgnGraspDetectorConfig vgnFromGeometric(const core::AntipodalGraspDetector
   v.max_approach_up_z = g.max_approach_up_z;
   v.reject_top_grasps = g.reject_top_grasps;
   v.top_grasp_min_down_z = g.top_grasp_min_down_z;
+  v.filter_points = g.filter_points;
   return v;
 }
 
-// ActPerMoMa drops top grasps after detection. VGN predicts one grasp per voxel, on a pile mostly
-// from above, so its NMS would let a top grasp suppress the side grasps beside it: the learnt
-// detector drops them itself, before its NMS (the same angle; the policy's filter then finds none).
-void rejectTopGraspsInDetector(const PolicyConfig& policy, core::VgnGraspDetectorConfig& v) {
-  const auto* a = std::get_if<core::ActPerMoMaConfig>(&policy);
-  if (!a || !(a->top_grasp_max_angle_rad > 0.0)) return;
-  v.reject_top_grasps = true;
-  v.top_grasp_min_down_z = std::cos(a->top_grasp_max_angle_rad);
+// VGN's devel branch, which the authors install: Gaussian sigma 1, every local maximum of a size-3
+// window above q_th, no width filter, and the policy's filters after the selection.
+void useReferencePostprocess(core::VgnGraspDetectorConfig& v) {
+  v.postprocess.quality_sigma_voxels = 1.0;
+  v.postprocess.nms_window_voxels = 3;
+  v.postprocess.min_width_voxels = 0.0;
+  v.postprocess.max_width_voxels = static_cast<double>(core::kVgnResolution);
+  v.filter_before_selection = false;
 }
 
 std::string stringField(const nlohmann::json& object, const char* key, const std::string& path) {
@@ -246,7 +263,7 @@ VgnChoice vgnChoiceOf(const PolicyConfigs& c, const nlohmann::json* params,
   const std::string ctx = "params.vgn_detector";
   VgnChoice v;
   v.config = vgnFromGeometric(c.detector);
-  rejectTopGraspsInDetector(c.policy, v.config);
+  if (c.setup.vgn_reference_postprocess) useReferencePostprocess(v.config);
   v.network.num_threads = 1;
   std::pair<std::string, std::string> given;
   if (params) given = readVgnParams(*params, v);
@@ -268,9 +285,9 @@ VgnChoice vgnChoiceOf(const PolicyConfigs& c, const nlohmann::json* params,
   return v;
 }
 
-PolicyConfigs configsFor(const EpisodeSpec& spec, int max_views, const nlohmann::json& params,
+PolicyConfigs configsFor(const EpisodeSpec& spec, const nlohmann::json& params,
                          const std::filesystem::path& models_dir) {
-  PolicyConfigs c = specConfigs(spec, max_views);
+  PolicyConfigs c = specConfigs(spec, resolvedSetup(spec));
   const bool none = params.is_null() || (params.is_object() && params.empty());
   if (!none && !params.is_object()) throw OverrideError("params", "params must be an object");
   c.kind = none ? spec.detector : detectorOf(spec, params);
@@ -313,7 +330,11 @@ std::vector<FixedSetting> fixedPolicySettings(const std::string& policy) {
 nlohmann::json defaultPolicyConfig(const std::string& policy, const EpisodeRunnerConfig& config) {
   EpisodeSpec spec;
   spec.policy = policy;
-  return policyConfigJson(spec, config.max_views, {}, config.models_dir);
+  return defaultPolicyConfig(spec, config);
+}
+
+nlohmann::json defaultPolicyConfig(const EpisodeSpec& spec, const EpisodeRunnerConfig& config) {
+  return policyConfigJson(spec, {}, config.models_dir);
 }
 
 nlohmann::json defaultVgnDetectorJson(const std::filesystem::path& models_dir) {
@@ -326,17 +347,16 @@ nlohmann::json defaultVgnDetectorJson(const std::filesystem::path& models_dir) {
   return j;
 }
 
-nlohmann::json policyConfigJson(const EpisodeSpec& spec, int max_views,
-                                const nlohmann::json& params,
+nlohmann::json policyConfigJson(const EpisodeSpec& spec, const nlohmann::json& params,
                                 const std::filesystem::path& models_dir) {
-  return configJson(configsFor(spec, max_views, params, models_dir));
+  return configJson(configsFor(spec, params, models_dir));
 }
 
 BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W,
-                       std::shared_ptr<const core::ReachabilitySource> reach, int max_views,
+                       std::shared_ptr<const core::ReachabilitySource> reach,
                        std::shared_ptr<const core::GraspExecutability> exec,
                        const nlohmann::json& params, const std::filesystem::path& models_dir) {
-  const PolicyConfigs c = configsFor(spec, max_views, params, models_dir);
+  const PolicyConfigs c = configsFor(spec, params, models_dir);
   if (const auto e = c.detector.validate(); !e.empty())
     throw std::invalid_argument("grasp detector: " + e);
   std::shared_ptr<const core::GraspDetector> detector;

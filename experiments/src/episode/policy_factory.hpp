@@ -33,20 +33,22 @@ namespace apm::experiments {
 struct BuiltPolicy {
   std::unique_ptr<core::Policy> policy;
   nlohmann::json config;  // the policy's full configuration as it runs
-  int max_views = 30;     // its view budget (the runner's unless params set it)
+  int max_views = 30;     // its view budget (the setup's unless params set it)
   GraspDetectorKind detector = GraspDetectorKind::Geometric;  // the one it runs
 };
 
 // The policy's configuration JSON as makePolicy builds it (policy config, "grasp_detector": the
 // geometric detector's, "detector": the one that runs, "vgn_detector": the learnt one's when it
-// runs): defaults, max_views, the deterministic settings, the spec's overrides, then `params`
+// runs): defaults, the spec's setup (episode_setup.hpp: view budget, grasp rule, executability
+// check, the learnt detector's post-processing), the deterministic settings, the spec's
+// overrides, then `params`
 // read over it (nested as that JSON, fields left out keep their value). Throws OverrideError
 // naming "params.<path>" for a params field that is unknown, of the wrong type, fixed
 // (fixedPolicyFields) or out of the config's validate(), a weights file that is missing or
 // broken ("params.vgn_detector.weights"); std::invalid_argument for an unknown policy or a spec
 // override out of range. With detector vgn it loads the network (shared, see
 // vgn_network_cache.hpp).
-[[nodiscard]] nlohmann::json policyConfigJson(const EpisodeSpec& spec, int max_views,
+[[nodiscard]] nlohmann::json policyConfigJson(const EpisodeSpec& spec,
                                               const nlohmann::json& params = {},
                                               const std::filesystem::path& models_dir = {});
 
@@ -54,7 +56,6 @@ struct BuiltPolicy {
 // (null: none).
 [[nodiscard]] BuiltPolicy makePolicy(const EpisodeSpec& spec, const core::Aabb& rough_target_W,
                                      std::shared_ptr<const core::ReachabilitySource> reach,
-                                     int max_views,
                                      std::shared_ptr<const core::GraspExecutability> exec = nullptr,
                                      const nlohmann::json& params = {},
                                      const std::filesystem::path& models_dir = {});

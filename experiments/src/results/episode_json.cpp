@@ -30,7 +30,7 @@ sim::SceneKind readSceneKind(const Value& v) {
     return sim::sceneKindFromName(name);
   } catch (const std::invalid_argument&) {
     v.fail(ErrorKind::OutOfRange,
-           "unknown scene kind '" + name + "' (known: simple, complex, complex_hard)");
+           "unknown scene kind '" + name + "' (known: simple, complex, complex_hard, complex_occluded)");
   }
 }
 
@@ -54,7 +54,20 @@ json toJson(const PolicyOverrides& o) {
   if (o.stable_window) j["stable_window"] = *o.stable_window;
   if (o.ig_weight) j["ig_weight"] = *o.ig_weight;
   if (o.momentum) j["momentum"] = *o.momentum;
+  if (o.max_views) j["max_views"] = *o.max_views;
+  if (o.grasp_rule) j["grasp_rule"] = toString(*o.grasp_rule);
+  if (o.baseline_arms) j["baseline_arms"] = toString(*o.baseline_arms);
+  if (o.exec_check) j["exec_check"] = *o.exec_check;
   return j;
+}
+
+json toJson(const EpisodeSetup& s) {
+  return json{{"grasp_rule", toString(s.grasp_rule)},
+              {"baseline_arms", toString(s.baseline_arms)},
+              {"exec_check", s.exec_check},
+              {"max_views", s.max_views},
+              {"top_grasps_dropped_in_detector", s.top_grasps_dropped_in_detector},
+              {"vgn_reference_postprocess", s.vgn_reference_postprocess}};
 }
 
 json toJson(const EpisodeSpec& s) {
@@ -65,7 +78,8 @@ json toJson(const EpisodeSpec& s) {
               {"seed", s.seed},
               {"overrides", toJson(s.overrides)},
               {"criterion", toString(s.criterion)},
-              {"detector", toString(s.detector)}};
+              {"detector", toString(s.detector)},
+              {"preset", toString(s.preset)}};
 }
 
 json toJson(const GraspAttempt& a) {
@@ -101,18 +115,23 @@ json toJson(const EpisodeResult& r) {
 
 PolicyOverrides policyOverridesFromJson(const json& j, const std::string& context) {
   FieldReader r(j, context);
-  r.only({"quality_threshold", "stable_window", "ig_weight", "momentum"});
+  r.only({"quality_threshold", "stable_window", "ig_weight", "momentum", "max_views", "grasp_rule",
+          "baseline_arms", "exec_check"});
   PolicyOverrides o;
   if (const auto v = r.optional("quality_threshold")) o.quality_threshold = v->number();
   if (const auto v = r.optional("stable_window")) o.stable_window = v->int32();
   if (const auto v = r.optional("ig_weight")) o.ig_weight = v->number();
   if (const auto v = r.optional("momentum")) o.momentum = v->number();
+  if (const auto v = r.optional("max_views")) o.max_views = v->int32();
+  if (const auto v = r.optional("grasp_rule")) o.grasp_rule = named(*v, graspRuleFromString);
+  if (const auto v = r.optional("baseline_arms")) o.baseline_arms = named(*v, baselineArmsFromString);
+  if (const auto v = r.optional("exec_check")) o.exec_check = v->boolean();
   return o;
 }
 
 EpisodeSpec episodeSpecFromJson(const json& j, const std::string& context) {
   FieldReader r(j, context);
-  r.only({"policy", "scene_kind", "seed", "overrides", "criterion", "detector"});
+  r.only({"policy", "scene_kind", "seed", "overrides", "criterion", "detector", "preset"});
   EpisodeSpec s;
   const Value policy = r.required("policy");
   s.policy = policy.string();
@@ -122,6 +141,7 @@ EpisodeSpec episodeSpecFromJson(const json& j, const std::string& context) {
   if (const auto v = r.optional("overrides")) s.overrides = policyOverridesFromJson(v->raw(), v->path());
   if (const auto v = r.optional("criterion")) s.criterion = named(*v, successCriterionFromString);
   if (const auto v = r.optional("detector")) s.detector = named(*v, graspDetectorFromString);
+  if (const auto v = r.optional("preset")) s.preset = named(*v, presetFromString);
   r.validateAt(validateEpisodeSpec(s));
   return s;
 }

@@ -130,7 +130,25 @@ std::string validateEpisodeSpec(const EpisodeSpec& spec) {
     return "overrides.ig_weight: must be finite and >= 0";
   if (o.momentum && !finiteAtLeastZero(*o.momentum))
     return "overrides.momentum: must be finite and >= 0";
+  if (o.max_views && !(*o.max_views >= 1 && *o.max_views <= 1000))
+    return "overrides.max_views: must be in [1, 1000]";
+  if (o.grasp_rule && static_cast<std::size_t>(*o.grasp_rule) >= graspRuleNames().size())
+    return "overrides.grasp_rule: value out of range";
+  if (o.baseline_arms && static_cast<std::size_t>(*o.baseline_arms) >= baselineArmsNames().size())
+    return "overrides.baseline_arms: value out of range";
+  if (static_cast<std::size_t>(spec.preset) >= presetNames().size())
+    return "preset: value out of range";
   return {};
+}
+
+EpisodeSetup resolvedSetup(const EpisodeSpec& spec) {
+  EpisodeSetup s = presetSetup(spec.preset, spec.scene_kind);
+  const PolicyOverrides& o = spec.overrides;
+  if (o.max_views) s.max_views = *o.max_views;
+  if (o.grasp_rule) s.grasp_rule = *o.grasp_rule;
+  if (o.baseline_arms) s.baseline_arms = *o.baseline_arms;
+  if (o.exec_check) s.exec_check = *o.exec_check;
+  return s;
 }
 
 std::string cellLabel(const EpisodeSpec& spec) {
@@ -140,6 +158,11 @@ std::string cellLabel(const EpisodeSpec& spec) {
   if (o.stable_window) label += " n_stab=" + std::to_string(*o.stable_window);
   if (o.ig_weight) label += " w_ig=" + shortestDecimal(*o.ig_weight);
   if (o.momentum) label += " momentum=" + shortestDecimal(*o.momentum);
+  if (o.max_views) label += " views=" + std::to_string(*o.max_views);
+  if (o.grasp_rule) label += std::string(" rule=") + toString(*o.grasp_rule);
+  if (o.baseline_arms) label += std::string(" arms=") + toString(*o.baseline_arms);
+  if (o.exec_check) label += std::string(" exec_check=") + (*o.exec_check ? "on" : "off");
+  if (spec.preset == Preset::Robot) label += " robot";
   if (spec.criterion == SuccessCriterion::Physical) label += " physical";
   if (spec.detector == GraspDetectorKind::Vgn) label += " vgn";
   return label;

@@ -41,6 +41,7 @@ const char* sceneSectionTitle(sim::SceneKind kind) {
     case sim::SceneKind::Simple: return "Simple scenes";
     case sim::SceneKind::Complex: return "Complex scenes";
     case sim::SceneKind::ComplexHard: return "Complex scenes (hard grasps)";
+    case sim::SceneKind::ComplexOccluded: return "Complex scenes (occluded target)";
   }
   return "Other scenes";
 }

@@ -15,23 +15,27 @@ namespace apm::experiments {
 namespace {
 
 // Column order of the table; reads and the schema check use the same list.
-constexpr std::array<const char*, 24> kColumns{
+constexpr std::array<const char*, 29> kColumns{
     "id",           "sweep_key",      "cell_label",   "policy",       "scene_kind",
     "seed",         "quality_threshold", "stable_window", "ig_weight", "momentum",
     "outcome",      "detail",         "views",        "base_distance_m", "steps",
     "grasp_attempts", "grasp_quality", "plan_ms_mean", "plan_ms_max",  "wall_s",
-    "criterion",    "attempts_json",  "config_json",  "detector"};
+    "criterion",    "attempts_json",  "config_json",  "detector",     "preset",
+    "max_views",    "grasp_rule",     "baseline_arms", "exec_check"};
+// Versions 2 (after its upgrade to 3) and 3 had the first 24.
+constexpr std::size_t kVersion3Columns = 24;
 
 // grasp_attempts and grasp_quality (the last attempt's) repeat what attempts_json holds, for
 // queries by hand. Overrides are NULL when unset (the policy's default). Seeds are stored as the int64 with the
 // same bits (SQLite has no unsigned type); the CHECKs keep strings the code can read back.
 constexpr const char* kCreateSql = R"sql(
-CREATE TABLE episodes (
+CREATE TABLE %TABLE% (
   id                INTEGER PRIMARY KEY,
   sweep_key         TEXT    NOT NULL,
   cell_label        TEXT    NOT NULL,
   policy            TEXT    NOT NULL,
-  scene_kind        TEXT    NOT NULL CHECK (scene_kind IN ('simple', 'complex', 'complex_hard')),
+  scene_kind        TEXT    NOT NULL CHECK (scene_kind IN ('simple', 'complex', 'complex_hard',
+                                                            'complex_occluded')),
   seed              INTEGER NOT NULL,
   quality_threshold REAL,
   stable_window     INTEGER,
@@ -52,9 +56,20 @@ CREATE TABLE episodes (
   attempts_json     TEXT    NOT NULL,
   config_json       TEXT    NOT NULL,
   detector          TEXT    NOT NULL DEFAULT 'geometric' CHECK (detector IN ('geometric', 'vgn')),
+  preset            TEXT    NOT NULL CHECK (preset IN ('reference', 'robot')),
+  max_views         INTEGER,
+  grasp_rule        TEXT    CHECK (grasp_rule IN ('any', 'side_only', 'actpermoma_side_only')),
+  baseline_arms     TEXT    CHECK (baseline_arms IN ('reference', 'ranked')),
+  exec_check        INTEGER CHECK (exec_check IN (0, 1)),
   UNIQUE (cell_label, scene_kind, seed)
 );
 )sql";
+
+std::string createSql(const std::string& table) {
+  std::string sql = kCreateSql;
+  sql.replace(sql.find("%TABLE%"), 7, table);
+  return sql;
+}
 
 // Version 2 had no detector column: every episode of it ran the geometric detector.
 constexpr const char* kUpgradeFrom2Sql = R"sql(
@@ -109,22 +124,74 @@ std::int64_t singleInt(sqlite3* db, const std::string& sql, const std::string& c
 }
 
 // Only called on files that already carry our user_version: anything else is someone's data.
-void checkColumns(sqlite3* db, const std::string& ctx) {
+// `count`: the columns of that version (the first ones of kColumns).
+void checkColumns(sqlite3* db, const std::string& ctx, std::size_t count, std::int64_t version) {
   Statement st(db, "PRAGMA table_info(episodes)", ctx);
   std::vector<std::string> names;
   while (sqlite3_step(st.get()) == SQLITE_ROW) names.push_back(st.text(1));
   if (names.empty()) throw std::runtime_error(ctx + ": has no 'episodes' table");
-  if (names.size() != kColumns.size() || !std::equal(names.begin(), names.end(), kColumns.begin()))
+  if (names.size() != count || !std::equal(names.begin(), names.end(), kColumns.begin()))
     throw std::runtime_error(ctx + ": the 'episodes' table has other columns than schema version " +
-                             std::to_string(ResultStore::kSchemaVersion));
+                             std::to_string(version));
+}
+
+void bindResult(Statement& st, const EpisodeResult& r, const std::string& sweep_key);
+EpisodeResult readRow(const Statement& st, const std::string& ctx, bool with_setup);
+
+// Versions 2 and 3 ran one setup, written out as overrides of the reference preset: their
+// complex_hard was the occluder scene; ActPerMoMa alone refused top grasps; the baselines took
+// arm and yaw from the reachability map; ActPerMoMa checked executability; 30 views.
+void asVersion4(EpisodeSpec& spec) {
+  if (spec.scene_kind == sim::SceneKind::ComplexHard) spec.scene_kind = sim::SceneKind::ComplexOccluded;
+  PolicyOverrides& o = spec.overrides;
+  o.grasp_rule = GraspRule::ActPerMoMaSideOnly;
+  if (isActPerMoMaPolicy(spec.policy))
+    o.exec_check = true;
+  else
+    o.baseline_arms = BaselineArms::Ranked;
+  if (presetSetup(spec.preset, spec.scene_kind).max_views != 30) o.max_views = 30;
+}
+
+std::string columnList(std::size_t count) {
+  std::string out;
+  for (std::size_t c = 0; c < count; ++c) out += (c ? ", " : "") + std::string(kColumns[c]);
+  return out;
+}
+
+// Rebuilds the table in version 4's schema (a CHECK cannot be altered in place): every row read
+// as the old version wrote it, its spec as asVersion4 says, written again with its sweep key.
+void rebuildAsVersion4(sqlite3* db, const std::string& ctx) {
+  exec(db, createSql("episodes_v4").c_str(), ctx);
+  Statement read(db, "SELECT " + columnList(kVersion3Columns) + " FROM episodes ORDER BY id", ctx);
+  std::string insert = "INSERT INTO episodes_v4 (" + columnList(kColumns.size()).substr(4) +
+                       ") VALUES (?";
+  for (std::size_t c = 2; c < kColumns.size(); ++c) insert += ", ?";
+  Statement write(db, insert + ")", ctx);
+  int rc = SQLITE_ROW;
+  while ((rc = sqlite3_step(read.get())) == SQLITE_ROW) {
+    EpisodeResult r = readRow(read, ctx, false);
+    asVersion4(r.spec);
+    sqlite3_reset(write.get());
+    sqlite3_clear_bindings(write.get());
+    bindResult(write, r, read.text(1));
+    if (sqlite3_step(write.get()) != SQLITE_DONE)
+      throw std::runtime_error(ctx + ": upgrading row " +
+                               std::to_string(sqlite3_column_int64(read.get(), 0)) + ": " +
+                               sqlite3_errmsg(db));
+  }
+  if (rc != SQLITE_DONE) throw std::runtime_error(ctx + ": " + sqlite3_errmsg(db));
+  exec(db, "DROP TABLE episodes", ctx);
+  exec(db, "ALTER TABLE episodes_v4 RENAME TO episodes", ctx);
 }
 
 // In one transaction, unless another writer upgraded it first.
-void upgradeFrom2(sqlite3* db, const std::string& ctx) {
+void upgrade(sqlite3* db, const std::string& ctx) {
   exec(db, "BEGIN IMMEDIATE", ctx);
   try {
-    if (singleInt(db, "PRAGMA user_version", ctx) == 2) {
-      exec(db, kUpgradeFrom2Sql, ctx + ": upgrading schema version 2");
+    const std::int64_t version = singleInt(db, "PRAGMA user_version", ctx);
+    if (version == 2) exec(db, kUpgradeFrom2Sql, ctx + ": upgrading schema version 2");
+    if (version == 2 || version == 3) {
+      rebuildAsVersion4(db, ctx + ": upgrading schema version " + std::to_string(version));
       exec(db, ("PRAGMA user_version = " + std::to_string(ResultStore::kSchemaVersion)).c_str(), ctx);
     }
     exec(db, "COMMIT", ctx);
@@ -160,6 +227,11 @@ void bindResult(Statement& st, const EpisodeResult& r, const std::string& sweep_
   st.bindText(++i, toJson(r.attempts).dump());
   st.bindText(++i, r.config_json);
   st.bindText(++i, toString(r.spec.detector));
+  st.bindText(++i, toString(r.spec.preset));
+  o.max_views ? st.bindInt(++i, *o.max_views) : st.bindNull(++i);
+  o.grasp_rule ? st.bindText(++i, toString(*o.grasp_rule)) : st.bindNull(++i);
+  o.baseline_arms ? st.bindText(++i, toString(*o.baseline_arms)) : st.bindNull(++i);
+  o.exec_check ? st.bindInt(++i, *o.exec_check ? 1 : 0) : st.bindNull(++i);
 }
 
 int toInt(std::int64_t v, const std::string& ctx, const char* column) {
@@ -168,8 +240,19 @@ int toInt(std::int64_t v, const std::string& ctx, const char* column) {
   return static_cast<int>(v);
 }
 
-// Column indices follow kColumns.
-EpisodeResult readRow(const Statement& st, const std::string& ctx) {
+// The setup columns (24 on): preset and the setup's overrides.
+void readSetup(const Statement& st, EpisodeSpec& spec) {
+  sqlite3_stmt* s = st.get();
+  spec.preset = presetFromString(st.text(24));
+  PolicyOverrides& o = spec.overrides;
+  if (!st.isNull(25)) o.max_views = static_cast<int>(sqlite3_column_int64(s, 25));
+  if (!st.isNull(26)) o.grasp_rule = graspRuleFromString(st.text(26));
+  if (!st.isNull(27)) o.baseline_arms = baselineArmsFromString(st.text(27));
+  if (!st.isNull(28)) o.exec_check = sqlite3_column_int64(s, 28) != 0;
+}
+
+// Column indices follow kColumns; with_setup: the row has the setup columns (version 4).
+EpisodeResult readRow(const Statement& st, const std::string& ctx, bool with_setup) {
   sqlite3_stmt* s = st.get();
   EpisodeResult r;
   r.spec.policy = st.text(3);
@@ -179,6 +262,7 @@ EpisodeResult readRow(const Statement& st, const std::string& ctx) {
     r.spec.criterion = successCriterionFromString(st.text(20));
     r.spec.detector = graspDetectorFromString(st.text(23));
     r.attempts = graspAttemptsFromJson(apm::json::parse(st.text(21), "attempts_json"));
+    if (with_setup) readSetup(st, r.spec);
   } catch (const std::exception& e) {
     throw std::runtime_error(ctx + ": row " + std::to_string(sqlite3_column_int64(s, 0)) + ": " +
                              e.what());
@@ -238,7 +322,7 @@ ResultStore::ResultStore(const std::filesystem::path& path, Open mode) : path_(p
           throw std::runtime_error(ctx + ": a SQLite database of another program (user_version 0, " +
                                    std::to_string(objects) + " schema objects)");
         if (v == 0) {
-          exec(db_, kCreateSql, ctx);
+          exec(db_, createSql("episodes").c_str(), ctx);
           exec(db_, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str(), ctx);
         }
         exec(db_, "COMMIT", ctx);
@@ -246,13 +330,14 @@ ResultStore::ResultStore(const std::filesystem::path& path, Open mode) : path_(p
         sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
         throw;
       }
-    } else if (version == 2) {
-      upgradeFrom2(db_, ctx);
+    } else if (version == 2 || version == 3) {
+      checkColumns(db_, ctx, kVersion3Columns - (version == 2 ? 1 : 0), version);
+      upgrade(db_, ctx);
     } else if (version != kSchemaVersion) {
       throw std::runtime_error(ctx + ": schema version " + std::to_string(version) +
                                ", this program reads version " + std::to_string(kSchemaVersion));
     }
-    checkColumns(db_, ctx);
+    checkColumns(db_, ctx, kColumns.size(), kSchemaVersion);
     // WAL: a commit is one append to the log, so a killed writer never damages committed rows.
     // NORMAL sync keeps that guarantee against process death (not against power loss), without
     // an fsync per episode.
@@ -354,7 +439,7 @@ std::vector<EpisodeResult> ResultStore::query(const ResultFilter& filter) const 
     for (std::size_t i = 0; i < binds.size(); ++i) st.bindText(static_cast<int>(i + 1), binds[i]);
     int rc = SQLITE_ROW;
     while ((rc = sqlite3_step(st.get())) == SQLITE_ROW) {
-      EpisodeResult r = readRow(st, ctx);
+      EpisodeResult r = readRow(st, ctx, true);
       rows.emplace_back(r.spec.scene_kind, st.text(2), r.spec.seed, std::move(r));
     }
     if (rc != SQLITE_DONE) throw std::runtime_error(ctx + ": " + sqlite3_errmsg(db_));

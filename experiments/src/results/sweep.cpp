@@ -32,6 +32,7 @@ std::string SweepGrid::validate() const {
   if (override_sets.empty()) return "no override sets (use {} for the policy defaults)";
   if (criteria.empty()) return "no success criteria";
   if (detectors.empty()) return "no grasp detectors";
+  if (presets.empty()) return "no presets";
   if (seeds == 0) return "seeds must be >= 1";
   if (seed_start > std::numeric_limits<std::uint64_t>::max() - (seeds - 1))
     return "seed_start + seeds overflows 64 bits";
@@ -62,18 +63,22 @@ SweepPlan SweepPlan::fromGrid(const SweepGrid& grid) {
   std::vector<GraspDetectorKind> detectors;
   for (const GraspDetectorKind d : grid.detectors)
     if (std::find(detectors.begin(), detectors.end(), d) == detectors.end()) detectors.push_back(d);
+  std::vector<Preset> presets;
+  for (const Preset p : grid.presets)
+    if (std::find(presets.begin(), presets.end(), p) == presets.end()) presets.push_back(p);
 
   SweepPlan plan;
   plan.specs.reserve(static_cast<std::size_t>(grid.seeds) * kinds.size() * policies.size() *
-                     sets.size() * criteria.size() * detectors.size());
+                     sets.size() * criteria.size() * detectors.size() * presets.size());
   for (std::uint64_t i = 0; i < grid.seeds; ++i)
-    for (const SuccessCriterion criterion : criteria)
-      for (const GraspDetectorKind detector : detectors)
-        for (const sim::SceneKind kind : kinds)
-          for (const std::string& policy : policies)
-            for (const PolicyOverrides& o : sets)
-              plan.specs.push_back(
-                  EpisodeSpec{policy, kind, grid.seed_start + i, o, criterion, detector});
+    for (const Preset preset : presets)
+      for (const SuccessCriterion criterion : criteria)
+        for (const GraspDetectorKind detector : detectors)
+          for (const sim::SceneKind kind : kinds)
+            for (const std::string& policy : policies)
+              for (const PolicyOverrides& o : sets)
+                plan.specs.push_back(EpisodeSpec{policy, kind, grid.seed_start + i, o, criterion,
+                                                 detector, preset});
   return plan;
 }
 

@@ -27,6 +27,7 @@ const char* sceneKindName(SceneKind kind) {
     case SceneKind::Simple: return "simple";
     case SceneKind::Complex: return "complex";
     case SceneKind::ComplexHard: return "complex_hard";
+    case SceneKind::ComplexOccluded: return "complex_occluded";
   }
   return "unknown";
 }
@@ -35,8 +36,9 @@ SceneKind sceneKindFromName(const std::string& name) {
   if (name == "simple") return SceneKind::Simple;
   if (name == "complex") return SceneKind::Complex;
   if (name == "complex_hard") return SceneKind::ComplexHard;
+  if (name == "complex_occluded") return SceneKind::ComplexOccluded;
   throw std::invalid_argument("unknown scene kind '" + name +
-                              "' (expected simple, complex or complex_hard)");
+                              "' (expected simple, complex, complex_hard or complex_occluded)");
 }
 
 Eigen::Isometry3d Table::T_W_T() const {

@@ -114,7 +114,7 @@ std::vector<bool> targetCandidates(const SceneGenConfig& cfg, const std::vector<
   return out;
 }
 
-// complex_hard targets: candidates with a strictly taller object (upright) in the set.
+// complex_occluded targets: candidates with a strictly taller object (upright) in the set.
 std::vector<std::size_t> hardTargetCandidates(const std::vector<const ObjectModel*>& models,
                                               const std::vector<bool>& candidate) {
   std::vector<std::size_t> out;
@@ -141,7 +141,7 @@ class Generator {
   void sampleObstacle();
   // One full placement attempt; on failure returns the id of the object that could not be placed.
   std::optional<std::string> placeObjects();
-  // complex_hard: the target near the far edge, then its occluder; false if either failed.
+  // complex_occluded: the target near the far edge, then its occluder; false if either failed.
   bool placeHardTarget(std::size_t ti);
   bool placeOccluder(std::size_t ti);
   // Any remaining object anywhere in the square (hard scenes: nearer than the target if it matters).
@@ -340,7 +340,7 @@ bool Generator::placeOccluder(std::size_t ti) {
 bool Generator::placeFree(std::size_t i) {
   const ObjectModel& m = *models_[i];
   const double hs = 0.5 * square_m_;
-  const bool hard = cfg_.kind == SceneKind::ComplexHard;
+  const bool hard = cfg_.kind == SceneKind::ComplexOccluded;
   std::optional<Placed> p;
   for (int a = 0; a < cfg_.max_object_attempts && !p; ++a) {
     const Eigen::Quaterniond rest = drawRest(m);
@@ -362,7 +362,7 @@ std::optional<std::string> Generator::placeObjects() {
   placed_.assign(n, Placed{});
   target_ = -1;
   target_dist_ = target_height_ = INFINITY;
-  if (cfg_.kind == SceneKind::ComplexHard) {
+  if (cfg_.kind == SceneKind::ComplexOccluded) {
     const auto cands = hardTargetCandidates(models_, candidate_);
     const std::size_t ti = cands[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<std::int64_t>(cands.size()) - 1))];
     if (!placeHardTarget(ti)) return models_[ti]->id;
@@ -380,7 +380,7 @@ std::optional<std::string> Generator::placeObjects() {
 }
 
 void Generator::chooseTarget() {
-  if (target_ >= 0) return;  // complex_hard placed it
+  if (target_ >= 0) return;  // complex_occluded placed it
   double best = -1.0;
   for (std::size_t i = 0; i < placed_.size(); ++i) {
     if (!candidate_[i]) continue;
@@ -449,9 +449,9 @@ Scene generateScene(const SceneGenConfig& config, const ObjectCatalog& catalog) 
   if (std::find(candidate.begin(), candidate.end(), true) == candidate.end())
     throw std::invalid_argument(
         "SceneGenConfig: no object may be the target (catalogue and target_excluded_last_n)");
-  if (config.kind == SceneKind::ComplexHard && hardTargetCandidates(models, candidate).empty())
+  if (config.kind == SceneKind::ComplexOccluded && hardTargetCandidates(models, candidate).empty())
     throw std::invalid_argument(
-        "SceneGenConfig: complex_hard needs a possible target with a taller object in the set");
+        "SceneGenConfig: complex_occluded needs a possible target with a taller object in the set");
   Generator g(config, catalog);
   return g.run();
 }

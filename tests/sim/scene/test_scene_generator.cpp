@@ -15,7 +15,8 @@ namespace {
 using namespace apm::sim;
 using apm::sim::test::scenesOf;
 
-constexpr SceneKind kKinds[] = {SceneKind::Simple, SceneKind::Complex, SceneKind::ComplexHard};
+constexpr SceneKind kKinds[] = {SceneKind::Simple, SceneKind::Complex, SceneKind::ComplexHard,
+                                SceneKind::ComplexOccluded};
 
 // Rectangle corners in the floor plane.
 std::vector<Eigen::Vector2d> corners(const Eigen::Vector2d& c, double yaw, const Eigen::Vector2d& size) {
@@ -208,9 +209,24 @@ TEST(SceneGenerator, ObstacleNearTheTableBearingAndClear) {
     }
 }
 
-TEST(SceneGenerator, HardTargetIsFarAndOccludedByATallerObject) {
+// The hard cell's scenes are the complex ones: the hardness is the episode's grasp rule.
+TEST(SceneGenerator, HardScenesAreTheComplexScenesOfTheSameSeed) {
+  for (const std::uint64_t seed : {0u, 7u, 1000u}) {
+    SceneGenConfig cfg;
+    cfg.seed = seed;
+    cfg.kind = SceneKind::Complex;
+    Scene complex = generateScene(cfg);
+    cfg.kind = SceneKind::ComplexHard;
+    const Scene hard = generateScene(cfg);
+    EXPECT_EQ(hard.kind, SceneKind::ComplexHard);
+    complex.kind = SceneKind::ComplexHard;
+    EXPECT_EQ(hard, complex) << "seed " << seed;
+  }
+}
+
+TEST(SceneGenerator, OccludedTargetIsFarAndOccludedByATallerObject) {
   const SceneGenConfig cfg;
-  for (const Scene& s : scenesOf(SceneKind::ComplexHard)) {
+  for (const Scene& s : scenesOf(SceneKind::ComplexOccluded)) {
     const auto ti = static_cast<std::size_t>(s.target_index);
     const auto tb = targetAabb(s);
     const double dt = distanceFromStartXY(s, ti);

@@ -18,7 +18,8 @@ using namespace apm::sim;
 using nlohmann::json;
 
 TEST(SceneJson, RoundTripsExactly) {
-  for (const SceneKind kind : {SceneKind::Simple, SceneKind::Complex, SceneKind::ComplexHard})
+  for (const SceneKind kind : {SceneKind::Simple, SceneKind::Complex, SceneKind::ComplexHard,
+                               SceneKind::ComplexOccluded})
     for (const Scene& s : test::scenesOf(kind)) {
       const std::string text = sceneToJsonText(s);
       const Scene back = sceneFromJsonText(text);

@@ -1,12 +1,14 @@
 // The episodes list (#/episodes): newest first, filtered by status, policy, scene kind and outcome
 // (kept in the URL's query, so a reload or a shared link shows the same), 50 a page. A row opens
-// the episode. Live: created / ended / removed events fetch the page again (debounced), steps
-// update a shown row's count in place; a reconnect fetches again.
+// the episode; its policy carries the preset's badge. Live: created / ended / removed events
+// fetch the page again (debounced), steps update a shown row's count in place; a reconnect
+// fetches again.
 import { api, type EpisodeFilter, type EpisodeView } from '../api';
 import { el, fmt } from '../dom';
 import type { Route, Unmount } from '../main';
 import { showError } from '../notify';
 import type { Outcome } from '../generated/episode_view';
+import { presetBadge, presetOf } from '../views/preset_badge';
 import { live } from '../ws';
 import './episodes.css';
 
@@ -40,7 +42,7 @@ function cells(e: EpisodeView): (string | number | HTMLElement)[] {
   const outcome = ended ? result.outcome : '–';
   return [
     el('a', { href: `#/episode/${encodeURIComponent(e.id)}` }, e.id),
-    labels.policy,
+    el('span', {}, labels.policy, presetBadge(presetOf(e))),
     `${labels.scene_kind} #${labels.scene_seed}`,
     el('span', { class: 'episodes-status', 'data-status': e.status }, e.status),
     el('span', { class: `episodes-outcome episodes-outcome-${outcome}`, title: ended ? result.detail : '' }, outcome),

@@ -1,11 +1,12 @@
-// The episode page's head: which episode (policy, scene), its status, outcome and steps, why it
-// ended, and its controls: Stop while it is active, Step for a manual one.
+// The episode page's head: which episode (policy with its preset's badge, scene), its status, outcome
+// and steps, why it ended, and its controls: Stop while it is active, Step for a manual one.
 import type { EpisodeView } from '../api';
 import { api } from '../api';
 import { el } from '../dom';
 import { showError } from '../notify';
 import { setData, setText } from './episode_dom';
 import { isActive, outcomeReason } from './episode_words';
+import { presetBadge, presetOf } from './preset_badge';
 
 const STEP_CATCH_UP_MS = 400;  // after Step: if no live message brought the step, fetch it
 
@@ -18,6 +19,8 @@ export interface HeaderHandlers {
 export class EpisodeHeader {
   readonly element: HTMLElement;
   private readonly title = el('h2', {});
+  private readonly policy = el('span', { class: 'muted', 'data-testid': 'episode-policy' });
+  private readonly preset = presetBadge('');
   private readonly labels = el('span', { class: 'muted' });
   private readonly status = el('span', { class: 'ep-status', 'data-testid': 'episode-status' }, '…');
   private readonly outcome = el('span', { class: 'ep-outcome', 'data-testid': 'episode-outcome' });
@@ -33,7 +36,7 @@ export class EpisodeHeader {
     this.stepOnce.addEventListener('click', () => void this.stepManually());
     const field = (name: string, value: HTMLElement) => el('span', { class: 'ep-field' }, el('span', { class: 'muted' }, name), value);
     this.element = el('section', { class: 'panel ep-header' },
-      el('div', { class: 'ep-title' }, this.title, this.labels, el('span', { class: 'ep-buttons' }, this.stepOnce, this.stop)),
+      el('div', { class: 'ep-title' }, this.title, el('span', {}, this.policy, this.preset), this.labels, el('span', { class: 'ep-buttons' }, this.stepOnce, this.stop)),
       el('div', { class: 'ep-fields' }, field('status', this.status), field('outcome', this.outcome), field('steps', this.steps)),
       this.reason);
   }
@@ -44,9 +47,11 @@ export class EpisodeHeader {
     setText(this.steps, String(stepsShown));
     if (!view) return;
     const l = view.labels;
-    setText(this.labels, l ? [l.policy, `${l.criterion} criterion`,
+    setText(this.policy, l?.policy ?? '');
+    setText(this.labels, l ? [`${l.criterion} criterion`,
       `scene ${l.scene_id} (${l.scene_kind}, seed ${l.scene_seed})`, `seed ${l.seed}`, view.manual && 'manual']
       .filter(Boolean).join(' · ') : '');
+    this.showPreset(presetOf(view));
     setText(this.status, view.status);
     setData(this.status, 'status', view.status);
     const ended = !isActive(view.status);
@@ -57,6 +62,12 @@ export class EpisodeHeader {
     if (this.stop.hidden !== ended) this.stop.hidden = ended;
     const stepHidden = !(view.manual && !ended);
     if (this.stepOnce.hidden !== stepHidden) this.stepOnce.hidden = stepHidden;
+  }
+
+  private showPreset(preset: string): void {
+    setText(this.preset, preset);
+    setData(this.preset, 'preset', preset);
+    if (this.preset.hidden !== !preset) this.preset.hidden = !preset;
   }
 
   // The server answers the stop before its worker halts: the answer may still say running, so

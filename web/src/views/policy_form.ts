@@ -1,6 +1,8 @@
 // The episode's policy and its settings, built from GET /api/defaults: policy, success criterion,
-// grasp detector (params.detector, sent only when not the default), episode seed, manual stepping, the chosen policy's ranged parameters and (folded away) the
-// judge's. read() gives what POST /api/episodes takes, only changed values, nested by path.
+// preset (sent only when not the server's default), the grasp rule over the preset's (sent only
+// when chosen), grasp detector (params.detector, sent only when not the default), episode seed,
+// manual stepping, the chosen policy's ranged parameters and (folded away) the judge's. read()
+// gives what POST /api/episodes takes, only changed values, nested by path.
 import './policy_form.css';
 import { el } from '../dom';
 import { ParamField, type ParamSpec } from './run_param_field';
@@ -11,11 +13,14 @@ export interface Defaults {
   criteria?: { name: string; description?: string }[];
   default_criterion?: string;
   detectors?: { name: string; description?: string }[];
+  presets?: { name: string; description?: string; setups?: Record<string, Record<string, unknown>> }[];
+  default_preset?: string;
+  grasp_rules?: { name: string; description?: string }[];
   judge?: { params?: ParamSpec[]; description?: string };
 }
 
 export interface PolicyChoice {
-  policy: string; criterion: string; seed?: number; manual: boolean;
+  policy: string; criterion: string; preset?: string; grasp_rule?: string; seed?: number; manual: boolean;
   params?: Record<string, unknown>; judge?: Record<string, unknown>;
 }
 
@@ -33,6 +38,9 @@ export class PolicyForm {
   private readonly policy: HTMLSelectElement;
   private readonly criterion: HTMLSelectElement;
   private readonly criterionNote: HTMLElement;
+  private readonly preset: HTMLSelectElement;
+  private readonly presetNote: HTMLElement;
+  private readonly graspRule: HTMLSelectElement;
   private readonly detector: HTMLSelectElement;
   private readonly detectorNote: HTMLElement;
   private readonly seed: HTMLInputElement;
@@ -51,6 +59,16 @@ export class PolicyForm {
       ...criteria.map((c) => el('option', { value: c.name, title: c.description ?? '' }, c.name)));
     this.criterion.value = defaults.default_criterion ?? criteria[0].name;
     this.criterionNote = el('div', { class: 'pf-hint muted' });
+    // The default first: what a run is unless the user asks for the authors' experiment.
+    const presets = [...(defaults.presets ?? [{ name: this.defaultPreset() }])]
+      .sort((a, b) => Number(b.name === this.defaultPreset()) - Number(a.name === this.defaultPreset()));
+    this.preset = el('select', { id: 'pf-preset', 'data-testid': 'preset' },
+      ...presets.map((p) => el('option', { value: p.name, title: p.description ?? '' }, p.name)));
+    this.preset.value = this.defaultPreset();
+    this.presetNote = el('div', { class: 'pf-hint muted' });
+    this.graspRule = el('select', { id: 'pf-grasp-rule', 'data-testid': 'grasp-rule' },
+      el('option', { value: '' }, "the preset's rule"),
+      ...(defaults.grasp_rules ?? []).map((r) => el('option', { value: r.name, title: r.description ?? '' }, r.name.replaceAll('_', ' '))));
     const detectors = defaults.detectors ?? [{ name: 'geometric' }];
     this.detector = el('select', { id: 'pf-detector', 'data-testid': 'detector' },
       ...detectors.map((d) => el('option', { value: d.name, title: d.description ?? '' }, d.name)));
@@ -66,11 +84,13 @@ export class PolicyForm {
     this.element = el('div', { class: 'pf' }, this.mainRows(), this.paramsHeader(), this.paramsBox, this.judgeBox);
     this.policy.addEventListener('change', () => this.showPolicy());
     this.criterion.addEventListener('change', () => this.showCriterionNote());
+    this.preset.addEventListener('change', () => this.showPresetNote());
     this.detector.addEventListener('change', () => this.showDetectorNote());
     this.element.addEventListener('input', () => this.onChange());
     this.element.addEventListener('change', () => this.onChange());
     this.showPolicy();
     this.showCriterionNote();
+    this.showPresetNote();
     this.showDetectorNote();
   }
 
@@ -84,6 +104,8 @@ export class PolicyForm {
         throw new FormProblem('episode seed: must be a whole number ≥ 0', this.seed);
       choice.seed = seed;
     }
+    if (this.preset.value !== this.defaultPreset()) choice.preset = this.preset.value;
+    if (this.graspRule.value) choice.grasp_rule = this.graspRule.value;
     const params = overridesOf(this.params, 'params');
     const judge = overridesOf(this.judge, 'judge');
     const detector = this.detector.value;
@@ -112,7 +134,8 @@ export class PolicyForm {
       this.detector.focus();
       return true;
     }
-    const plain: Record<string, HTMLElement> = { seed: this.seed, policy: this.policy, criterion: this.criterion, manual: this.manual };
+    const plain: Record<string, HTMLElement> = { seed: this.seed, policy: this.policy, criterion: this.criterion, preset: this.preset,
+      grasp_rule: this.graspRule, manual: this.manual };
     plain[field]?.focus();
     return plain[field] !== undefined;
   }
@@ -121,6 +144,8 @@ export class PolicyForm {
     return el('div', { class: 'pf-main' },
       el('label', { for: 'pf-policy' }, 'Policy'), this.policy,
       el('label', { for: 'pf-criterion' }, 'Success criterion'), el('div', {}, this.criterion, this.criterionNote),
+      el('label', { for: 'pf-preset' }, 'Preset'), el('div', {}, this.preset, this.presetNote),
+      el('label', { for: 'pf-grasp-rule' }, 'Grasp rule'), this.graspRule,
       el('label', { for: 'pf-detector' }, 'Grasp detector'), el('div', {}, this.detector, this.detectorNote),
       el('label', { for: 'pf-seed' }, 'Episode seed'), this.seed,
       el('label', { for: 'pf-manual' }, 'Manual'),
@@ -156,6 +181,18 @@ export class PolicyForm {
   private showCriterionNote(): void {
     const c = this.defaults.criteria?.find((x) => x.name === this.criterion.value);
     this.criterionNote.textContent = c?.description ?? '';
+  }
+
+  // The server's default for episodes (robot: what serves a real robot), else the first listed.
+  private defaultPreset(): string {
+    const names = (this.defaults.presets ?? []).map((p) => p.name);
+    const wanted = this.defaults.default_preset ?? 'robot';
+    return names.length === 0 || names.includes(wanted) ? wanted : names[0];
+  }
+
+  private showPresetNote(): void {
+    const p = this.defaults.presets?.find((x) => x.name === this.preset.value);
+    this.presetNote.textContent = p?.description ?? '';
   }
 
   private showDetectorNote(): void {

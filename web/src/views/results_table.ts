@@ -28,7 +28,7 @@ const METRICS: Metric[] = [
 ];
 
 export const KIND_TITLES: Record<string, string> = {
-  simple: 'Simple scenes', complex: 'Complex scenes', complex_hard: 'Complex scenes (hard grasps)',
+  simple: 'Simple scenes', complex: 'Complex scenes', complex_hard: 'Complex scenes (hard grasps)', complex_occluded: 'Complex scenes (occluded target)',
 };
 
 // Cell labels in the order the results list them (the server sorts them in the paper's row order).

@@ -7,7 +7,7 @@ import { showError } from '../notify';
 
 export interface SceneSummary { id: string; kind: string; seed: number }
 
-const KINDS = ['simple', 'complex', 'complex_hard'];
+const KINDS = ['simple', 'complex', 'complex_hard', 'complex_occluded'];
 const RECENT_KEY = 'apm-run-recent-scenes';
 const RECENT_MAX = 20;
 const EPISODES_LOOKED_AT = 200;

@@ -1,20 +1,25 @@
 // The form that launches a sweep: policies and scene kinds from GET /api/defaults, episodes per
-// cell, first seed, criterion, grasp detectors, threads, overrides (JSON, checked here before sending). An error,
-// the page's own or the server's 400/422, shows beside the field it names.
+// cell, first seed, criterion, grasp detectors, presets (the sweeps' default, the paper's, alone
+// sends none), threads, overrides (JSON, checked here before sending). An error, the page's own
+// or the server's 400/422, shows beside the field it names.
 import { api, ApiError } from '../api';
 import { el } from '../dom';
 import { describeError, showError } from '../notify';
 
-// The server's own default set (sim_sweep_backend.cpp): checked at first.
+// The server's own default sets (sim_sweep_backend.cpp), the paper's: checked at first.
 const DEFAULT_POLICIES = ['naive', 'random', 'breyer', 'actpermoma'];
+const DEFAULT_KINDS = ['simple', 'complex', 'complex_hard'];
 
-type FieldName = 'policies' | 'scene_kinds' | 'episodes' | 'seed_start' | 'criteria' | 'detectors' | 'threads' | 'overrides';
+type FieldName = 'policies' | 'scene_kinds' | 'episodes' | 'seed_start' | 'criteria' | 'detectors' | 'presets' | 'threads' | 'overrides';
 
 class FieldError extends Error {
   constructor(readonly field: FieldName, message: string) { super(message); }
 }
 
-interface Defaults { policies: string[]; kinds: string[]; criteria: string[]; detectors: string[] }
+interface Defaults {
+  policies: string[]; kinds: string[]; criteria: string[]; detectors: string[];
+  presets: string[]; defaultPresets: string[];
+}
 
 function defaultsOf(json: Record<string, any>): Defaults {
   return {
@@ -22,6 +27,8 @@ function defaultsOf(json: Record<string, any>): Defaults {
     kinds: Array.isArray(json.scene_kinds) ? json.scene_kinds.map(String) : [],
     criteria: Array.isArray(json.criteria) ? json.criteria.map((c: any) => String(c.name)) : ['reference'],
     detectors: Array.isArray(json.detectors) ? json.detectors.map((c: any) => String(c.name)) : ['geometric'],
+    presets: Array.isArray(json.presets) ? json.presets.map((p: any) => String(p.name)) : ['reference'],
+    defaultPresets: Array.isArray(json.default_sweep_presets) ? json.default_sweep_presets.map(String) : ['reference'],
   };
 }
 
@@ -69,7 +76,7 @@ function overridesOf(text: string): Record<string, unknown>[] | undefined {
 function fieldOfServer(err: ApiError): FieldName | null {
   const name = err.field ?? /^([a-z_]+[[.a-z_0-9\]]*):/.exec(err.message)?.[1] ?? '';
   const head = name.split(/[[.]/)[0];
-  const known: FieldName[] = ['policies', 'scene_kinds', 'episodes', 'seed_start', 'criteria', 'detectors', 'threads', 'overrides'];
+  const known: FieldName[] = ['policies', 'scene_kinds', 'episodes', 'seed_start', 'criteria', 'detectors', 'presets', 'threads', 'overrides'];
   return known.includes(head as FieldName) ? (head as FieldName) : null;
 }
 
@@ -83,13 +90,15 @@ export function sweepForm(onStarted: (id: string) => void): HTMLElement {
 function fill(form: HTMLFormElement, d: Defaults, onStarted: (id: string) => void): void {
   const hasDefaults = DEFAULT_POLICIES.some((p) => d.policies.includes(p));
   const policies = checkboxes('sweep-policy', d.policies, (n) => (hasDefaults ? DEFAULT_POLICIES.includes(n) : true));
-  const kinds = checkboxes('sweep-kind', d.kinds, () => true);
+  const hasDefaultKinds = DEFAULT_KINDS.some((k) => d.kinds.includes(k));
+  const kinds = checkboxes('sweep-kind', d.kinds, (n) => (hasDefaultKinds ? DEFAULT_KINDS.includes(n) : true));
   const episodes = el('input', { type: 'number', min: 1, value: 5, 'data-testid': 'sweep-episodes', class: 'sweeps-num' });
   const seed = el('input', { type: 'number', min: 0, value: 0, 'data-testid': 'sweep-seed', class: 'sweeps-num' });
   const criterion = el('select', { 'data-testid': 'sweep-criterion' },
     ...d.criteria.map((c) => el('option', { value: c }, c)),
     d.criteria.length > 1 ? el('option', { value: '*' }, 'each (one cell per criterion)') : null);
   const detectors = checkboxes('sweep-detector', d.detectors, (n) => n === d.detectors[0]);
+  const presets = checkboxes('sweep-preset', d.presets, (n) => d.defaultPresets.includes(n));
   const threads = el('input', { type: 'number', min: 1, placeholder: 'every core', 'data-testid': 'sweep-threads', class: 'sweeps-num' });
   const overrides = el('textarea', { rows: 3, cols: 60, 'data-testid': 'sweep-overrides', spellcheck: 'false',
     placeholder: '[{"momentum": 400}, {"quality_threshold": 0.9}]' });
@@ -107,6 +116,9 @@ function fill(form: HTMLFormElement, d: Defaults, onStarted: (id: string) => voi
     const chosen = checked(detectors);
     if (chosen.length === 0) throw new FieldError('detectors', 'choose at least one grasp detector');
     if (chosen.length > 1 || chosen[0] !== d.detectors[0]) spec.detectors = chosen;  // else the default
+    const chosenPresets = checked(presets);
+    if (chosenPresets.length === 0) throw new FieldError('presets', 'choose at least one preset');
+    if (chosenPresets.join() !== d.defaultPresets.join()) spec.presets = chosenPresets;  // else the default
     if (threads.value.trim() !== '') spec.threads = integerOf(threads, 'threads', 1);
     const o = overridesOf(overrides.value);
     if (o) spec.overrides = o;
@@ -127,14 +139,14 @@ function fill(form: HTMLFormElement, d: Defaults, onStarted: (id: string) => voi
   };
 
   // How many episodes the spec plans: policies x kinds x (1 + override sets) x criteria x detectors
-  // x episodes.
+  // x presets x episodes.
   const updatePlanned = () => {
     try {
       const s = readSpec();
       const sets = 1 + ((s.overrides as unknown[] | undefined)?.length ?? 0);
       const n = (s.policies as string[]).length * (s.scene_kinds as string[]).length * sets *
         (s.criteria as string[]).length * ((s.detectors as string[] | undefined)?.length ?? 1) *
-        (s.episodes as number);
+        ((s.presets as string[] | undefined)?.length ?? d.defaultPresets.length) * (s.episodes as number);
       planned.textContent = `plans ${n} episodes`;
     } catch {
       planned.textContent = '';
@@ -148,9 +160,10 @@ function fill(form: HTMLFormElement, d: Defaults, onStarted: (id: string) => voi
     field('seed_start', 'First seed', seed, 'cell seeds run first seed … first seed + episodes − 1'),
     field('criteria', 'Success criterion', criterion),
     field('detectors', 'Grasp detectors', detectors, 'each one more cell per policy (vgn: the learnt detector)'),
+    field('presets', 'Presets', presets, 'each one more cell per policy (reference: the authors\' experiment; robot: what serves a real robot)'),
     field('threads', 'Threads', threads, 'empty: the server\'s default'),
     field('overrides', 'Overrides (JSON)', overrides,
-      'optional: a list of objects, each one more cell per policy (quality_threshold, stable_window, ig_weight, momentum)'),
+      'optional: a list of objects, each one more cell per policy (quality_threshold, stable_window, ig_weight, momentum, max_views, grasp_rule, baseline_arms, exec_check)'),
     el('div', { class: 'row sweeps-actions' }, start, planned));
   form.addEventListener('input', () => { clearErrors(); updatePlanned(); });
   updatePlanned();

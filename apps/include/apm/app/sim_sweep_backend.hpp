@@ -40,7 +40,7 @@ class SimSweepBackend final : public server::SweepBackend {
 };
 
 // {policies, scene_kinds, episodes, seed_start?, criteria?, detectors? ("geometric", "vgn"),
-// overrides?, threads?} as a grid;
+// presets? ("reference", "robot"; default reference), overrides?, threads?} as a grid;
 // ApiError 400 / 422 naming the field. `threads` is returned separately.
 [[nodiscard]] experiments::SweepGrid sweepGridFromJson(const nlohmann::json& spec, unsigned& threads,
                                                        unsigned default_threads);

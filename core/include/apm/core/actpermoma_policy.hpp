@@ -1,7 +1,7 @@
 #pragma once
 // The ActPerMoMa policy (paper section II): one receding-horizon step
 //  1. integrate the new depth image (TSDF + navigation map);
-//  2. detect grasps, keep the stable ones (n_stab), drop top grasps (top_grasp_filter.hpp);
+//  2. detect grasps (top grasps dropped as perception's config says), keep the stable ones (n_stab);
 //  3. mode: Grasp once a stable grasp exists and the covered azimuth is >= pi/4, else Explore;
 //     sample N_b base goals (1.0 m / 0.75 m) against the observed grid;
 //  4. A* to every feasible goal (unreachable goals are dropped);
@@ -10,8 +10,9 @@
 //  6. J_IG (eq. 2) and, in grasp mode, J_exec (eq. 3) per path;
 //  7. tau* = argmax w_IG J_IG + w_exec J_exec (eq. 1) with momentum and the deadlock guard;
 //  8. Grasp if the robot is within arm_activation_radius_m of tau*'s goal, its J_exec exceeds
-//     exec_threshold and a grasp is executable from where the robot stands, Abort once the view
-//     budget is spent, else Move along tau*.
+//     exec_threshold and a grasp is executable from where the robot stands (or, as the authors,
+//     once any path's J_exec > 0: activate_on_any_reach), Abort once the view budget is spent,
+//     else Move along tau*.
 // With an executability port (grasp_executability.hpp) and exec_check.enabled, J_exec and the
 // activation count only grasps whose IK solution keeps the arm clear of the observed world
 // (executable_utility.hpp, observed_world.hpp).
@@ -66,9 +67,11 @@ struct ActPerMoMaConfig {
   bool ig_only = false;                  // ablation: no J_exec
   double ig_only_grasp_radius_m = 0.85;  // ig_only: grasp within this of the target
   bool no_weights = false;               // ablation: no path-length scaling
-  // Grasps approaching within this angle of straight down are dropped (reference: pi/4, in
-  // ActPerMoMa and its ablations only; the baselines keep them). 0 keeps every grasp.
-  double top_grasp_max_angle_rad = std::numbers::pi / 4.0;
+  // The authors' arm activation: at tau*'s goal once any path's J_exec > 0, with tau*'s
+  // best-reach grasp (else the best-quality one). false: tau*'s own J_exec must exceed
+  // exec_threshold (and, checking executability, a grasp must be executable from where the
+  // robot stands).
+  bool activate_on_any_reach = false;
 
   [[nodiscard]] std::string validate() const;  // empty if valid, else the offending fields
   bool operator==(const ActPerMoMaConfig&) const = default;

@@ -13,7 +13,7 @@
 //    gripper.maxWidth_m() and both normals lie in the friction cone (angle to y <= atan(mu)).
 //    Grasp centre c = (p1 + p2) / 2 (the origin of G; fingertips t past it, gripper_model.hpp).
 // 3. Orientations: approach_count approach directions z perpendicular to y (the first the one
-//    closest to straight down), those failing the orientation filters dropped, the rest tried
+//    closest to straight down), those failing the filters (below) dropped, the rest tried
 //    most horizontal first; each must keep the gripper body (finger and palm box hulls sampled
 //    at body_sample_spacing_vox) out of occupied voxels (nearest voxel observed with tsdf < 0,
 //    confirmed by the trilinear observed TSDF < 0) and out of unobserved voxels: unseen space
@@ -40,12 +40,17 @@
 // Target only (target_contacts_only): both contacts must lie on the target's observed surface
 // (target_segmentation.hpp: the connected observed surface the rough box holds), so a grasp that
 // would close on a neighbour reaching into the rough box is not offered.
-// Filters (reference): the centre lies inside the target box and more than
-// min_height_above_origin_m above the TSDF origin (both applied to candidates, before the volume,
-// so an inadmissible grasp cannot suppress an admissible neighbour); no approach from below
+// Filters (reference; grasp_admissibility.hpp, shared with the learnt detector): with
+// filter_points = Reference the finger base (VGN's grasp origin, d - t behind the centre) lies
+// more than min_height_above_origin_m above the TSDF origin and the fingertip point (t past the
+// centre) inside the target box; with ContactCentre the centre does both. No approach from below
 // (z_W.z > max_approach_up_z); top grasps (z_W.z < -top_grasp_min_down_z) rejected when
 // reject_top_grasps (off: in the reference only ActPerMoMa drops top grasps, in its own step,
-// and the baselines keep them; the paper's text does not say it).
+// and the baselines keep them; the paper's text does not say it). The points move with the
+// approach, so the filters are applied per orientation in step 3 (an inadmissible orientation
+// gives way to another of the same pair), to candidates before the volume, so an inadmissible
+// grasp cannot suppress an admissible neighbour; pairs are prefiltered on their centre with the
+// slack the Reference points allow (t outside the box, d - t below the height limit).
 // The returned grasps are checked once more exactly: no occupied voxel centre inside the finger
 // or palm boxes. Output: quality descending, then voxel index; deterministic.
 // Speed: pairs are evaluated in descending order of their quality bound, and a pair that can no
@@ -55,6 +60,7 @@
 #include <string>
 #include <vector>
 
+#include "apm/core/grasp_admissibility.hpp"
 #include "apm/core/grasp_detector.hpp"
 #include "apm/core/gripper_model.hpp"
 #include "apm/core/target_segmentation.hpp"
@@ -65,7 +71,10 @@ struct AntipodalGraspDetectorConfig {
   GripperModel gripper;
   double friction_coefficient = 0.5;   // mu; friction cone half-angle atan(mu) = 26.6 deg
   double min_width_m = 0.01;           // VGN's minimum width (1.33 voxels of 7.5 mm)
-  int approach_count = 12;             // approach directions around the closing axis (30 deg)
+  // Approach directions around the closing axis: 24 = 15 deg steps from straight down, so that
+  // 45 deg is among them (with top grasps rejected, the only tilt that lifts the Reference finger
+  // base above the limit on a low object such as a 36 mm banana); 12 (30 deg steps) skips it.
+  int approach_count = 24;
   // Quality terms.
   double support_spacing_vox = 1.0;         // patch spacing around each contact
   double unobserved_surface_credit = 0.25;  // support earned by an unobserved patch point
@@ -83,6 +92,9 @@ struct AntipodalGraspDetectorConfig {
   double max_approach_up_z = 0.0;       // approach z_W.z above this = from below
   bool reject_top_grasps = false;       // the policy's choice (top_grasp_filter)
   double top_grasp_min_down_z = 0.7071; // a top grasp: z_W.z < -this (45 deg below horizontal)
+  // Which gripper points the box and height filters test (grasp_admissibility.hpp): Reference
+  // (the authors': finger base for the height, fingertip for the box) or ContactCentre.
+  GraspFilterPoints filter_points = GraspFilterPoints::Reference;
   int surface_stride = 1;               // use every n-th contact (1 = all)
   bool target_contacts_only = true;     // both contacts on the target's observed surface
   TargetSegmentationConfig target_segmentation;
@@ -100,7 +112,7 @@ class AntipodalGraspDetector final : public GraspDetector {
     std::vector<float> raw_quality;  // before smoothing, TsdfVolume::index layout
     std::vector<float> quality;      // smoothed and masked, before threshold and NMS
     std::size_t contacts = 0;        // surface points considered
-    std::size_t pairs = 0;           // antipodal pairs passing width, friction and position
+    std::size_t pairs = 0;           // antipodal pairs passing width, friction, centre prefilter
     std::size_t pairs_evaluated = 0; // pairs whose orientations were collision-checked
     std::size_t candidates = 0;      // pairs with a collision-free orientation
     std::size_t rejected_exact = 0;  // selected grasps dropped by the exact penetration check

@@ -25,6 +25,9 @@ struct PerceptionConfig {
   SupportPlaneConfig support_plane;
   // The base's own footprint is free (its floor is hidden from the head camera); 0 = off.
   double base_free_radius_m = 0.27;  // TIAGo++ base radius
+  // Detected grasps approaching within this angle of straight down are dropped before the
+  // stability check (top_grasp_filter.hpp; the authors' ActPerMoMa: pi/4); 0 keeps every grasp.
+  double top_grasp_max_angle_rad = 0.0;
 
   [[nodiscard]] std::string validate() const;
   bool operator==(const PerceptionConfig&) const = default;
@@ -53,7 +56,8 @@ class Perception {
   // Views integrated since the last reset() (resetTarget() keeps the count: the view budget
   // spans the episode).
   [[nodiscard]] int viewsIntegrated() const { return views_integrated_; }
-  // Detects grasps on the TSDF and updates the stability tracker.
+  // Detects grasps on the TSDF, drops top grasps (config.top_grasp_max_angle_rad) and updates the
+  // stability tracker.
   GraspDetection detect();
   // After a failed grasp: TSDF and grasp history cleared (the navigation map and the table
   // estimate are kept).

@@ -8,11 +8,13 @@
 // predicted rotation (z = approach, y = closing); our core::Grasp frame has the same axes and its
 // origin at the contacts, (finger_depth_m - fingertip_past_centre_m) further along z
 // (vgnFingerBaseToGrasp). Width = predicted width (voxels) x voxel, clamped to the gripper's
-// maxWidth_m(). The geometric detector's admissibility filters: the grasp centre inside the target
-// box and more than min_height_above_origin_m above the TSDF origin, no approach from below, top
-// grasps dropped when reject_top_grasps. By default they zero inadmissible voxels before the
-// non-maximum suppression, as the geometric detector filters its candidates before its volume:
-// VGN predicts one grasp per voxel, mostly from above on a pile, so with top grasps rejected (as
+// maxWidth_m(). The geometric detector's admissibility filters (grasp_admissibility.hpp): with
+// filter_points = Reference, as the reference filters VGN's frame, the finger base (VGN's origin)
+// more than min_height_above_origin_m above the TSDF origin and the fingertip point (VGN's origin
+// + finger_depth_m z) inside the target box; with ContactCentre our grasp centre for both; no
+// approach from below, top grasps dropped when reject_top_grasps. By default they zero
+// inadmissible voxels before the non-maximum suppression, as the geometric detector filters its
+// candidates before its volume: VGN predicts one grasp per voxel, mostly from above on a pile, so with top grasps rejected (as
 // ActPerMoMa does) a top grasp would otherwise suppress the side grasps next to it.
 // filter_before_selection = false filters select()'s output, as the reference filters VGN's.
 // Output: quality descending, then voxel index; deterministic for a given network config (thread
@@ -21,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "apm/core/grasp_admissibility.hpp"
 #include "apm/core/grasp_detector.hpp"
 #include "apm/core/gripper_model.hpp"
 #include "apm/core/vgn_network.hpp"
@@ -37,6 +40,8 @@ struct VgnGraspDetectorConfig {
   double max_approach_up_z = 0.0;
   bool reject_top_grasps = false;
   double top_grasp_min_down_z = 0.7071;
+  // The points the box and height filters test; Reference: the finger base and the fingertip.
+  GraspFilterPoints filter_points = GraspFilterPoints::Reference;
   bool filter_before_selection = true;  // filters before NMS (else after it, as the reference)
 
   [[nodiscard]] std::string validate() const;  // empty when usable, else the field named

@@ -5,9 +5,14 @@
 //
 //   spec:   {"policy": "actpermoma", "scene_kind": "complex", "seed": 7,
 //            "overrides": {"quality_threshold": 0.7, "stable_window": 5, "ig_weight": 3,
-//                          "momentum": 0},
-//            "criterion": "reference", "detector": "geometric"}   overrides, each of its
-//            fields, criterion and detector ("geometric", "vgn") optional
+//                          "momentum": 0, "max_views": 40, "grasp_rule": "side_only",
+//                          "baseline_arms": "ranked", "exec_check": true},
+//            "criterion": "reference", "detector": "geometric", "preset": "reference"}
+//            overrides, each of its fields, criterion, detector ("geometric", "vgn") and preset
+//            ("reference", "robot") optional
+//   setup:  {"grasp_rule": "any", "baseline_arms": "reference", "exec_check": false,
+//            "max_views": 30, "top_grasps_dropped_in_detector": false,
+//            "vgn_reference_postprocess": true}   (written only: the resolved setup, stored)
 //   attempt: {"step": 9, "quality": 0.91, "reference": "success", "reference_detail": "...",
 //             "physical": "slipped", "physical_detail": "..."}   every field required
 //   result: {"spec": {...}, "outcome": "slipped", "detail": "...", "views": 12,
@@ -25,6 +30,7 @@ namespace apm::experiments {
 
 [[nodiscard]] nlohmann::json toJson(const PolicyOverrides& overrides);
 [[nodiscard]] nlohmann::json toJson(const EpisodeSpec& spec);
+[[nodiscard]] nlohmann::json toJson(const EpisodeSetup& setup);
 [[nodiscard]] nlohmann::json toJson(const GraspAttempt& attempt);
 [[nodiscard]] nlohmann::json toJson(const std::vector<GraspAttempt>& attempts);
 // Throws std::invalid_argument for a record validateEpisodeResult rejects (JSON has no NaN).

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "apm/experiments/episode_setup.hpp"
 #include "apm/sim/scene.hpp"
 
 namespace apm::experiments {
@@ -50,12 +51,17 @@ enum class GraspDetectorKind : std::uint8_t { Geometric, Vgn };
 [[nodiscard]] GraspDetectorKind graspDetectorFromString(const std::string& name);
 [[nodiscard]] const std::vector<std::string>& graspDetectorNames();  // in enum order
 
-// Hyperparameters a sweep may override (Table I); unset keeps the policy's default.
+// Hyperparameters a sweep may override (Table I) and the settings of the episode's setup a cell
+// may override (episode_setup.hpp); unset keeps the policy's default or the preset's value.
 struct PolicyOverrides {
   std::optional<double> quality_threshold;  // q_th (detector and stability)
   std::optional<int> stable_window;         // n_stab
   std::optional<double> ig_weight;          // w_IG
   std::optional<double> momentum;           // grasp-mode momentum (explore = half, as the reference)
+  std::optional<int> max_views;             // the view budget
+  std::optional<GraspRule> grasp_rule;
+  std::optional<BaselineArms> baseline_arms;
+  std::optional<bool> exec_check;           // ActPerMoMa's executability check
   bool operator==(const PolicyOverrides&) const = default;
 };
 
@@ -72,16 +78,22 @@ struct EpisodeSpec {
   PolicyOverrides overrides;
   SuccessCriterion criterion = SuccessCriterion::Reference;  // the paper's column
   GraspDetectorKind detector = GraspDetectorKind::Geometric;
+  Preset preset = Preset::Reference;  // the authors' experiment (Tables I and II)
   bool operator==(const EpisodeSpec&) const = default;
 };
+// The preset's setup for the spec's scene kind with the spec's overrides over it.
+[[nodiscard]] EpisodeSetup resolvedSetup(const EpisodeSpec& spec);
 // Empty when the spec can run: known policy, overrides finite and in range (q_th in [0, 1],
-// n_stab >= 1, w_IG >= 0, momentum >= 0); otherwise what is wrong, naming the field.
+// n_stab >= 1, w_IG >= 0, momentum >= 0, max_views in [1, 1000], known enum values); otherwise
+// what is wrong, naming the field.
 [[nodiscard]] std::string validateEpisodeSpec(const EpisodeSpec& spec);
 
 // A cell of a results table: the policy plus its overrides, e.g. "actpermoma",
 // "actpermoma q=0.7", "actpermoma n_stab=5 w_ig=3 momentum=0" (fixed order, shortest decimals),
-// then " physical" when the physical criterion decides (the reference one is the default), then
-// " vgn" for the learnt detector (the geometric one is the default): "actpermoma physical vgn".
+// then the setup's overrides ("views=40", "rule=side_only", "arms=ranked", "exec_check=on"),
+// then " robot" for the robot preset (the reference one is the default), then " physical" when
+// the physical criterion decides (the reference one is the default), then " vgn" for the learnt
+// detector (the geometric one is the default): "actpermoma robot physical vgn".
 [[nodiscard]] std::string cellLabel(const EpisodeSpec& spec);
 
 // One executed grasp (an IK failure under the deciding criterion included), scored by both

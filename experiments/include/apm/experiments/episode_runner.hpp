@@ -27,8 +27,9 @@ class ReachabilityMap;
 
 namespace apm::experiments {
 
+// The view budget is the episode's setup's (episode_setup.hpp: the preset's for the scene kind,
+// a cell's override, params.max_views).
 struct EpisodeRunnerConfig {
-  int max_views = 30;              // reference episode budget
   double start_distance_m = 2.0;   // robot start from the rough target (paper III-A)
   double back_off_m = 0.5;         // after a failed grasp the base backs off this far (reference)
   double arm_plan_budget_s = 1.0;  // OMPL budget for the arm motion
@@ -77,9 +78,12 @@ struct FixedSetting {
 [[nodiscard]] std::vector<FixedSetting> fixedPolicySettings(const std::string& policy);
 
 // The policy's configuration as an episode of a runner with `config` runs it without overrides
-// (the result's config "policy"; Random's seed as for episode seed 0; the geometric detector).
+// (the result's config "policy"; Random's seed as for episode seed 0; the geometric detector;
+// the reference preset's setup for simple scenes unless `spec` is given).
 // Throws std::invalid_argument for an unknown policy.
 [[nodiscard]] nlohmann::json defaultPolicyConfig(const std::string& policy,
+                                                 const EpisodeRunnerConfig& config = {});
+[[nodiscard]] nlohmann::json defaultPolicyConfig(const EpisodeSpec& spec,
                                                  const EpisodeRunnerConfig& config = {});
 // The "vgn_detector" object a policy's config has with detector vgn, for its defaults, without
 // loading the weights: "weights" the shipped file's path under models_dir (relative when

@@ -8,8 +8,13 @@
 //
 // Opening a file that is not a SQLite database, or one of another schema version
 // (PRAGMA user_version) or without our table, throws std::runtime_error naming the path and
-// leaves the file untouched. A file of schema version 2 (before the detector column) is upgraded
-// in place on opening: its rows get detector 'geometric', the only one version 2 knew.
+// leaves the file untouched. A file of schema version 2 or 3 is upgraded in place on opening, in
+// one transaction: version 2 had no detector column (its rows get 'geometric', the only one it
+// knew); versions 2 and 3 had no setup (episode_setup.hpp), and their rows get the setup they ran
+// with as explicit overrides of the reference preset (their complex_hard was our occluder scene,
+// now complex_occluded; ActPerMoMa refused top grasps, the baselines did not; baselines ranked by
+// the reachability map; ActPerMoMa checked executability), so their labels change and a new
+// sweep never takes them for its own episodes.
 #include <cstddef>
 #include <filesystem>
 #include <memory>
@@ -41,8 +46,9 @@ struct ResultFilter {
 
 class ResultStore {
  public:
-  // 2: criterion and attempts; 3: detector (a version-2 file is upgraded when opened).
-  static constexpr int kSchemaVersion = 3;
+  // 2: criterion and attempts; 3: detector; 4: preset and setup (older files are upgraded when
+  // opened).
+  static constexpr int kSchemaVersion = 4;
   enum class Open { CreateIfMissing, ExistingOnly };
 
   explicit ResultStore(const std::filesystem::path& path, Open mode = Open::CreateIfMissing);

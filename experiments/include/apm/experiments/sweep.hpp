@@ -1,6 +1,6 @@
 #pragma once
 // A sweep: many episodes (policies x scene kinds x seeds x override sets x criteria x grasp
-// detectors) run on a thread pool into a ResultStore. It resumes: specs already stored are
+// detectors x presets) run on a thread pool into a ResultStore. It resumes: specs already stored are
 // skipped, so an interrupted sweep is finished by running it again. Each episode is stored the moment it finishes.
 // Results do not depend on the thread count: the episode function is a pure function of its
 // spec, and the store keys every row by (cell label, scene kind, seed).
@@ -32,6 +32,9 @@ struct SweepGrid {
   std::vector<SuccessCriterion> criteria{SuccessCriterion::Reference};
   // Which grasp detector the policies run; each one a cell per policy ("actpermoma vgn").
   std::vector<GraspDetectorKind> detectors{GraspDetectorKind::Geometric};
+  // Which preset sets the episodes up (episode_setup.hpp); each one a cell per policy
+  // ("actpermoma robot").
+  std::vector<Preset> presets{Preset::Reference};
   // Empty when valid: known policies, >= 1 of each list, seeds >= 1 without overflow.
   [[nodiscard]] std::string validate() const;
 };

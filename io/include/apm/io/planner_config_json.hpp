@@ -12,6 +12,7 @@
 //   GridHeuristic         "euclidean", "octile"
 //   ViewSampling          "every_k_cells", "every_distance", "every_azimuth_step"
 //   GraspStabilityConfig::Rule  "every_step", "window_mean"
+//   GraspFilterPoints     "reference", "contact_centre"
 // The fromJson overloads with `context` read a struct embedded in a larger document: errors name
 // that path (e.g. fromJson(j["planner"], cfg, "experiment.planner")), and fields left out keep
 // the value already in `out` (so fromJson(j, out) is the same on a default-constructed struct).

@@ -7,6 +7,7 @@
 // "VgnGraspDetectorConfig.postprocess.quality_threshold: ...". `out` is only assigned when
 // everything read and validated.
 //   VgnGemmKernel  "best", "eigen", "avx2", "avx512"
+//   GraspFilterPoints  "reference", "contact_centre" (VgnGraspDetectorConfig.filter_points)
 #include <string>
 
 #include <nlohmann/json.hpp>

@@ -17,9 +17,13 @@
 
 namespace apm::sim {
 
-enum class SceneKind { Simple, Complex, ComplexHard };
+// ComplexHard is the paper's "complex, hard grasps": the complex scenes (the same scene for the
+// same seed), the hardness is the episode's grasp rule (side grasps only, episode_setup.hpp), as
+// the authors' code has no hard scene of its own. ComplexOccluded is our construction: the target
+// at the far edge behind a taller object (scene_gen_config.hpp).
+enum class SceneKind { Simple, Complex, ComplexHard, ComplexOccluded };
 
-// "simple", "complex", "complex_hard".
+// "simple", "complex", "complex_hard", "complex_occluded".
 const char* sceneKindName(SceneKind kind);
 // Throws std::invalid_argument for an unknown name.
 SceneKind sceneKindFromName(const std::string& name);

@@ -82,7 +82,7 @@ struct SceneGenConfig {
   int min_free_table_sides = 2;
   int max_obstacle_attempts = 1000;
 
-  // complex_hard (our own construction): the target's bounds centre within hard_far_band_m of the
+  // complex_occluded (our own construction): the target's bounds centre within hard_far_band_m of the
   // square's far edge (and |y| <= hard_lateral_fraction * square / 2 in the table frame); one of
   // the two tallest other objects stands upright on the robot-start -> target line (xy, within
   // hard_occluder_jitter_m) between the min and max gap nearer; objects taller than the target

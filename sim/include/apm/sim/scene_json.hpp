@@ -4,7 +4,7 @@
 // std::invalid_argument whose message starts with the bad field's path, e.g.
 // "scene.objects[2].pose.position_m: expected 3 numbers".
 //
-// {"version": 1, "kind": "simple|complex|complex_hard", "seed": <uint64>,
+// {"version": 1, "kind": "simple|complex|complex_hard|complex_occluded", "seed": <uint64>,
 //  "robot_start": {"x_m", "y_m", "yaw_rad"}, "floor_size_m",
 //  "table": {"center_xy_m": [x, y], "yaw_rad", "top_size_m": [x, y], "height_m", "thickness_m",
 //            "leg_size_m", "leg_inset_m"},
