@@ -32,9 +32,9 @@ TEST(PinnedEpisodes, SpecsGiveTheRecordedOutcomesStepsAndDistances) {
   using O = EpisodeOutcome;
   const Pin pins[] = {
       {"actpermoma", Simple, 2, Reference, O::Success, 11, 2.6820537903642601, 1},
-      {"actpermoma", Complex, 3, Physical, O::Slipped, 30, 6.7984782896970266, 1},
-      {"actpermoma", Complex, 3, Reference, O::Success, 22, 4.281853948972814, 1},
-      {"random", Simple, 7, Physical, O::Success, 15, 4.1617242502669232, 2},
+      {"actpermoma", Complex, 3, Physical, O::Slipped, 30, 7.4222041231599123, 3},
+      {"actpermoma", Complex, 3, Reference, O::Success, 12, 2.8400389806833219, 1},
+      {"random", Simple, 7, Physical, O::Success, 9, 2.3191064459232584, 1},
       {"breyer", Complex, 5, Reference, O::Success, 7, 1.7510358667964687, 1},
       {"naive", Simple, 1, Reference, O::Success, 5, 1.1805573440611423, 1},
   };
@@ -61,7 +61,7 @@ TEST(EpisodeRetries, AFailedGraspIsFollowedByARetryThatSucceeds) {
   EpisodeSpec spec;
   spec.policy = "random";
   spec.scene_kind = sim::SceneKind::Simple;
-  spec.seed = 7;
+  spec.seed = 13;
   spec.criterion = SuccessCriterion::Physical;
   EpisodeLog log;
   const EpisodeResult r = runner().run(spec, &log);
@@ -93,7 +93,7 @@ TEST(EpisodeRetries, TheDecidingCriterionChoosesWhetherToRetry) {
   EpisodeSpec spec;
   spec.policy = "random";
   spec.scene_kind = sim::SceneKind::Simple;
-  spec.seed = 7;
+  spec.seed = 13;
   const EpisodeResult r = runner().run(spec);
   ASSERT_EQ(r.graspAttempts(), 1) << r.detail;
   EXPECT_EQ(r.outcome, EpisodeOutcome::Success);

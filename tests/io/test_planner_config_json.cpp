@@ -332,6 +332,7 @@ core::AntipodalGraspDetectorConfig changedDetector() {
   c.max_approach_up_z = 0.1;
   c.reject_top_grasps = true;
   c.top_grasp_min_down_z = 0.8;
+  c.filter_points = core::GraspFilterPoints::ContactCentre;
   c.surface_stride = 2;
   c.target_contacts_only = false;
   c.target_segmentation.min_component_voxels = 6;

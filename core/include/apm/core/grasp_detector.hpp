@@ -14,7 +14,8 @@ namespace apm::core {
 class GraspDetector {
  public:
   virtual ~GraspDetector() = default;
-  // Grasps whose centre lies inside target_box_W, best first.
+  // Grasps on the target: inside target_box_W by the detector's filter point (grasp_admissibility.hpp),
+  // best first.
   [[nodiscard]] virtual std::vector<Grasp> detect(const TsdfVolume& tsdf,
                                                   const Aabb& target_box_W) const = 0;
 };
