@@ -47,16 +47,23 @@ std::string episodesCsv(const std::vector<EpisodeResult>& input) {
   std::vector<EpisodeResult> results = input;
   sortEpisodes(results);
   std::string csv = joinRow({"scene_kind", "cell", "policy", "seed", "quality_threshold",
-                             "stable_window", "ig_weight", "momentum", "criterion", "outcome",
+                             "stable_window", "ig_weight", "momentum", "criterion", "detector",
+                             "preset", "grasp_rule", "baseline_arms", "exec_check", "max_views",
+                             "outcome",
                              "detail", "views", "base_distance_m", "steps", "grasp_attempts",
                              "grasp_quality", "plan_ms_mean", "plan_ms_max", "wall_s",
                              "attempts_json", "config_json"});
   for (const EpisodeResult& r : results) {
     const PolicyOverrides& o = r.spec.overrides;
+    const EpisodeSetup setup = resolvedSetup(r.spec);  // what the episode ran with
     csv += joinRow({sim::sceneKindName(r.spec.scene_kind), cellLabel(r.spec), r.spec.policy,
                     std::to_string(r.spec.seed), optionalText(o.quality_threshold),
                     optionalText(o.stable_window), optionalText(o.ig_weight),
-                    optionalText(o.momentum), toString(r.spec.criterion), toString(r.outcome),
+                    optionalText(o.momentum), toString(r.spec.criterion),
+                    toString(r.spec.detector), toString(r.spec.preset),
+                    toString(setup.grasp_rule), toString(setup.baseline_arms),
+                    setup.exec_check ? "true" : "false", std::to_string(setup.max_views),
+                    toString(r.outcome),
                     r.detail, std::to_string(r.views), shortestDecimal(r.base_distance_m),
                     std::to_string(r.steps), std::to_string(r.graspAttempts()),
                     shortestDecimal(r.lastGraspQuality()), shortestDecimal(r.plan_ms_mean),
