@@ -1,10 +1,12 @@
 // VGN's network: one forward pass on a 40^3 grid (seeded random weights; the cost does not depend
-// on their values), on 1 and 2 threads, with the CPU's SIMD kernel and with Eigen's product; the
-// post-processing; one whole detection; the grasp detector end to end on a box's TSDF.
+// on their values), on 1 and 2 threads, with each GEMM kernel (OpenBLAS's, our AVX-512 and AVX2
+// ones, Eigen's product), and two passes at once as two episodes run them; the post-processing;
+// one whole detection; the grasp detector end to end on a box's TSDF.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <random>
 #include <string>
@@ -38,22 +40,35 @@ std::vector<float> seededGrid(unsigned seed) {
   return g;
 }
 
-// Arguments: threads, and the kernel (0 best, 1 Eigen, 2 AVX2, 3 AVX-512).
-void BM_VgnForward(benchmark::State& state) {
-  const auto kernel = static_cast<apm::core::VgnGemmKernel>(state.range(1));
+// Runs forward passes with the given threads and kernel (0 best, 1 Eigen, 2 AVX2, 3 AVX-512,
+// 4 OpenBLAS), labelled with the kernel; skipped when this CPU or build lacks it.
+void runForward(benchmark::State& state, int threads, std::int64_t kernel_index) {
+  const auto kernel = static_cast<apm::core::VgnGemmKernel>(kernel_index);
   if (!apm::core::vgnGemmKernelSupported(kernel)) {
-    state.SkipWithError("kernel not supported by this CPU");
+    state.SkipWithError("kernel not supported by this CPU or build");
     return;
   }
-  const apm::core::VgnNetwork net(seededWeights(1), {static_cast<int>(state.range(0)), kernel});
+  const apm::core::VgnNetwork net(seededWeights(1), {threads, kernel});
   state.SetLabel(apm::core::vgnGemmKernelName(net.gemmKernel()));
   const std::vector<float> grid = seededGrid(2);
   for (auto _ : state) benchmark::DoNotOptimize(net.forward(grid));
   // 382 M multiply-adds per pass as computed (1.386 G in the unfolded architecture).
   state.counters["GMAC/s"] = benchmark::Counter(0.382e9, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_VgnForward)->ArgNames({"threads", "kernel"})->ArgsProduct({{1, 2}, {3, 2, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()
+
+// Arguments: threads, and the kernel.
+void BM_VgnForward(benchmark::State& state) {
+  runForward(state, static_cast<int>(state.range(0)), state.range(1));
+}
+BENCHMARK(BM_VgnForward)->ArgNames({"threads", "kernel"})->ArgsProduct({{1, 2}, {4, 3, 2, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()
     ->MeasureProcessCPUTime();
+
+// Two passes at once, one network thread each, as two episodes run them: whether a kernel keeps its
+// speed when every core runs one (a kernel serialised inside, or starting threads, would not).
+// GMAC/s is the sum over both.
+void BM_VgnForwardConcurrent(benchmark::State& state) { runForward(state, 1, state.range(0)); }
+BENCHMARK(BM_VgnForwardConcurrent)->ArgName("kernel")->Arg(4)->Arg(3)->Threads(2)->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // VGN's post-processing alone (smoothing, surface band, width, threshold, NMS), single-threaded.
 void BM_VgnPostprocess(benchmark::State& state) {

@@ -9,6 +9,11 @@
 #define APM_VGN_X86_KERNELS 1
 #endif
 
+#ifdef APM_VGN_OPENBLAS  // core/CMakeLists.txt: Debian's OpenMP build of OpenBLAS was found
+#include <cblas.h>
+#include <omp.h>
+#endif
+
 namespace apm::core::vgn {
 namespace {
 
@@ -81,8 +86,37 @@ __attribute__((target("avx2,fma"))) void gemmAvx2(const float* a, const float* w
 
 #endif
 
+#ifdef APM_VGN_OPENBLAS
+
+// Which of Debian's OpenBLAS 0.3.21 builds, and why (each tried with sgemm called from several
+// threads at once): the serial one is compiled without USE_LOCKING, so concurrent calls (our
+// row-split threads, episodes in parallel) race on its buffer table and some return wrong
+// products; the pthread one starts a thread per core as soon as it is loaded. The OpenMP one locks
+// its buffers, starts no thread when loaded, and runs a call on the calling thread alone when that
+// thread's OpenMP thread count is 1. That count belongs to the calling thread (an OpenMP ICV, not
+// a global: openblas_set_num_threads(1) once would not hold for threads started later), so it is
+// set for the call and then restored: no OpenMP thread is ever started, and callers share nothing.
+void gemmBlas(const float* a, const float* w, float* y, int rows, int depth, int n) {
+  const int caller_threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, rows, n, depth, 1.0f, a, depth, w, n, 0.0f,
+              y, n);
+  omp_set_num_threads(caller_threads);
+}
+
+// The build loaded at run time is the one linked, unless a binary without its RUNPATH (installed)
+// found another one through Debian's libopenblas.so.0 alternative: then Blas is not offered.
+bool openblasIsOpenmpBuild() {
+  static const bool openmp = openblas_get_parallel() == OPENBLAS_OPENMP;
+  return openmp;
+}
+
+#endif
+
 }  // namespace
 
+// Not Blas: Debian's OpenBLAS 0.3.21 takes longer than our AVX-512 kernel for a forward pass on
+// one thread (bench_vgn's BM_VgnForward; docs/vgn_detector.md, "Benchmarks").
 GemmKernel bestGemmKernel() {
   for (const GemmKernel k : {GemmKernel::Avx512, GemmKernel::Avx2})
     if (vgnGemmKernelSupported(k)) return k;
@@ -90,6 +124,9 @@ GemmKernel bestGemmKernel() {
 }
 
 void gemm(GemmKernel kernel, const float* a, const float* w, float* y, int rows, int depth, int n) {
+#ifdef APM_VGN_OPENBLAS
+  if (kernel == GemmKernel::Blas) return gemmBlas(a, w, y, rows, depth, n);
+#endif
 #ifdef APM_VGN_X86_KERNELS
   if (n % 16 == 0 && kernel == GemmKernel::Avx512) return gemmAvx512(a, w, y, rows, depth, n);
   if (n % 16 == 0 && kernel == GemmKernel::Avx2) return gemmAvx2(a, w, y, rows, depth, n);
@@ -105,6 +142,7 @@ const char* vgnGemmKernelName(VgnGemmKernel kernel) {
   switch (kernel) {
     case VgnGemmKernel::Avx512: return "avx512";
     case VgnGemmKernel::Avx2: return "avx2";
+    case VgnGemmKernel::Blas: return "blas";
     case VgnGemmKernel::Best: return "best";
     case VgnGemmKernel::Eigen: break;
   }
@@ -112,6 +150,11 @@ const char* vgnGemmKernelName(VgnGemmKernel kernel) {
 }
 
 bool vgnGemmKernelSupported(VgnGemmKernel kernel) {
+#ifdef APM_VGN_OPENBLAS
+  if (kernel == VgnGemmKernel::Blas) return vgn::openblasIsOpenmpBuild();
+#else
+  if (kernel == VgnGemmKernel::Blas) return false;
+#endif
 #ifdef APM_VGN_X86_KERNELS
   if (kernel == VgnGemmKernel::Avx512) return __builtin_cpu_supports("avx512f");
   if (kernel == VgnGemmKernel::Avx2) return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");

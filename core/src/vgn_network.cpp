@@ -63,7 +63,7 @@ std::string VgnWeights::validate() const {
 std::string VgnNetworkConfig::validate() const {
   std::string e = num_threads < 1 || num_threads > 256 ? "num_threads must be in [1, 256]; " : "";
   if (!vgnGemmKernelSupported(kernel))
-    e.append("kernel ").append(vgnGemmKernelName(kernel)).append(" is not supported by this CPU; ");
+    e.append("kernel ").append(vgnGemmKernelName(kernel)).append(" is unsupported (CPU or build); ");
   return e;
 }
 

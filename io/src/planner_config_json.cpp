@@ -280,11 +280,12 @@ void read(FieldReader& r, core::RandomPolicyConfig& c) {
   r.uint64("seed", c.seed);
 }
 
-constexpr std::array<EnumName<core::VgnGemmKernel>, 4> kKernels{{
+constexpr std::array<EnumName<core::VgnGemmKernel>, 5> kKernels{{
     {core::VgnGemmKernel::Best, "best"},
     {core::VgnGemmKernel::Eigen, "eigen"},
     {core::VgnGemmKernel::Avx2, "avx2"},
     {core::VgnGemmKernel::Avx512, "avx512"},
+    {core::VgnGemmKernel::Blas, "blas"},
 }};
 
 void read(FieldReader& r, core::VgnPostprocessConfig& c) {

@@ -132,14 +132,14 @@ TEST(VgnNetwork, ArchitectureHasVgnsParameterCount) {
   EXPECT_EQ(apm::core::vgnParameterCount(), 313238u);
 }
 
-// Every kernel: the hand-written AVX-512 and AVX2 ones (skipped on a CPU without them) and Eigen's
-// portable product.
+// Every kernel: the hand-written AVX-512 and AVX2 ones (skipped on a CPU without them), OpenBLAS's
+// sgemm (skipped when not built in) and Eigen's portable product.
 using apm::core::VgnGemmKernel;
 class VgnNetworkKernels : public ::testing::TestWithParam<VgnGemmKernel> {
  protected:
   void SetUp() override {
     if (!apm::core::vgnGemmKernelSupported(GetParam()))
-      GTEST_SKIP() << apm::core::vgnGemmKernelName(GetParam()) << " not supported by this CPU";
+      GTEST_SKIP() << apm::core::vgnGemmKernelName(GetParam()) << " not supported by this CPU or build";
   }
 };
 
@@ -174,7 +174,8 @@ std::string kernelTestName(const ::testing::TestParamInfo<VgnGemmKernel>& param_
   return apm::core::vgnGemmKernelName(param_info.param);
 }
 INSTANTIATE_TEST_SUITE_P(Kernels, VgnNetworkKernels,
-                         ::testing::Values(VgnGemmKernel::Avx512, VgnGemmKernel::Avx2, VgnGemmKernel::Eigen),
+                         ::testing::Values(VgnGemmKernel::Blas, VgnGemmKernel::Avx512, VgnGemmKernel::Avx2,
+                                           VgnGemmKernel::Eigen),
                          kernelTestName);
 
 TEST(VgnNetwork, BestKernelResolvesToASupportedOne) {

@@ -1,6 +1,6 @@
 #pragma once
 // VGN's grasp network (Breyer et al., "Volumetric Grasping Network", 2020; their `ConvNet` in
-// vgn/networks.py), forward pass only, on the CPU (Eigen, and AVX2/AVX-512 kernels where present).
+// vgn/networks.py), forward pass only, on the CPU (Eigen, AVX2/AVX-512 kernels, or OpenBLAS).
 //
 // Input: one grid of 40^3 float, C order [x][y][z], in VGN's convention ((tsdf + 1) / 2, 0 where
 // unobserved or |tsdf| >= 0.98; see vgn_grid.hpp). Every convolution is 3D, odd kernel k,
@@ -27,7 +27,7 @@
 // original taps (along an axis, fine taps k = -2..2 at parity s land on coarse offset
 // floor((s + k) / 2)). The three upsampled convolutions therefore run on the coarse grid with 8x
 // the output channels, then interleave ("depth to space"): 382 M MACs instead of 1.386 G, the
-// same function up to float rounding. Each convolution is an im2col + Eigen matrix product over
+// same function up to float rounding. Each convolution is an im2col + matrix product over
 // fixed chunks of output voxels; threads take whole chunks, so the result is bit-identical for
 // every thread count.
 #include <array>
@@ -79,14 +79,18 @@ struct VgnOutput {
   std::vector<float> width;     // gripper opening in voxels (unbounded regression)
 };
 
-// The matrix-product kernel of the convolutions. Best: AVX-512, else AVX2+FMA, else Eigen.
-enum class VgnGemmKernel { Best, Eigen, Avx2, Avx512 };
+// The matrix-product kernel of the convolutions: Eigen's product, our AVX2+FMA and AVX-512
+// kernels, or OpenBLAS's sgemm (Blas: when the build found Debian's OpenMP build of OpenBLAS, and
+// that build is the one loaded). Best: AVX-512, else AVX2+FMA, else Eigen; never Blas, which is
+// slower on one thread (docs/vgn_detector.md, "Benchmarks"). Different kernels agree within float
+// rounding, not bit for bit.
+enum class VgnGemmKernel { Best, Eigen, Avx2, Avx512, Blas };
 [[nodiscard]] const char* vgnGemmKernelName(VgnGemmKernel kernel);  // "best", "eigen", "avx2", ...
-[[nodiscard]] bool vgnGemmKernelSupported(VgnGemmKernel kernel);    // by this CPU
+[[nodiscard]] bool vgnGemmKernelSupported(VgnGemmKernel kernel);    // by this CPU and build
 
 struct VgnNetworkConfig {
   int num_threads = 1;  // threads per forward pass; 1 = none spawned. Any count gives the same bits.
-  VgnGemmKernel kernel = VgnGemmKernel::Best;  // one this CPU lacks is refused
+  VgnGemmKernel kernel = VgnGemmKernel::Best;  // one this CPU or build lacks is refused
   [[nodiscard]] std::string validate() const;  // empty when usable, else the field named
 };
 
