@@ -41,8 +41,10 @@ commands:
           --grasp-rule any|side_only|actpermoma_side_only
                                                 which grasps the policies may take (default: the
                                                 preset's; side_only in complex_hard)
-          --baseline-arms reference|ranked      the baselines' grasp execution: left arm at the
-                                                base's yaw, or both arms ranked by the map
+          --baseline-arms reference|ranked|local_yaw
+                                                the baselines' grasp execution: left arm at every
+                                                yaw (the base's first), both arms ranked by the
+                                                map, or the left arm at the 6 nearest yaws
           --exec-check on|off                   ActPerMoMa's executability check
           --criterion reference|physical        which success criterion decides (and so
                                                 whether a failed grasp is retried); both are

@@ -403,11 +403,14 @@ json baselineArms() {
   using experiments::toString;
   return json::array(
       {{{"name", toString(BaselineArms::Reference)},
-        {"description", "the authors' baselines: the left arm, the base's own yaw first, no "
-                        "reachability map"}},
+        {"description", "the authors' baselines: the left arm at every base yaw, the base's own "
+                        "first (their IK restarts from random yaws), no reachability map"}},
        {{"name", toString(BaselineArms::Ranked)},
         {"description", "both arms x 16 base yaws ordered by the reachability map, as "
-                        "ActPerMoMa"}}});
+                        "ActPerMoMa"}},
+       {{"name", toString(BaselineArms::LocalYaw)},
+        {"description", "the left arm at the base's own yaw and the 5 nearest (+-67.5 deg), no "
+                        "map: the authors' IK read as a local search (a sensitivity setting)"}}});
 }
 
 json defaultSweepPresets() {

@@ -46,7 +46,7 @@ constexpr const char* kUsage =
     "                   reference: the authors' experiment; robot cells are labelled\n"
     "                   \"actpermoma robot\")\n"
     "         setup overrides: --views N, --grasp-rules any,side_only,actpermoma_side_only,\n"
-    "                   --baseline-arms reference,ranked, --exec-check on,off\n"
+    "                   --baseline-arms reference,ranked,local_yaw, --exec-check on,off\n"
     "         each override value adds one cell per policy (Table I's rows); an override flag\n"
     "         takes a list and may be repeated; episodes already\n"
     "         in the database are skipped, so rerunning a command resumes it\n"

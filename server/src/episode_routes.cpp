@@ -203,10 +203,11 @@ void addSetupDoc(nlohmann::json& p) {
                                      "may take (side_only: none more than 45 deg below the "
                                      "horizontal)"}};
   p["baseline_arms"] = {{"type", "string"},
-                        {"enum", {"reference", "ranked"}},
+                        {"enum", {"reference", "ranked", "local_yaw"}},
                         {"description", "overrides how the baselines execute a grasp: the left arm "
-                                        "at the base's own yaw (reference) or both arms ranked by "
-                                        "the reachability map"}};
+                                        "at every yaw, the base's own first (reference), both arms "
+                                        "ranked by the reachability map, or the left arm at the 6 "
+                                        "yaws nearest the base's (local_yaw)"}};
   p["exec_check"] = {{"type", "boolean"},
                      {"description", "overrides whether ActPerMoMa checks executability in its "
                                      "utility"}};

@@ -91,8 +91,12 @@ int checkedViewBudget(int max_views) {
 // What an attempt's (arm, base yaw) candidates are: the authors' baselines take the left arm at
 // the base's own yaw unless the setup ranks them; ActPerMoMa always ranks by the map.
 ArmCandidates armCandidatesFor(const EpisodeSpec& spec) {
-  if (isActPerMoMaPolicy(spec.policy) || resolvedSetup(spec).baseline_arms == BaselineArms::Ranked)
-    return ArmCandidates::RankedByReachability;
+  if (isActPerMoMaPolicy(spec.policy)) return ArmCandidates::RankedByReachability;
+  switch (resolvedSetup(spec).baseline_arms) {
+    case BaselineArms::Ranked: return ArmCandidates::RankedByReachability;
+    case BaselineArms::LocalYaw: return ArmCandidates::LeftArmNearOwnYaw;
+    case BaselineArms::Reference: break;
+  }
   return ArmCandidates::LeftArmOwnYawFirst;
 }
 

@@ -78,9 +78,10 @@ core::Pose2 turnedInPlace(const core::Pose2& base, int k, int count) {
 // The authors' baselines: the left arm at every yaw, the base's own first. Their IK over base yaw
 // and arm starts at one yaw and restarts from random configurations, the yaw included, so every
 // yaw is tried in the end.
-std::vector<Candidate> leftArmOwnYawFirst(const core::Pose2& base, const GraspExecutionConfig& config) {
+std::vector<Candidate> leftArmOwnYawFirst(const core::Pose2& base, const GraspExecutionConfig& config,
+                                          int count) {
   std::vector<Candidate> candidates;
-  for (int k = 0; k < config.base_yaw_count; ++k)
+  for (int k = 0; k < count; ++k)
     candidates.push_back({robot::Arm::Left, turnedInPlace(base, k, config.base_yaw_count), 0.0});
   return candidates;
 }
@@ -112,10 +113,13 @@ std::vector<Candidate> rankedByReachability(const robot::ReachabilityMap* reacha
 std::vector<Candidate> armCandidates(const robot::ReachabilityMap* reachability,
                                      const core::Pose2& base, const Eigen::Isometry3d& T_W_T,
                                      const GraspExecutionConfig& config) {
+  const int all_yaws = config.base_yaw_count;
   if (config.arm_candidates == ArmCandidates::LeftArmOwnYawFirst)
-    return leftArmOwnYawFirst(base, config);
+    return leftArmOwnYawFirst(base, config, all_yaws);
+  if (config.arm_candidates == ArmCandidates::LeftArmNearOwnYaw)
+    return leftArmOwnYawFirst(base, config, std::min(all_yaws, config.max_candidates));
   std::vector<Candidate> ranked = rankedByReachability(reachability, base, T_W_T, config);
-  return ranked.empty() ? leftArmOwnYawFirst(base, config) : ranked;
+  return ranked.empty() ? leftArmOwnYawFirst(base, config, all_yaws) : ranked;
 }
 
 // The reference's arm placement: IK at the fixed torso, no collision model. Empty when no
@@ -185,15 +189,18 @@ const char* toString(ArmCandidates candidates) {
   switch (candidates) {
     case ArmCandidates::RankedByReachability: return "ranked_by_reachability";
     case ArmCandidates::LeftArmOwnYawFirst: return "left_arm_own_yaw_first";
+    case ArmCandidates::LeftArmNearOwnYaw: return "left_arm_near_own_yaw";
   }
   return "unknown";
 }
 
 ArmCandidates armCandidatesFromString(const std::string& name) {
-  for (const ArmCandidates c : {ArmCandidates::RankedByReachability, ArmCandidates::LeftArmOwnYawFirst})
+  for (const ArmCandidates c : {ArmCandidates::RankedByReachability, ArmCandidates::LeftArmOwnYawFirst,
+                                ArmCandidates::LeftArmNearOwnYaw})
     if (name == toString(c)) return c;
   throw std::invalid_argument("unknown arm_candidates '" + name +
-                              "' (known: ranked_by_reachability, left_arm_own_yaw_first)");
+                              "' (known: ranked_by_reachability, left_arm_own_yaw_first, "
+                              "left_arm_near_own_yaw)");
 }
 
 std::string GraspExecutionConfig::validate() const {

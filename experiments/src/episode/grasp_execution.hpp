@@ -39,8 +39,10 @@ enum class ArmCandidates : std::uint8_t {
   // own first (offsets 0, +d, -d, +2d, ... with d = 2 pi / base_yaw_count: their IK over base yaw
   // and arm restarts from random yaws), the reachability map not consulted.
   LeftArmOwnYawFirst,
+  // The left arm at the base's own yaw and the yaws nearest it, max_candidates in all, no map.
+  LeftArmNearOwnYaw,
 };
-// "ranked_by_reachability", "left_arm_own_yaw_first".
+// "ranked_by_reachability", "left_arm_own_yaw_first", "left_arm_near_own_yaw".
 [[nodiscard]] const char* toString(ArmCandidates candidates);
 // Throws std::invalid_argument naming the string if unknown.
 [[nodiscard]] ArmCandidates armCandidatesFromString(const std::string& name);

@@ -38,9 +38,10 @@ constexpr std::array<std::pair<GraspRule, const char*>, 3> kRuleNames{{
     {GraspRule::SideOnly, "side_only"},
     {GraspRule::ActPerMoMaSideOnly, "actpermoma_side_only"},
 }};
-constexpr std::array<std::pair<BaselineArms, const char*>, 2> kArmsNames{{
+constexpr std::array<std::pair<BaselineArms, const char*>, 3> kArmsNames{{
     {BaselineArms::Reference, "reference"},
     {BaselineArms::Ranked, "ranked"},
+    {BaselineArms::LocalYaw, "local_yaw"},
 }};
 constexpr std::array<std::pair<Preset, const char*>, 2> kPresetNames{{
     {Preset::Reference, "reference"},

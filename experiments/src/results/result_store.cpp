@@ -59,7 +59,7 @@ CREATE TABLE %TABLE% (
   preset            TEXT    NOT NULL CHECK (preset IN ('reference', 'robot')),
   max_views         INTEGER,
   grasp_rule        TEXT    CHECK (grasp_rule IN ('any', 'side_only', 'actpermoma_side_only')),
-  baseline_arms     TEXT    CHECK (baseline_arms IN ('reference', 'ranked')),
+  baseline_arms     TEXT    CHECK (baseline_arms IN ('reference', 'ranked', 'local_yaw')),
   exec_check        INTEGER CHECK (exec_check IN (0, 1)),
   UNIQUE (cell_label, scene_kind, seed)
 );

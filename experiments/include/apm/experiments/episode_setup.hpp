@@ -35,8 +35,12 @@ enum class GraspRule : std::uint8_t {
 enum class BaselineArms : std::uint8_t {
   Reference,  // the authors' baselines: left arm, the base's own yaw first, no reachability map
   Ranked,     // both arms x 16 base yaws ordered by the reachability map (as ActPerMoMa)
+  // A reading of the authors' IK as a local search: the left arm at the base's own yaw and the 5
+  // yaws nearest it (+-67.5 deg at most), no map. Not the reference (their IK restarts from
+  // random yaws): a sensitivity row for how far the baselines may turn before they grasp.
+  LocalYaw,
 };
-// "reference", "ranked".
+// "reference", "ranked", "local_yaw".
 [[nodiscard]] const char* toString(BaselineArms arms);
 [[nodiscard]] BaselineArms baselineArmsFromString(const std::string& name);
 [[nodiscard]] const std::vector<std::string>& baselineArmsNames();
