@@ -165,7 +165,8 @@ nlohmann::json expectedConfig(const std::string& policy) {
   c["perception"]["top_grasp_max_angle_rad"] = drops ? experiments::kTopGraspAngleFromDownRad : 0.0;
   c["grasp_detector"] = io::toJson(core::AntipodalGraspDetectorConfig{});
   c["grasp_detector"]["reject_top_grasps"] = drops && setup.top_grasps_dropped_in_detector;
-  c["grasp_detector"]["top_grasp_min_down_z"] = std::cos(experiments::kTopGraspAngleFromDownRad);
+  if (drops && setup.top_grasps_dropped_in_detector)
+    c["grasp_detector"]["top_grasp_min_down_z"] = std::cos(experiments::kTopGraspAngleFromDownRad);
   c["detector"] = "geometric";
   return c;
 }

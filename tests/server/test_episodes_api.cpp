@@ -274,7 +274,7 @@ TEST(EpisodesApi, TheOpenApiDocumentDescribesThePresetAndTheSetupsOverrides) {
   EXPECT_EQ(p["preset"]["enum"], nlohmann::json({"reference", "robot"}));
   EXPECT_EQ(p["preset"]["default"], "robot");
   EXPECT_EQ(p["grasp_rule"]["enum"], nlohmann::json({"any", "side_only", "actpermoma_side_only"}));
-  EXPECT_EQ(p["baseline_arms"]["enum"], nlohmann::json({"reference", "ranked"}));
+  EXPECT_EQ(p["baseline_arms"]["enum"], nlohmann::json({"reference", "ranked", "local_yaw"}));
   EXPECT_EQ(p["exec_check"]["type"], "boolean");
 }
 
