@@ -5,6 +5,8 @@
 // printStepTable() afterwards: per-stage medians of single-threaded and all-threads steps side
 // by side, for the first step and for steps in grasp mode of an episode in the same scene.
 // BM_PolicyStep_Detector: the first step with the geometric or the learnt detector.
+// BM_PolicyStep_GraspMode: an episode's first step in grasp mode (stable grasps, J_exec), with
+// and without the executability check, with AnalyticReach or the TIAGo++ map of cache/.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -12,8 +14,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -28,7 +32,9 @@
 #include "apm/sim/scene.hpp"
 #include "apm/sim/scene_generator.hpp"
 #ifdef APM_BENCH_WITH_ROBOT
+#include "apm/robot/reachability_io.hpp"
 #include "apm/robot/tiago_executability.hpp"
+#include "apm/robot/tiago_reachability.hpp"
 #endif
 
 namespace {
@@ -315,10 +321,11 @@ struct RecordedEpisode {
 };
 
 RecordedEpisode recordEpisode(const EpisodeWorld& world,
-                              const std::shared_ptr<const core::ReachabilitySource>& reach) {
+                              const std::shared_ptr<const core::ReachabilitySource>& reach,
+                              const core::ActPerMoMaConfig& cfg = tableConfig(1),
+                              std::shared_ptr<const core::GraspExecutability> exec = executability()) {
   RecordedEpisode e;
-  core::ActPerMoMaPolicy policy(world.scene.target_rough_box, reach, nullptr, tableConfig(1),
-                                executability());
+  core::ActPerMoMaPolicy policy(world.scene.target_rough_box, reach, nullptr, cfg, std::move(exec));
   core::Pose2 base = world.start();
   for (int s = 0; s < 30; ++s) {
     e.observations.push_back(world.observe(base));
@@ -397,6 +404,128 @@ std::uint64_t firstSimpleSeedWithGraspMode() {
       return seed;
   return 1;
 }
+
+// The TIAGo++ reachability map of the source tree's cache/ (scripts/serve builds it there); null
+// when it is absent or robot/ is not built.
+std::shared_ptr<const robot::ReachabilityMap> tiagoMap() {
+#ifdef APM_BENCH_WITH_ROBOT
+  static const auto map = []() -> std::shared_ptr<const robot::ReachabilityMap> {
+    const std::string path = std::string(APM_SOURCE_DIR) + "/cache/reachability_tiago_dual.bin";
+    if (!std::filesystem::exists(path)) return nullptr;
+    robot::ReachabilityLoadResult loaded = robot::loadReachabilityMap(path);
+    if (!loaded.ok()) return nullptr;
+    return std::make_shared<const robot::ReachabilityMap>(std::move(loaded.map));
+  }();
+  return map;
+#else
+  return nullptr;
+#endif
+}
+
+// The ports of a grasp-mode step: AnalyticReach with the map-less check (both arms tried), or
+// the TIAGo++ map for both, as episodes use them (null when the map is missing).
+struct GraspModePorts {
+  std::shared_ptr<const core::ReachabilitySource> reach;
+  std::shared_ptr<const core::GraspExecutability> exec;
+};
+GraspModePorts graspModePorts(bool tiago_map) {
+  if (!tiago_map) return {std::make_shared<AnalyticReach>(), executability()};
+#ifdef APM_BENCH_WITH_ROBOT
+  static const auto loaded = robot::TiagoModel::load();
+  if (const auto map = tiagoMap(); map && loaded.ok())
+    return {std::make_shared<robot::TiagoReachability>(map),
+            std::make_shared<robot::TiagoExecutability>(loaded.model, map)};
+#endif
+  return {};
+}
+
+// An episode's observations up to its first step in grasp mode (stable grasps, J_exec computed),
+// in the first simple-scene seed from 1 that gets there with these ports and config.
+struct GraspModeFrame {
+  core::Aabb target_W;
+  std::vector<core::Observation> observations;  // the last one is the grasp-mode step's
+  std::uint64_t seed = 0;
+};
+std::optional<GraspModeFrame> graspModeFrame(const GraspModePorts& ports,
+                                             const core::ActPerMoMaConfig& cfg) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const EpisodeWorld world(sim::SceneKind::Simple, seed);
+    RecordedEpisode e = recordEpisode(world, ports.reach, cfg, ports.exec);
+    const int step = e.firstGraspMode();
+    if (step < 0) continue;
+    e.observations.resize(static_cast<std::size_t>(step) + 1);
+    return GraspModeFrame{world.scene.target_rough_box, std::move(e.observations), seed};
+  }
+  return std::nullopt;
+}
+
+// Recorded once per configuration (Google Benchmark runs a case several times).
+const std::optional<GraspModeFrame>& cachedGraspModeFrame(bool tiago_map,
+                                                          const core::ActPerMoMaConfig& cfg) {
+  static std::map<std::pair<bool, bool>, std::optional<GraspModeFrame>> frames;
+  const auto key = std::make_pair(cfg.exec_check.enabled, tiago_map);
+  if (!frames.contains(key)) frames[key] = graspModeFrame(graspModePorts(tiago_map), cfg);
+  return frames[key];
+}
+
+// Per-stage means over the iterations (ms), and the total's median and maximum.
+void setStageCounters(benchmark::State& state, const std::array<double, kStages>& sum,
+                      const std::vector<double>& totals) {
+  const auto n = static_cast<double>(state.iterations());
+  const std::array<const char*, kStages> keys = {"integrate_ms", "detect_ms", "goals_ms",
+                                                 "astar_ms",     "ig_ms",     "reach_ms",
+                                                 "exec_check_ms", "total_ms"};
+  for (std::size_t k = 0; k < keys.size(); ++k) state.counters[keys[k]] = sum[k] / n;
+  state.counters["total_med_ms"] = quantile(totals, 0.5);
+  state.counters["total_max_ms"] = quantile(totals, 1.0);
+}
+
+// The first grasp-mode step of an episode (see graspModeFrame), 1 thread, each iteration with a
+// fresh policy and ports' state that replays the steps before it untimed. Args: exec_check
+// (ActPerMoMaConfig::exec_check.enabled), tiago_map (0: AnalyticReach, 1: the TIAGo++ map in
+// cache/ for reachability and the check, skipped when absent).
+void BM_PolicyStep_GraspMode(benchmark::State& state) {
+  core::ActPerMoMaConfig cfg = tableConfig(1);
+  cfg.exec_check.enabled = state.range(0) == 1;
+  const bool tiago_map = state.range(1) == 1;
+  if (!graspModePorts(tiago_map).reach) {
+    state.SkipWithError("no reachability map in cache/ (scripts/serve builds it)");
+    return;
+  }
+  const std::optional<GraspModeFrame>& frame = cachedGraspModeFrame(tiago_map, cfg);
+  if (!frame) {
+    state.SkipWithError("no simple-scene seed in 1..20 reaches grasp mode");
+    return;
+  }
+  const std::size_t last = frame->observations.size() - 1;
+  std::array<double, kStages> sum{};
+  std::vector<double> totals;
+  core::StepSnapshot snap;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const GraspModePorts ports = graspModePorts(tiago_map);
+    core::ActPerMoMaPolicy policy(frame->target_W, ports.reach, nullptr, cfg, ports.exec);
+    for (std::size_t s = 0; s < last; ++s) (void)policy.step(frame->observations[s], snap);
+    state.ResumeTiming();
+    const core::Decision d = policy.step(frame->observations[last], snap);
+    benchmark::DoNotOptimize(d.next_base_W.x_m);
+    const std::array<double, kStages> t = stages(snap.timings);
+    for (std::size_t k = 0; k < t.size(); ++k) sum[k] += t[k];
+    totals.push_back(snap.timings.total_ms);
+  }
+  setStageCounters(state, sum, totals);
+  state.counters["paths"] = static_cast<double>(snap.paths.size());
+  state.counters["stable"] = static_cast<double>(
+      std::count_if(snap.grasps.begin(), snap.grasps.end(), [](const auto& g) { return g.stable; }));
+  state.counters["step"] = static_cast<double>(last);
+  state.counters["chosen"] = static_cast<double>(snap.chosen_path);
+  state.SetLabel("simple seed " + std::to_string(frame->seed) + ", " +
+                 core::toString(snap.decision.kind) + " decided");
+}
+BENCHMARK(BM_PolicyStep_GraspMode)
+    ->ArgNames({"exec_check", "tiago_map"})
+    ->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -282,6 +282,100 @@ std::vector<std::int64_t> RearSideInformationGain::gains(const std::vector<Eigen
   return out;
 }
 
+bool RearSideInformationGain::footprint(const BlockBox& box, const RayLattice& lattice,
+                                        const CameraIntrinsics& in, Scratch::Rect& rect) const {
+  const Eigen::Isometry3d& T_C_W = lattice.T_C_W;
+  const Eigen::Matrix3d R_C_W = T_C_W.linear();
+  const Eigen::Vector3d p0 = T_C_W * box.lo_W;
+  const Eigen::Vector3d e = box.hi_W - box.lo_W;
+  const Eigen::Vector3d ex = R_C_W.col(0) * e.x(), ey = R_C_W.col(1) * e.y(), ez = R_C_W.col(2) * e.z();
+  // The 8 corners (bit 0: +ex, bit 1: +ey, bit 2: +ez) per coordinate, plain arrays.
+  std::array<double, 8> px{}, py{}, pz{};
+  const auto corners = [](std::array<double, 8>& q, double q0, double dx, double dy, double dz) {
+    q[0] = q0;
+    q[1] = q0 + dx;
+    q[2] = q0 + dy;
+    q[3] = q[1] + dy;
+    for (std::size_t c = 0; c < 4; ++c) q[c + 4] = q[c] + dz;
+  };
+  corners(px, p0.x(), ex.x(), ey.x(), ez.x());
+  corners(py, p0.y(), ex.y(), ey.y(), ez.y());
+  corners(pz, p0.z(), ex.z(), ey.z(), ez.z());
+  double zmin = pz[0];
+  for (std::size_t c = 1; c < 8; ++c) zmin = std::min(zmin, pz[c]);
+  if (!(zmin >= kSplatNearZ_m)) return false;
+  std::array<double, 8> wu{}, wv{};
+  for (std::size_t c = 0; c < 8; ++c) {
+    const double iz = 1.0 / pz[c];
+    wu[c] = px[c] * iz;
+    wv[c] = py[c] * iz;
+  }
+  double wu0 = wu[0], wu1 = wu[0], wv0 = wv[0], wv1 = wv[0];
+  for (std::size_t c = 1; c < 8; ++c) {
+    wu0 = std::min(wu0, wu[c]);
+    wu1 = std::max(wu1, wu[c]);
+    wv0 = std::min(wv0, wv[c]);
+    wv1 = std::max(wv1, wv[c]);
+  }
+  // fx, fy > 0 (validated), so the extremes of u = fx x / z + cx are at those of x / z.
+  const double umin = in.fx_px * wu0 + in.cx_px, umax = in.fx_px * wu1 + in.cx_px;
+  const double vmin = in.fy_px * wv0 + in.cy_px, vmax = in.fy_px * wv1 + in.cy_px;
+  // Lattice index ranges (1e-6 of a step wider), clamped before conversion.
+  const auto span = [](double x0, double x1, double origin, double inv_s, std::size_t n,
+                       std::ptrdiff_t& lo, std::ptrdiff_t& hi) {
+    const double top = static_cast<double>(n) - 1.0;
+    lo = static_cast<std::ptrdiff_t>(std::clamp(std::ceil((x0 - origin) * inv_s - 1e-6), 0.0, top + 1.0));
+    hi = static_cast<std::ptrdiff_t>(std::clamp(std::floor((x1 - origin) * inv_s + 1e-6), -1.0, top));
+  };
+  span(umin, umax, lattice.u_lo, 1.0 / lattice.step.x(), lattice.n_cols, rect.a0, rect.a1);
+  span(vmin, vmax, lattice.v_lo, 1.0 / lattice.step.y(), lattice.n_rows, rect.b0, rect.b1);
+  return true;
+}
+
+bool RearSideInformationGain::splatRayRanges(const RayLattice& lattice, const CameraIntrinsics& in,
+                                             Scratch& sc) const {
+  const Eigen::Vector3d& o_W = lattice.o_W;
+  // Every box's footprint first: one box not wholly in front means no splatting at all.
+  const auto footprints = [&](const std::vector<BlockBox>& boxes,
+                              std::vector<Scratch::BoxFootprint>& out) {
+    out.clear();
+    for (const BlockBox& box : boxes) {
+      Scratch::Rect rect;
+      if (!footprint(box, lattice, in, rect)) return false;
+      if (!rect.empty()) out.push_back({rect, &box});
+    }
+    return true;
+  };
+  if (!footprints(interesting_boxes_, sc.near_boxes) || !footprints(countable_boxes_, sc.far_boxes))
+    return false;
+  // Only rays under a countable box are cast: the ranges cover those boxes' rectangle.
+  Scratch::Rect& r = sc.rect;
+  r = Scratch::Rect{};
+  for (const Scratch::BoxFootprint& f : sc.far_boxes) r = r.united(f.rect);
+  const double inf = std::numeric_limits<double>::infinity();
+  sc.t_first.assign(r.cells(), inf);
+  sc.t_last.assign(r.cells(), -inf);
+  // The rectangle of f clipped to r, each cell updated by `update`.
+  const auto fill = [&](const Scratch::Rect& f, std::vector<double>& t, auto update) {
+    const std::ptrdiff_t a0 = std::max(f.a0, r.a0), a1 = std::min(f.a1, r.a1);
+    for (std::ptrdiff_t b = std::max(f.b0, r.b0); b <= std::min(f.b1, r.b1); ++b) {
+      double* row = t.data() + static_cast<std::size_t>((b - r.b0) * r.width() - r.a0);
+      for (std::ptrdiff_t a = a0; a <= a1; ++a) update(row[a]);
+    }
+  };
+  for (const Scratch::BoxFootprint& f : sc.near_boxes) {
+    const BlockBox& box = *f.box;
+    const double near = (o_W - o_W.cwiseMax(box.lo_W).cwiseMin(box.hi_W)).norm();
+    fill(f.rect, sc.t_first, [near](double& x) { x = std::min(x, near); });
+  }
+  for (const Scratch::BoxFootprint& f : sc.far_boxes) {
+    const BlockBox& box = *f.box;
+    const double far = (o_W - box.lo_W).cwiseAbs().cwiseMax((o_W - box.hi_W).cwiseAbs()).norm();
+    fill(f.rect, sc.t_last, [far](double& x) { x = std::max(x, far); });
+  }
+  return true;
+}
+
 std::int64_t RearSideInformationGain::gainWith(const Eigen::Isometry3d& T_W_C,
                                                const CameraIntrinsics& in, Scratch& scratch) const {
   // 1. Pixel rectangle of the projected target box (clipped to z >= Config::kNearZ_m so a box straddling
@@ -403,106 +497,28 @@ std::int64_t RearSideInformationGain::gainWith(const Eigen::Isometry3d& T_W_C,
   // uncountable, samples after t_last cannot count. (The boxes are grown by 1e-6 voxel and the
   // ranges by a sample, far above the rounding of the ray arithmetic.)
   const std::size_t n_rays = n_cols * n_rows;
-  bool splat = n_rays <= kMaxSplatRays;
-  if (splat) {
-    const double inf = std::numeric_limits<double>::infinity();
-    sc.t_first.assign(n_rays, inf);
-    sc.t_last.assign(n_rays, -inf);
-    const Eigen::Vector3d o_W = T_W_C.translation();
-    const Eigen::Matrix3d R_C_W = T_C_W.linear();
-    const double inv_su = 1.0 / step.x(), inv_sv = 1.0 / step.y();
-    // The lattice rectangle [a0, a1] x [b0, b1] under the box's image; false if the box is not
-    // wholly in front (no splatting then), empty rectangles have a0 > a1 or b0 > b1.
-    const auto footprint = [&](const BlockBox& box, std::ptrdiff_t& a0, std::ptrdiff_t& a1,
-                               std::ptrdiff_t& b0, std::ptrdiff_t& b1) {
-      const Eigen::Vector3d p0 = T_C_W * box.lo_W;
-      const Eigen::Vector3d e = box.hi_W - box.lo_W;
-      const Eigen::Vector3d ex = R_C_W.col(0) * e.x(), ey = R_C_W.col(1) * e.y(),
-                            ez = R_C_W.col(2) * e.z();
-      // The 8 corners (bit 0: +ex, bit 1: +ey, bit 2: +ez) per coordinate, plain arrays.
-      std::array<double, 8> px{}, py{}, pz{};
-      const auto corners = [](std::array<double, 8>& q, double q0, double dx, double dy, double dz) {
-        q[0] = q0;
-        q[1] = q0 + dx;
-        q[2] = q0 + dy;
-        q[3] = q[1] + dy;
-        for (std::size_t c = 0; c < 4; ++c) q[c + 4] = q[c] + dz;
-      };
-      corners(px, p0.x(), ex.x(), ey.x(), ez.x());
-      corners(py, p0.y(), ex.y(), ey.y(), ez.y());
-      corners(pz, p0.z(), ex.z(), ey.z(), ez.z());
-      double zmin = pz[0];
-      for (std::size_t c = 1; c < 8; ++c) zmin = std::min(zmin, pz[c]);
-      if (!(zmin >= kSplatNearZ_m)) return false;
-      std::array<double, 8> wu{}, wv{};
-      for (std::size_t c = 0; c < 8; ++c) {
-        const double iz = 1.0 / pz[c];
-        wu[c] = px[c] * iz;
-        wv[c] = py[c] * iz;
-      }
-      double wu0 = wu[0], wu1 = wu[0], wv0 = wv[0], wv1 = wv[0];
-      for (std::size_t c = 1; c < 8; ++c) {
-        wu0 = std::min(wu0, wu[c]);
-        wu1 = std::max(wu1, wu[c]);
-        wv0 = std::min(wv0, wv[c]);
-        wv1 = std::max(wv1, wv[c]);
-      }
-      // fx, fy > 0 (validated), so the extremes of u = fx x / z + cx are at those of x / z.
-      const double umin = in.fx_px * wu0 + in.cx_px, umax = in.fx_px * wu1 + in.cx_px;
-      const double vmin = in.fy_px * wv0 + in.cy_px, vmax = in.fy_px * wv1 + in.cy_px;
-      // Lattice index ranges (1e-6 of a step wider), clamped before conversion.
-      const auto span = [](double x0, double x1, double origin, double inv_s, std::size_t n,
-                           std::ptrdiff_t& lo, std::ptrdiff_t& hi) {
-        const double top = static_cast<double>(n) - 1.0;
-        lo = static_cast<std::ptrdiff_t>(std::clamp(std::ceil((x0 - origin) * inv_s - 1e-6), 0.0, top + 1.0));
-        hi = static_cast<std::ptrdiff_t>(std::clamp(std::floor((x1 - origin) * inv_s + 1e-6), -1.0, top));
-      };
-      span(umin, umax, u_lo, inv_su, n_cols, a0, a1);
-      span(vmin, vmax, v_lo, inv_sv, n_rows, b0, b1);
-      return true;
-    };
-    for (const BlockBox& box : interesting_boxes_) {
-      std::ptrdiff_t a0 = 0, a1 = -1, b0 = 0, b1 = -1;
-      if (!footprint(box, a0, a1, b0, b1)) {
-        splat = false;
-        break;
-      }
-      if (a0 > a1 || b0 > b1) continue;
-      const double near = (o_W - o_W.cwiseMax(box.lo_W).cwiseMin(box.hi_W)).norm();
-      for (std::ptrdiff_t b = b0; b <= b1; ++b) {
-        double* row = sc.t_first.data() + static_cast<std::size_t>(b) * n_cols;
-        for (std::ptrdiff_t a = a0; a <= a1; ++a) row[a] = std::min(row[a], near);
-      }
-    }
-    if (splat)
-      for (const BlockBox& box : countable_boxes_) {
-        std::ptrdiff_t a0 = 0, a1 = -1, b0 = 0, b1 = -1;
-        if (!footprint(box, a0, a1, b0, b1)) {
-          splat = false;
-          break;
-        }
-        if (a0 > a1 || b0 > b1) continue;
-        const double far = (o_W - box.lo_W).cwiseAbs().cwiseMax((o_W - box.hi_W).cwiseAbs()).norm();
-        for (std::ptrdiff_t b = b0; b <= b1; ++b) {
-          double* row = sc.t_last.data() + static_cast<std::size_t>(b) * n_cols;
-          for (std::ptrdiff_t a = a0; a <= a1; ++a) row[a] = std::max(row[a], far);
-        }
-      }
-  }
-  if (splat) {
+  const RayLattice lattice{T_C_W, T_W_C.translation(), u_lo, v_lo, step, n_cols, n_rows};
+  if (n_rays <= kMaxSplatRays && splatRayRanges(lattice, in, sc)) {
     // Rays to march with their sample ranges, then their directions (a tight loop, so the
-    // divisions of consecutive rays overlap), then the marches.
+    // divisions of consecutive rays overlap), then the marches. Rays outside the countable
+    // footprints' rectangle lie under no countable box: t_last = -inf there.
+    // Locals, not scratch members: the job stores cannot change them, so they stay in registers.
+    const Scratch::Rect r = sc.rect;
+    const double* const first = sc.t_first.data();
+    const double* const last = sc.t_last.data();
     sc.jobs.clear();
-    for (std::size_t b = 0; b < n_rows; ++b)
-      for (std::size_t a = 0; a < n_cols; ++a) {
-        const double t_last = sc.t_last[b * n_cols + a];
+    for (std::ptrdiff_t b = r.b0; b <= r.b1; ++b)
+      for (std::ptrdiff_t a = r.a0; a <= r.a1; ++a) {
+        const auto cell = static_cast<std::size_t>((b - r.b0) * r.width() + (a - r.a0));
+        const double t_last = last[cell];
         if (t_last == -std::numeric_limits<double>::infinity()) continue;
-        const double t_first = sc.t_first[b * n_cols + a];
+        const double t_first = first[cell];
         const std::int64_t n_lo = std::max<std::int64_t>(0, floorIndex((t_first - t_min) * inv_t_step) - 1);
         const std::int64_t n_hi =
             std::min<std::int64_t>(n_samples - 1, floorIndex((t_last - t_min) * inv_t_step) + 1);
         if (n_lo > n_hi) continue;
-        sc.jobs.push_back({Eigen::Vector3d::Zero(), n_lo, n_hi, a, b});
+        sc.jobs.push_back({Eigen::Vector3d::Zero(), n_lo, n_hi, static_cast<std::size_t>(a),
+                           static_cast<std::size_t>(b)});
       }
     for (Scratch::RayJob& job : sc.jobs) job.gd = direction(job.a, job.b);
     for (const Scratch::RayJob& job : sc.jobs) march(job.gd, job.n_lo, job.n_hi);

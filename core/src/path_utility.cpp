@@ -60,7 +60,11 @@ std::vector<double> reachYaws(const Eigen::Vector2d& base_xy, const Eigen::Vecto
 ReachQuery bestReach(const ReachabilitySource& reach, const Eigen::Isometry3d& T_W_G,
                      const Eigen::Vector2d& base_xy, const Eigen::Vector2d& target_xy,
                      const PathUtilityConfig& config) {
-  const std::vector<double> yaws = reachYaws(base_xy, target_xy, config);
+  return bestReachOver(reach, T_W_G, base_xy, reachYaws(base_xy, target_xy, config));
+}
+
+ReachQuery bestReachOver(const ReachabilitySource& reach, const Eigen::Isometry3d& T_W_G,
+                         const Eigen::Vector2d& base_xy, std::span<const double> yaws) {
   // Default: facing the target (the middle yaw for odd counts).
   ReachQuery best{0.0, yaws[yaws.size() / 2]};
   for (const double yaw : yaws) {
@@ -80,8 +84,9 @@ ExecUtility pathExecutionUtility(const ReachabilitySource& reach, std::span<cons
   ExecUtility out;
   const Eigen::Vector2d d = target_xy - goal_xy;
   out.base_yaw_rad = std::atan2(d.y(), d.x());
+  const std::vector<double> yaws = reachYaws(goal_xy, target_xy, config);  // the same per grasp
   for (std::size_t g = 0; g < grasps.size(); ++g) {
-    const ReachQuery q = bestReach(reach, grasps[g].T_W_G, goal_xy, target_xy, config);
+    const ReachQuery q = bestReachOver(reach, grasps[g].T_W_G, goal_xy, yaws);
     if (q.score > out.best_reach) {
       out.best_reach = q.score;
       out.best_grasp = static_cast<int>(g);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
+#include <numbers>
 
 namespace apm::robot {
 
@@ -39,9 +41,7 @@ const ReachabilityCell* ArmReachabilityMap::find(std::uint32_t voxel,
 
 double ArmReachabilityMap::manipulability(const Eigen::Isometry3d& T_B_G) const {
   std::uint32_t voxel = 0, orientation = 0;
-  if (!spec_.locate(T_B_G, voxel, orientation)) return 0.0;
-  const ReachabilityCell* cell = find(voxel, orientation);
-  return cell == nullptr ? 0.0 : toManipulability(cell->level());
+  return spec_.locate(T_B_G, voxel, orientation) ? manipulabilityAt(voxel, orientation) : 0.0;
 }
 
 std::size_t ArmReachabilityMap::memoryBytes() const {
@@ -76,8 +76,60 @@ std::string ArmReachabilityMap::validate() const {
   return {};
 }
 
+namespace {
+
+// ReachabilityGridSpec::locate split in two, the same arithmetic: the voxel of a position...
+bool voxelOf(const ReachabilityGridSpec& spec, const Eigen::Vector3d& p_B, std::uint32_t& voxel) {
+  const Eigen::Vector3d rel = (p_B - spec.min_m) / spec.position_resolution_m;
+  int idx[3];
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor(rel[a]);
+    if (!(f >= 0.0 && f < spec.position_bins[static_cast<std::size_t>(a)])) return false;
+    idx[a] = static_cast<int>(f);
+  }
+  voxel = static_cast<std::uint32_t>((idx[0] * spec.position_bins[1] + idx[1]) * spec.position_bins[2] +
+                                     idx[2]);
+  return true;
+}
+
+int angleBin(double angle, double lo, double hi, int bins, bool wraps) {
+  const int b = static_cast<int>(std::floor((angle - lo) / (hi - lo) * bins));
+  if (wraps) return ((b % bins) + bins) % bins;
+  return std::clamp(b, 0, bins - 1);
+}
+
+// ... and the orientation bin of a rotation.
+std::uint32_t orientationOf(const ReachabilityGridSpec& spec, const Eigen::Matrix3d& R_B_G) {
+  constexpr double kPi = std::numbers::pi;
+  const Eigen::Vector3d e = eulerXyzFromRotation(R_B_G);
+  const int ir = angleBin(e.x(), -kPi, kPi, spec.angle_bins[0], true);
+  const int ip = angleBin(e.y(), -kPi / 2, kPi / 2, spec.angle_bins[1], false);
+  const int iy = angleBin(e.z(), -kPi, kPi, spec.angle_bins[2], true);
+  return static_cast<std::uint32_t>((ir * spec.angle_bins[1] + ip) * spec.angle_bins[2] + iy);
+}
+
+}  // namespace
+
+double ArmReachabilityMap::manipulabilityAt(std::uint32_t voxel, std::uint32_t orientation) const {
+  const ReachabilityCell* cell = find(voxel, orientation);
+  return cell == nullptr ? 0.0 : toManipulability(cell->level());
+}
+
 double ReachabilityMap::queryBest(const Eigen::Isometry3d& T_W_G, const core::Pose2& base) const {
-  return std::max(query(Arm::Left, T_W_G, base), query(Arm::Right, T_W_G, base));
+  // Both arms see the same pose in base_footprint, and (on equal angle bins) the same
+  // orientation bin: the transform and its Euler angles once, and none outside both grids.
+  const Eigen::Isometry3d T_B_G = base.toIsometry().inverse() * T_W_G;
+  const ArmReachabilityMap& left = arm_(Arm::Left);
+  const ArmReachabilityMap& right = arm_(Arm::Right);
+  if (left.spec().angle_bins != right.spec().angle_bins)
+    return std::max(left.manipulability(T_B_G), right.manipulability(T_B_G));
+  std::uint32_t voxel_left = 0, voxel_right = 0;
+  const bool in_left = voxelOf(left.spec(), T_B_G.translation(), voxel_left);
+  const bool in_right = voxelOf(right.spec(), T_B_G.translation(), voxel_right);
+  if (!in_left && !in_right) return 0.0;
+  const std::uint32_t orientation = orientationOf(left.spec(), T_B_G.linear());
+  return std::max(in_left ? left.manipulabilityAt(voxel_left, orientation) : 0.0,
+                  in_right ? right.manipulabilityAt(voxel_right, orientation) : 0.0);
 }
 
 }  // namespace apm::robot

@@ -41,12 +41,15 @@
 // Speed (same samples, fewer looked at): a class byte per voxel; per view, the boxes around the
 // positive-or-countable voxels of each 5^3 block and around the countable ones are projected
 // into the image ("splatted" onto the ray lattice): a ray under no countable box is not cast at
-// all, and a cast ray looks only at its samples between the nearest interesting box and the
-// farthest countable box over its pixel (before that every sample is negative and uncountable,
-// after it none counts). Views for which a box reaches behind the camera fall back to slab tests
+// all (the per-ray ranges cover only the rectangle of the countable boxes' images), and a cast
+// ray looks only at its samples between the nearest interesting box and the farthest countable
+// box over its pixel (before that every sample is negative and uncountable, after it none
+// counts). Views for which a box reaches behind the camera fall back to slab tests
 // against the grid and the countable voxels' bounding box. Exit at the cut; one reused bitset per
 // thread. (Skipping empty space with a voxel distance field was measured slower: rays are short,
 // and each jump waits for the load that decides it.)
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -123,6 +126,10 @@ class RearSideInformationGain {
   [[nodiscard]] const Aabb& countBox_W() const { return count_box_W_; }
 
  private:
+  // Axis-aligned world box around a block's positive-or-countable (or countable) voxels.
+  struct BlockBox {
+    Eigen::Vector3d lo_W, hi_W;
+  };
   // Per-thread buffers reused across views.
   struct Scratch {
     std::vector<std::uint64_t> visited;  // counted voxels, one bit each
@@ -136,13 +143,41 @@ class RearSideInformationGain {
       std::size_t a, b;           // lattice column and row
     };
     std::vector<RayJob> jobs;
-  };
-  // Axis-aligned world box around a block's positive-or-countable (or countable) voxels.
-  struct BlockBox {
-    Eigen::Vector3d lo_W, hi_W;
+    // Lattice index rectangle [a0, a1] x [b0, b1] (columns, rows); empty if a0 > a1 or b0 > b1.
+    struct Rect {
+      std::ptrdiff_t a0 = 0, a1 = -1, b0 = 0, b1 = -1;
+      [[nodiscard]] bool empty() const { return a0 > a1 || b0 > b1; }
+      [[nodiscard]] std::ptrdiff_t width() const { return a1 - a0 + 1; }
+      [[nodiscard]] std::size_t cells() const {
+        return empty() ? 0 : static_cast<std::size_t>(width() * (b1 - b0 + 1));
+      }
+      [[nodiscard]] Rect united(const Rect& o) const {
+        if (empty()) return o;
+        return {std::min(a0, o.a0), std::max(a1, o.a1), std::min(b0, o.b0), std::max(b1, o.b1)};
+      }
+    };
+    struct BoxFootprint {
+      Rect rect;  // non-empty
+      const BlockBox* box;
+    };
+    std::vector<BoxFootprint> near_boxes, far_boxes;  // interesting / countable boxes' footprints
+    Rect rect;  // the countable footprints' union: t_first and t_last cover it, row by row
   };
   static constexpr std::size_t kMaxSplatRays = std::size_t{1} << 20;  // larger lattices: slabs
   static constexpr double kSplatNearZ_m = 1e-3;  // boxes nearer the image plane: slabs
+  // A view's ray lattice: columns u_lo + a step.x (a < n_cols), rows likewise.
+  struct RayLattice {
+    const Eigen::Isometry3d& T_C_W;
+    const Eigen::Vector3d& o_W;  // camera centre, T_W_C's translation
+    double u_lo, v_lo;
+    Eigen::Vector2d step;
+    std::size_t n_cols, n_rows;
+  };
+  // The lattice rectangle under box's image; false if the box is not wholly in front.
+  bool footprint(const BlockBox& box, const RayLattice& lattice, const CameraIntrinsics& in,
+                 Scratch::Rect& rect) const;
+  // Per-ray sample ranges from the block boxes into scratch (gainWith); false: no splatting.
+  bool splatRayRanges(const RayLattice& lattice, const CameraIntrinsics& in, Scratch& sc) const;
   std::int64_t gainWith(const Eigen::Isometry3d& T_W_C, const CameraIntrinsics& intrinsics,
                         Scratch& scratch) const;
 

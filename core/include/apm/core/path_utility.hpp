@@ -60,6 +60,11 @@ struct ReachQuery {
 [[nodiscard]] ReachQuery bestReach(const ReachabilitySource& reach, const Eigen::Isometry3d& T_W_G,
                                    const Eigen::Vector2d& base_xy, const Eigen::Vector2d& target_xy,
                                    const PathUtilityConfig& config = {});
+// The same over given yaws (reachYaws' for base_xy), for callers that score many grasps there.
+[[nodiscard]] ReachQuery bestReachOver(const ReachabilitySource& reach,
+                                       const Eigen::Isometry3d& T_W_G,
+                                       const Eigen::Vector2d& base_xy,
+                                       std::span<const double> yaws);
 
 struct ExecUtility {
   double j_exec = 0.0;       // eq. (3)

@@ -51,6 +51,8 @@ class ArmReachabilityMap {
   // Score of a grasping-frame pose in base_footprint: max manipulability, 0 when never reached or
   // outside the grid.
   [[nodiscard]] double manipulability(const Eigen::Isometry3d& T_B_G) const;
+  // The same for a located cell (ReachabilityGridSpec::locate).
+  [[nodiscard]] double manipulabilityAt(std::uint32_t voxel, std::uint32_t orientation) const;
   // The cell, nullptr when empty.
   [[nodiscard]] const ReachabilityCell* find(std::uint32_t voxel, std::uint32_t orientation) const;
 
@@ -93,7 +95,7 @@ class ReachabilityMap {
                              const core::Pose2& base) const {
     return arm_(arm).manipulability(base.toIsometry().inverse() * T_W_G);
   }
-  // Best over both arms.
+  // Best over both arms: max(query(Left, ...), query(Right, ...)), with the shared work once.
   [[nodiscard]] double queryBest(const Eigen::Isometry3d& T_W_G, const core::Pose2& base) const;
 
   [[nodiscard]] const ArmReachabilityMap& arm(Arm a) const { return arm_(a); }
