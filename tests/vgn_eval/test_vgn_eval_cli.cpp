@@ -52,6 +52,17 @@ TEST(VgnEvalCli, EveryOptionIsRead) {
   EXPECT_EQ(c->detectors, std::vector<VgnEvalDetector>{VgnEvalDetector::Geometric});
   EXPECT_EQ(c->maxViewCount(), 6);
   EXPECT_EQ(c->validate(), "");  // the geometric detector alone needs no weights
+  EXPECT_EQ(c->data.view_mode, VgnViewMode::Vgn);
+}
+
+TEST(VgnEvalCli, ViewModeRobotTakesTheEpisodesCamera) {
+  const auto c = parseVgnEvalArgs({"--out", "o.json", "--detectors", "geometric", "--view-mode",
+                                   "robot"});
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->data.view_mode, VgnViewMode::Robot);
+  EXPECT_EQ(c->data.camera, core::CameraConfig{});
+  EXPECT_NE(errorOf({"--out", "o.json", "--view-mode", "top"}).find("--view-mode"),
+            std::string::npos);
 }
 
 TEST(VgnEvalCli, BadFlagsAreNamed) {

@@ -8,7 +8,7 @@ namespace apm::experiments {
 
 std::string vgnDataUsage() {
   return "usage: actpermoma-vgn-data --out DIR --scenes N [--grasps-per-scene G] [--seed S]\n"
-         "                           [--threads T] [--kind pile|packed|both]\n"
+         "                           [--threads T] [--kind pile|packed|both] [--views vgn|robot]\n"
          "VGN's training data (Breyer et al. 2020) labelled in our simulator: scenes 0..N-1,\n"
          "each a pile or packed arrangement of YCB objects, 1-6 random depth views in a 40^3\n"
          "TSDF, G grasps on the observed surface, each tried at 6 yaws by the Bullet judge.\n"
@@ -18,6 +18,8 @@ std::string vgnDataUsage() {
          "  --seed S              default 0; scene k depends on (S, k) alone\n"
          "  --threads T           scenes in parallel; default: all cores\n"
          "  --kind K              pile, packed or both (even scenes pile); default both\n"
+         "  --views V             vgn (default: VGN's cameras) or robot (the TIAGo head camera\n"
+         "                        as an episode moves it, 1-30 views; vgn_robot_views.hpp)\n"
          "Protocol, file format and rates: docs/vgn_data.md.\n";
 }
 
@@ -40,6 +42,14 @@ int intValue(const std::string& option, const std::string& text, std::uint64_t l
   return static_cast<int>(v);
 }
 
+VgnViewMode viewModeValue(const std::string& option, const std::string& text) {
+  try {
+    return vgnViewModeFromName(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(option + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 std::optional<VgnRunConfig> parseVgnDataArgs(const std::vector<std::string>& args) {
@@ -57,6 +67,9 @@ std::optional<VgnRunConfig> parseVgnDataArgs(const std::vector<std::string>& arg
     else if (a == "--seed") c.seed = unsignedValue(a, v);
     else if (a == "--threads") c.threads = intValue(a, v, 1);
     else if (a == "--kind") c.kind = vgnKindChoiceFromName(v);
+    else if (a == "--views") {
+      if (viewModeValue(a, v) == VgnViewMode::Robot) c.data.useRobotViews();
+    }
     else throw std::invalid_argument(a + ": unknown option (see --help)");
   }
   if (c.out_dir.empty()) throw std::invalid_argument("--out: required");

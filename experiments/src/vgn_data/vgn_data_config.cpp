@@ -16,6 +16,12 @@ VgnSceneKind vgnSceneKindFromName(const std::string& name) {
   throw std::invalid_argument("scene kind: expected pile or packed, got '" + name + "'");
 }
 
+void VgnDataConfig::useRobotViews() {
+  view_mode = VgnViewMode::Robot;
+  camera = core::CameraConfig{};
+  max_views = 30;
+}
+
 std::string VgnDataConfig::validate() const {
   std::ostringstream err;
   const auto positive = [&](double v, const char* name) {
@@ -56,6 +62,7 @@ std::string VgnDataConfig::validate() const {
   if (!(view_min_polar_rad > 0.0 && view_min_polar_rad <= view_max_polar_rad &&
         view_max_polar_rad < 1.5))
     err << "view polar angles must satisfy 0 < min <= max < 1.5 rad; ";
+  if (const std::string e = robot_views.validate(); !e.empty()) err << "robot_views: " << e;
   if (const std::string e = camera.validate(); !e.empty()) err << "camera: " << e;
   atLeast(max_scene_attempts, 1, "max_scene_attempts");
   atLeast(grasps_per_scene, 0, "grasps_per_scene");

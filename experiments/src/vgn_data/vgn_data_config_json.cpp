@@ -15,6 +15,16 @@ nlohmann::json settleJson(const sim::SettleConfig& c) {
           {"timeout_s", c.timeout_s}};
 }
 
+nlohmann::json robotViewsJson(const VgnRobotViewConfig& c) {
+  return {{"camera_height_min_m", c.camera_height_min_m},
+          {"camera_height_max_m", c.camera_height_max_m},
+          {"distance_min_m", c.distance_min_m},
+          {"distance_max_m", c.distance_max_m},
+          {"azimuth_spread_max_rad", c.azimuth_spread_max_rad},
+          {"look_at_jitter_m", c.look_at_jitter_m},
+          {"look_at_height_max_m", c.look_at_height_max_m}};
+}
+
 }  // namespace
 
 nlohmann::json toJson(const VgnDataConfig& c) {
@@ -38,6 +48,8 @@ nlohmann::json toJson(const VgnDataConfig& c) {
           {"packed_max_attempts", c.packed_max_attempts},
           {"settle", settleJson(c.settle)},
           {"max_settle_rounds", c.max_settle_rounds},
+          {"view_mode", vgnViewModeName(c.view_mode)},
+          {"robot_views", robotViewsJson(c.robot_views)},
           {"max_views", c.max_views},
           {"view_radius_min_factor", c.view_radius_min_factor},
           {"view_radius_max_factor", c.view_radius_max_factor},

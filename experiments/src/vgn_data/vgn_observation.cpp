@@ -19,6 +19,9 @@ std::vector<Eigen::Isometry3d> drawVgnViewsOfCount(const VgnDataConfig& config,
                                                    std::int64_t count, core::Rng& rng) {
   const double s = config.workspace_size_m;
   const Eigen::Vector3d centre_W = origin_W + Eigen::Vector3d(0.5 * s, 0.5 * s, 0.0);
+  if (config.view_mode == VgnViewMode::Robot)
+    return drawRobotViews(config.robot_views,
+                          centre_W + Eigen::Vector3d(0.0, 0.0, config.plane_height_m), count, rng);
   std::vector<Eigen::Isometry3d> views;
   for (std::int64_t i = 0; i < count; ++i) {
     const double r = rng.uniform(config.view_radius_min_factor, config.view_radius_max_factor) * s;

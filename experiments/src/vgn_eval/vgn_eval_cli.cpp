@@ -12,6 +12,7 @@ std::string vgnEvalUsage() {
   return "usage: actpermoma-vgn-eval --weights FILE --out FILE.json [--scenes 200] [--seed 1000000]\n"
          "                           [--kind pile|packed|both] [--threads 2] [--quality 0.8]\n"
          "                           [--views 1,6] [--detectors geometric,vgn]\n"
+         "                           [--view-mode vgn|robot]\n"
          "Grasp-level evaluation on scenes the training never saw (VGN's protocol): per scene,\n"
          "the TSDF of the first v of its random views, each detector's top grasp over the whole\n"
          "workspace, executed by the Bullet judge. Prints success and no-grasp rates per detector\n"
@@ -24,7 +25,9 @@ std::string vgnEvalUsage() {
          "  --threads T        scenes in parallel (default 2; results do not depend on it)\n"
          "  --quality Q        q_th of both detectors, in [0, 1] (default 0.8)\n"
          "  --views LIST       view counts, comma-separated, each 1-64 (default 1,6)\n"
-         "  --detectors LIST   geometric, vgn or both, comma-separated (default geometric,vgn)\n";
+         "  --detectors LIST   geometric, vgn or both, comma-separated (default geometric,vgn)\n"
+         "  --view-mode M      vgn (VGN's cameras, default) or robot (the TIAGo head camera as\n"
+         "                     an episode moves it, the episodes' camera)\n";
 }
 
 namespace {
@@ -88,6 +91,14 @@ VgnKindChoice kindValue(const std::string& option, const std::string& text) {
   return vgnKindChoiceFromName(text);
 }
 
+VgnViewMode viewModeValue(const std::string& option, const std::string& text) {
+  try {
+    return vgnViewModeFromName(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(option + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 std::optional<VgnEvalConfig> parseVgnEvalArgs(const std::vector<std::string>& args) {
@@ -106,6 +117,9 @@ std::optional<VgnEvalConfig> parseVgnEvalArgs(const std::vector<std::string>& ar
     else if (a == "--quality") c.quality_threshold = unitValue(a, v);
     else if (a == "--views") c.view_counts = viewList(a, v);
     else if (a == "--detectors") c.detectors = detectorList(a, v);
+    else if (a == "--view-mode") {
+      if (viewModeValue(a, v) == VgnViewMode::Robot) c.data.useRobotViews();
+    }
     else throw std::invalid_argument(a + ": unknown option (see --help)");
   }
   if (c.out_path.empty()) throw std::invalid_argument("--out: required");

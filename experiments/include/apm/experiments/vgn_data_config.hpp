@@ -11,6 +11,7 @@
 
 #include "apm/core/camera.hpp"
 #include "apm/core/gripper_model.hpp"
+#include "apm/experiments/vgn_robot_views.hpp"
 #include "apm/sim/grasp_judge.hpp"
 #include "apm/sim/scene_settle.hpp"
 
@@ -63,6 +64,10 @@ struct VgnDataConfig {
   // Views: n uniform in [1, max_views], each on a sphere around the workspace's bottom centre:
   // radius uniform in [min, max] * workspace size, polar angle uniform in [0, max_polar_rad],
   // azimuth uniform in [0, 2 pi), looking at the centre. VGN's camera: 640x480, f = 540.
+  // view_mode Robot draws the views as vgn_robot_views.hpp says instead (the radius and polar
+  // fields are then unused); useRobotViews() sets it with the episodes' camera and view budget.
+  VgnViewMode view_mode = VgnViewMode::Vgn;
+  VgnRobotViewConfig robot_views;
   int max_views = 6;                       // VGN: MAX_VIEWPOINT_COUNT
   double view_radius_min_factor = 1.6;
   double view_radius_max_factor = 2.4;
@@ -86,6 +91,11 @@ struct VgnDataConfig {
   // The judge of each trial (the physical criterion) and its gripper.
   core::GripperModel gripper;
   sim::GraspJudgeConfig judge;
+
+  // Views as the TIAGo head camera takes them in an episode: view_mode Robot, the episodes'
+  // camera (core::CameraConfig's defaults: 320x240, f = 230.5, 0.05-5 m) and 1-30 views (the
+  // simple and complex cells' budget).
+  void useRobotViews();
 
   [[nodiscard]] double gridVoxel_m() const { return workspace_size_m / grid_resolution; }
   // Empty when usable, otherwise the offending fields.
