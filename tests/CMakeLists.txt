@@ -67,4 +67,8 @@ if(APM_PYTHON3)
   add_test(NAME vgn_trainer COMMAND ${APM_PYTHON3} -m unittest -v test_train_vgn
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/vgn)
   set_tests_properties(vgn_trainer PROPERTIES TIMEOUT 600 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+  # The evaluation's side/top tables and the quality calibration read what they claim.
+  add_test(NAME vgn_tables COMMAND ${APM_PYTHON3} -m unittest -v test_vgn_tables
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/vgn)
+  set_tests_properties(vgn_tables PROPERTIES TIMEOUT 300 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 endif()

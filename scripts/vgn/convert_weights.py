@@ -60,6 +60,30 @@ def encode(state, metadata):
     return struct.pack("<Q", len(text)) + text + b"".join(blobs)
 
 
+def decode(path):
+    """The state dict a .vgnw holds (encode's inverse), checked against VGN's ConvNet."""
+    with open(path, "rb") as f:
+        blob = f.read()
+    if len(blob) < 8:
+        raise SystemExit(f"{path}: shorter than its header length")
+    (length,) = struct.unpack("<Q", blob[:8])
+    if 8 + length > len(blob):
+        raise SystemExit(f"{path}: header length {length} beyond the file's {len(blob)} bytes")
+    header = json.loads(blob[8:8 + length].decode("utf-8"))
+    data = blob[8 + length:]
+    state = {}
+    for key, entry in header.items():
+        if key == "__metadata__":
+            continue
+        begin, end = entry["data_offsets"]
+        if entry.get("dtype") != "F32" or not 0 <= begin <= end <= len(data):
+            raise SystemExit(f"{path}: {key}: bad dtype or data offsets")
+        array = np.frombuffer(data[begin:end], dtype="<f4").reshape(entry["shape"])
+        state[key] = torch.from_numpy(array.copy())
+    check_against_convnet(state)
+    return state
+
+
 def convert(in_path, out_path):
     state = load_state_dict(in_path)
     check_against_convnet(state)

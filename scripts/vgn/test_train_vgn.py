@@ -139,6 +139,40 @@ class Training(unittest.TestCase):
             with self.assertRaises(SystemExit):  # a checkpoint of other arguments is refused
                 self.run_trainer(data, b, 5, seed=1)
 
+    def test_weights_decode_to_the_state_dict_they_were_encoded_from(self):
+        from convert_weights import decode, encode
+        net = ConvNet()
+        seeded_weights(net, 3)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "w.vgnw")
+            with open(path, "wb") as f:
+                f.write(encode(net.state_dict(), {"format": "vgn-convnet"}))
+            state = decode(path)
+            for key, value in net.state_dict().items():
+                self.assertTrue(torch.equal(state[key], value), key)
+            with open(path, "r+b") as f:  # a header length past the end is refused
+                f.write((10 ** 9).to_bytes(8, "little"))
+            with self.assertRaises(SystemExit):
+                decode(path)
+
+    def test_a_run_from_given_weights_starts_from_them(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            data = os.path.join(tmp, "data")
+            write_scene_dir(data, 8, seed=11)
+            first, tuned = os.path.join(tmp, "first"), os.path.join(tmp, "tuned")
+            self.run_trainer(data, first, 3)
+            init = os.path.join(first, "actpermoma_vgn.vgnw")
+            train_vgn.main(["--data", data, "--out", tuned, "--epochs", "1", "--threads", "1",
+                            "--scenes-per-batch", "2", "--val-every", "4", "--init", init])
+            with open(os.path.join(first, "curves.csv")) as f:
+                first_rows = list(csv.DictReader(f))
+            with open(os.path.join(tuned, "curves.csv")) as f:
+                tuned_rows = list(csv.DictReader(f))
+            # Epoch 1 from trained weights starts where three epochs ended, not from scratch.
+            self.assertLess(float(tuned_rows[0]["train_loss"]), float(first_rows[0]["train_loss"]))
+            with open(os.path.join(tuned, "train_config.json")) as f:
+                self.assertEqual(json.load(f)["init"]["path"], init)
+
     def test_bad_arguments_are_refused_naming_the_flag(self):
         for argv in (["--epochs", "0"], ["--lr", "-1"], ["--z-shift-min", "5", "--z-shift-max", "1"]):
             with self.assertRaises(SystemExit):

@@ -3,7 +3,7 @@
 
 Usage:
   train_vgn.py --data DIR [--data DIR ...] --out OUT [--epochs 20] [--seed 0] [--scenes-per-batch 4]
-               [--lr 1e-3] [--threads 2] [--max-scenes N] [--val-every 20]
+               [--lr 1e-3] [--threads 2] [--max-scenes N] [--val-every 20] [--init W.vgnw]
 
 VGN's recipe (scripts/train_vgn.py, vgn/dataset.py of ethz-asl/vgn), with two changes that follow
 from the data: a scene's grid is run through the network once and the loss is read at all of its
@@ -28,6 +28,7 @@ and grasp counts, versions, the chosen epoch).
 """
 import argparse
 import csv
+import hashlib
 import json
 import os
 import sys
@@ -38,7 +39,7 @@ import torch
 import torch.nn.functional as F
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from convert_weights import convert  # noqa: E402
+from convert_weights import convert, decode  # noqa: E402
 from fast_vgn_net import fast_forward  # noqa: E402
 from vgn_net import ConvNet  # noqa: E402
 
@@ -281,6 +282,7 @@ def parse_args(argv=None):
     p.add_argument("--z-shift-min", type=int, default=-9)
     p.add_argument("--z-shift-max", type=int, default=6)
     p.add_argument("--no-augment", dest="augment", action="store_false")
+    p.add_argument("--init", default="", help="start from these weights (.vgnw): fine-tuning")
     args = p.parse_args(argv)
     for name in ("epochs", "scenes_per_batch", "threads", "val_every"):
         if getattr(args, name) < 1:
@@ -290,6 +292,11 @@ def parse_args(argv=None):
     if not args.lr > 0:
         p.error("--lr must be positive")
     return args
+
+
+def sha256(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
 
 
 def identity(args):
@@ -314,6 +321,8 @@ def main(argv=None):
           f"validation: {len(val)} scenes", flush=True)
 
     net = ConvNet()
+    if args.init:
+        net.load_state_dict(decode(args.init))
     optimizer = torch.optim.Adam(net.parameters(), lr=args.lr)
     rng = np.random.default_rng(args.seed)
     rows, best = [], None
@@ -358,6 +367,7 @@ def main(argv=None):
                         "positive_weight": weights[0], "negative_weight": weights[1]},
               "validation_scenes": len(val), "chosen_epoch": best["epoch"],
               "chosen_val_loss": best["val_loss"], "epochs_run": len(rows),
+              "init": {"path": args.init, "sha256": sha256(args.init)} if args.init else None,
               "torch": torch.__version__, "numpy": np.__version__}
     with open(os.path.join(args.out, "train_config.json"), "w") as f:
         json.dump(config, f, indent=2)
