@@ -46,6 +46,10 @@ commands:
                                                 yaw (the base's first), both arms ranked by the
                                                 map, or the left arm at the 6 nearest yaws
           --exec-check on|off                   ActPerMoMa's executability check
+          --grasp-choice best_reach|best_quality_reachable
+                                                ActPerMoMa's executed grasp: the one the map
+                                                rates best (the authors'), or the detector's
+                                                best-ranked one the map rates reachable
           --criterion reference|physical        which success criterion decides (and so
                                                 whether a failed grasp is retried); both are
                                                 reported (default reference)
@@ -106,7 +110,7 @@ int main(int argc, char** argv) {
         {"demo", {{"scene", "seed", "views", "arc-deg", "config", "out"}, {"noise"}}},
         {"episode",
          {{"policy", "scene", "seed", "preset", "views", "grasp-rule", "baseline-arms", "exec-check",
-           "criterion", "detector", "vgn-weights", "models", "reachability", "out"},
+           "grasp-choice", "criterion", "detector", "vgn-weights", "models", "reachability", "out"},
           {"noise"}}},
         {"help", {}}};
     const auto cl = apm::app::parseCommandLine(args, commands);

@@ -42,6 +42,7 @@ void readSetupFlags(const CommandLine& cl, experiments::EpisodeSpec& spec) {
   o.grasp_rule = namedFlag(cl, "grasp-rule", experiments::graspRuleFromString);
   o.baseline_arms = namedFlag(cl, "baseline-arms", experiments::baselineArmsFromString);
   o.exec_check = namedFlag(cl, "exec-check", onOff);
+  o.grasp_choice = namedFlag(cl, "grasp-choice", experiments::graspChoiceFromString);
 }
 
 }  // namespace

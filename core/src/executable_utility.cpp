@@ -27,8 +27,13 @@ ExecUtility executablePathUtility(const ReachabilitySource& reach, const GraspEx
       const double s = reach.score(grasps[g].T_W_G, Pose2{goal_xy.x(), goal_xy.y(), yaw});
       if (s > 0.0) candidates.push_back({s, static_cast<int>(g), yaw});
     }
+  // Checked in the order the choice prefers: by R, or by the detector's ranking, then R.
+  const bool quality_first = utility.grasp_choice == GraspChoice::BestQualityReachable;
   std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+                   [quality_first](const Candidate& a, const Candidate& b) {
+                     if (quality_first && a.grasp != b.grasp) return a.grasp < b.grasp;
+                     return a.score > b.score;
+                   });
 
   ExecUtility out;
   out.base_yaw_rad = yaws[yaws.size() / 2];  // facing the target

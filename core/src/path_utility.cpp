@@ -85,15 +85,19 @@ ExecUtility pathExecutionUtility(const ReachabilitySource& reach, std::span<cons
   const Eigen::Vector2d d = target_xy - goal_xy;
   out.base_yaw_rad = std::atan2(d.y(), d.x());
   const std::vector<double> yaws = reachYaws(goal_xy, target_xy, config);  // the same per grasp
+  const bool quality_first = config.grasp_choice == GraspChoice::BestQualityReachable;
+  double max_reach = 0.0;
   for (std::size_t g = 0; g < grasps.size(); ++g) {
     const ReachQuery q = bestReachOver(reach, grasps[g].T_W_G, goal_xy, yaws);
-    if (q.score > out.best_reach) {
+    max_reach = std::max(max_reach, q.score);
+    const bool take = quality_first ? (out.best_grasp < 0 && q.score > 0.0) : q.score > out.best_reach;
+    if (take) {
       out.best_reach = q.score;
       out.best_grasp = static_cast<int>(g);
       out.base_yaw_rad = q.yaw_rad;
     }
   }
-  out.j_exec = out.best_reach / execLengthDivisor(path_length_m, config);
+  out.j_exec = max_reach / execLengthDivisor(path_length_m, config);
   return out;
 }
 

@@ -36,6 +36,11 @@ constexpr std::array<EnumName<core::GraspFilterPoints>, 2> kGraspFilterPoints{{
     {core::GraspFilterPoints::ContactCentre, "contact_centre"},
 }};
 
+constexpr std::array<EnumName<core::GraspChoice>, 2> kGraspChoices{{
+    {core::GraspChoice::BestReach, "best_reach"},
+    {core::GraspChoice::BestQualityReachable, "best_quality_reachable"},
+}};
+
 json vec3Json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 // Reads one object into c (in place: fields left out keep c's values), rejects unknown fields,
@@ -137,6 +142,7 @@ void read(FieldReader& r, core::PerceptionConfig& c) {
 }
 
 void read(FieldReader& r, core::PathUtilityConfig& c) {
+  r.enumeration("grasp_choice", c.grasp_choice, kGraspChoices);
   r.boolean("distance_weighting", c.distance_weighting);
   r.number("min_distance_m", c.min_distance_m);
   r.number("min_exec_length_m", c.min_exec_length_m);
@@ -399,7 +405,8 @@ json toJson(const core::PerceptionConfig& c) {
 }
 
 json toJson(const core::PathUtilityConfig& c) {
-  return {{"distance_weighting", c.distance_weighting},
+  return {{"grasp_choice", enumName(c.grasp_choice, kGraspChoices)},
+          {"distance_weighting", c.distance_weighting},
           {"min_distance_m", c.min_distance_m},
           {"min_exec_length_m", c.min_exec_length_m},
           {"best_height_per_position", c.best_height_per_position},

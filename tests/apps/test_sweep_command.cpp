@@ -130,6 +130,17 @@ TEST_F(SweepCommandTest, DryRunPrintsThePlanAndCreatesNothing) {
   EXPECT_NE(out_.str().find("cells: actpermoma, actpermoma q=0.9, actpermoma w_ig=3, actpermoma w_ig=0.2"),
             std::string::npos)
       << out_.str();
+  EXPECT_EQ(run({"run", "--db", db(), "--episodes", "1", "--policies", "actpermoma", "--scenes",
+                 "simple", "--grasp-choices", "best_quality_reachable", "--dry-run"}),
+            0)
+      << err_.str();
+  EXPECT_NE(out_.str().find("cells: actpermoma, actpermoma choice=best_quality_reachable"),
+            std::string::npos)
+      << out_.str();
+  EXPECT_NE(run({"run", "--db", db(), "--episodes", "1", "--grasp-choices", "quality",
+                 "--dry-run"}),
+            0);
+  EXPECT_NE(err_.str().find("grasp-choices"), std::string::npos) << err_.str();
   // Defaults: Table II's four policies on all three scene kinds.
   EXPECT_EQ(run({"run", "--db", db(), "--episodes", "2", "--dry-run"}), 0);
   EXPECT_NE(out_.str().find("plan: 24 episodes = 4 cells x 3 scene kinds x 2 seeds"), std::string::npos)

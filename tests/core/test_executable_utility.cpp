@@ -62,6 +62,18 @@ TEST(ExecutableUtility, TakesTheBestReachThatIsExecutable) {
   EXPECT_EQ(stats.checks, 2);
 }
 
+TEST(ExecutableUtility, QualityFirstChecksInTheDetectorsOrder) {
+  const FakeReach reach({0.0, 0.5, 0.9, 0.7});  // grasp 0 (the best quality) unreachable
+  const FakeCheck check({2, 3});                 // grasp 1 reachable but not executable
+  PathUtilityConfig utility = oneYaw();
+  utility.grasp_choice = GraspChoice::BestQualityReachable;
+  const ExecUtility u = executablePathUtility(reach, check, ObservedWorld{}, grasps(4),
+                                              {0.0, 0.0}, {1.0, 0.0}, 2.0, utility, {});
+  EXPECT_EQ(check.asked, (std::vector<int>{1, 2}));
+  EXPECT_EQ(u.best_grasp, 2);
+  EXPECT_DOUBLE_EQ(u.j_exec, 0.9 / 2.0);
+}
+
 TEST(ExecutableUtility, NothingExecutableWithinTheBudgetIsZero) {
   const FakeReach reach({0.5, 0.9, 0.0, 0.7});
   const FakeCheck check({0});

@@ -1,6 +1,7 @@
 // eq. (2) and (3) numerics, with and without the path-length weighting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -89,6 +90,36 @@ TEST(PathUtility, ExecutionUtilityZeroWithoutReachableGrasp) {
   EXPECT_DOUBLE_EQ(e.j_exec, 0.0);
   EXPECT_NEAR(std::abs(e.base_yaw_rad), std::numbers::pi, 1e-12);  // facing
   EXPECT_DOUBLE_EQ(pathExecutionUtility(reach, {}, {1.0, 0.0}, {0.0, 0.0}, 1.0).j_exec, 0.0);
+}
+
+// R = the grasp's height, whatever the base: grasps rank by it.
+class HeightReach final : public ReachabilitySource {
+ public:
+  double score(const Eigen::Isometry3d& T_W_G, const Pose2&) const override {
+    return std::max(0.0, T_W_G.translation().z());
+  }
+};
+
+TEST(PathUtility, QualityFirstChoiceTakesTheFirstReachableGraspAndKeepsEq3) {
+  HeightReach reach;
+  // Ordered by quality as the tracker orders them: the best one unreachable, then R 0.3, 0.9.
+  std::vector<Grasp> grasps(3);
+  grasps[0].T_W_G.translation().z() = -1.0;
+  grasps[1].T_W_G.translation().z() = 0.3;
+  grasps[2].T_W_G.translation().z() = 0.9;
+  const ExecUtility by_reach = pathExecutionUtility(reach, grasps, {1.0, 0.0}, {0.0, 0.0}, 2.0);
+  EXPECT_EQ(by_reach.best_grasp, 2);
+  PathUtilityConfig quality_first;
+  quality_first.grasp_choice = GraspChoice::BestQualityReachable;
+  const ExecUtility by_quality =
+      pathExecutionUtility(reach, grasps, {1.0, 0.0}, {0.0, 0.0}, 2.0, quality_first);
+  EXPECT_EQ(by_quality.best_grasp, 1);
+  EXPECT_DOUBLE_EQ(by_quality.best_reach, 0.3);
+  EXPECT_DOUBLE_EQ(by_quality.j_exec, by_reach.j_exec);  // eq. (3): the best R over length
+  EXPECT_DOUBLE_EQ(by_quality.j_exec, 0.45);
+  grasps.resize(1);  // nothing reachable: no grasp either way
+  EXPECT_EQ(pathExecutionUtility(reach, grasps, {1.0, 0.0}, {0.0, 0.0}, 2.0, quality_first).best_grasp,
+            -1);
 }
 
 }  // namespace

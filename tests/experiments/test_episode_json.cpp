@@ -67,6 +67,8 @@ TEST(EpisodeJson, SpecRoundTripsAndOverridesAreOptional) {
   s.overrides.grasp_rule = GraspRule::ActPerMoMaSideOnly;
   s.overrides.baseline_arms = BaselineArms::Ranked;
   s.overrides.exec_check = false;
+  s.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
+  EXPECT_EQ(toJson(s).at("overrides").at("grasp_choice"), "best_quality_reachable");
   EXPECT_EQ(toJson(s).at("preset"), "robot");
   EXPECT_EQ(toJson(s).at("overrides").at("grasp_rule"), "actpermoma_side_only");
   EXPECT_EQ(episodeSpecFromJson(toJson(s)), s);

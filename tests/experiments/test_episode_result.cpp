@@ -77,6 +77,8 @@ TEST(CellLabel, SetupOverridesThenPresetThenCriterionThenDetector) {
   s.detector = GraspDetectorKind::Vgn;
   s.overrides.exec_check = true;
   EXPECT_EQ(cellLabel(s), "actpermoma exec_check=on robot physical vgn");
+  s.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
+  EXPECT_EQ(cellLabel(s), "actpermoma exec_check=on choice=best_quality_reachable robot physical vgn");
 }
 
 TEST(EpisodeSetup, PresetsPerSceneKindAndOverridesOverThem) {
@@ -108,6 +110,13 @@ TEST(EpisodeSetup, PresetsPerSceneKindAndOverridesOverThem) {
   spec.overrides.max_views = 30;
   spec.overrides.exec_check = true;
   spec.overrides.baseline_arms = BaselineArms::Ranked;
+  EXPECT_EQ(ref.grasp_choice, core::GraspChoice::BestReach);
+  EXPECT_EQ(robot.grasp_choice, core::GraspChoice::BestReach);
+  spec.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
+  EXPECT_EQ(resolvedSetup(spec).grasp_choice, core::GraspChoice::BestQualityReachable);
+  EXPECT_EQ(graspChoiceFromString(toString(core::GraspChoice::BestQualityReachable)),
+            core::GraspChoice::BestQualityReachable);
+  EXPECT_THROW((void)graspChoiceFromString("quality"), std::invalid_argument);
   const EpisodeSetup s = resolvedSetup(spec);
   EXPECT_EQ(s.grasp_rule, GraspRule::Any);
   EXPECT_EQ(s.max_views, 30);

@@ -55,6 +55,7 @@ TEST(ResultStore, RoundTripsEveryFieldOnARealFile) {
   big.spec.overrides.stable_window = 5;
   big.spec.overrides.ig_weight = 3.0;
   big.spec.overrides.momentum = 0.0;
+  big.spec.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
   big.config_json = "{\"a\":1}";
   big.detail = std::string("nul \0 inside", 12);
   in.push_back(big);
@@ -230,6 +231,42 @@ TEST(ResultStore, AVersion3FileIsUpgradedWithTheSetupItsEpisodesRanWith) {
   sqlite3_finalize(st);
   sqlite3_close(db);
   EXPECT_EQ(ResultStore(path).size(), 3u);
+}
+
+// Schema version 4 (the setup columns, no grasp choice) with one row, written by hand.
+constexpr const char* kVersion4File = R"sql(
+CREATE TABLE episodes (
+  id INTEGER PRIMARY KEY, sweep_key TEXT NOT NULL, cell_label TEXT NOT NULL, policy TEXT NOT NULL,
+  scene_kind TEXT NOT NULL, seed INTEGER NOT NULL, quality_threshold REAL, stable_window INTEGER,
+  ig_weight REAL, momentum REAL, outcome TEXT NOT NULL, detail TEXT NOT NULL,
+  views INTEGER NOT NULL, base_distance_m REAL NOT NULL, steps INTEGER NOT NULL,
+  grasp_attempts INTEGER NOT NULL, grasp_quality REAL NOT NULL, plan_ms_mean REAL NOT NULL,
+  plan_ms_max REAL NOT NULL, wall_s REAL NOT NULL, criterion TEXT NOT NULL,
+  attempts_json TEXT NOT NULL, config_json TEXT NOT NULL, detector TEXT NOT NULL,
+  preset TEXT NOT NULL, max_views INTEGER, grasp_rule TEXT, baseline_arms TEXT,
+  exec_check INTEGER, UNIQUE (cell_label, scene_kind, seed));
+INSERT INTO episodes VALUES (1, 'k4', 'actpermoma exec_check=on', 'actpermoma', 'complex', 9,
+  NULL, NULL, NULL, NULL, 'success', 'lifted', 12, 3.0, 12, 1, 0.9, 9.0, 12.0, 20.0,
+  'reference', '[]', '{}', 'geometric', 'reference', NULL, NULL, NULL, 1);
+PRAGMA user_version = 4;
+)sql";
+
+TEST(ResultStore, AVersion4FileGainsTheGraspChoiceItsEpisodesDidNotOverride) {
+  const TempDir dir;
+  const auto path = dir / "v4.db";
+  execSql(path, kVersion4File);
+  ResultStore store(path);
+  const std::vector<EpisodeResult> rows = store.all();
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].spec.overrides.exec_check, true);
+  EXPECT_EQ(rows[0].spec.overrides.grasp_choice, std::nullopt);  // the preset's: best_reach
+  EXPECT_EQ(resolvedSetup(rows[0].spec).grasp_choice, core::GraspChoice::BestReach);
+  EXPECT_TRUE(store.contains(rows[0].spec));
+  EpisodeSpec quality = rows[0].spec;
+  quality.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
+  EXPECT_FALSE(store.contains(quality));
+  EXPECT_NO_THROW(store.insert(syntheticEpisode(quality, true)));
+  EXPECT_EQ(ResultStore(path).size(), 2u);
 }
 
 TEST(ResultStore, AVersion3FileWithOtherColumnsIsRejectedAndLeftUntouched) {

@@ -291,6 +291,7 @@ core::MomentumConfig changedMomentum() {
 
 core::PathUtilityConfig changedUtility() {
   core::PathUtilityConfig c;
+  c.grasp_choice = core::GraspChoice::BestQualityReachable;
   c.distance_weighting = false;
   c.min_distance_m = 0.4;
   c.min_exec_length_m = 0.05;

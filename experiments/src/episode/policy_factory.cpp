@@ -126,6 +126,7 @@ PolicyConfigs specConfigs(const EpisodeSpec& spec, const EpisodeSetup& setup) {
     // their arm activation.
     c.exec_check.enabled = setup.exec_check;
     c.activate_on_any_reach = !setup.exec_check;
+    c.utility.grasp_choice = setup.grasp_choice;
     applyPlannerOverrides(spec.overrides, c);
     if (const auto e = c.validate(); !e.empty())
       throw std::invalid_argument("policy '" + spec.policy + "': " + e);

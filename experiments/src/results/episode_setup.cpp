@@ -43,6 +43,10 @@ constexpr std::array<std::pair<BaselineArms, const char*>, 3> kArmsNames{{
     {BaselineArms::Ranked, "ranked"},
     {BaselineArms::LocalYaw, "local_yaw"},
 }};
+constexpr std::array<std::pair<core::GraspChoice, const char*>, 2> kChoiceNames{{
+    {core::GraspChoice::BestReach, "best_reach"},
+    {core::GraspChoice::BestQualityReachable, "best_quality_reachable"},
+}};
 constexpr std::array<std::pair<Preset, const char*>, 2> kPresetNames{{
     {Preset::Reference, "reference"},
     {Preset::Robot, "robot"},
@@ -65,6 +69,15 @@ BaselineArms baselineArmsFromString(const std::string& name) {
 }
 const std::vector<std::string>& baselineArmsNames() {
   static const std::vector<std::string> names = namesOf(kArmsNames);
+  return names;
+}
+
+const char* toString(core::GraspChoice choice) { return nameOf(kChoiceNames, choice); }
+core::GraspChoice graspChoiceFromString(const std::string& name) {
+  return valueOf(kChoiceNames, name, "grasp choice");
+}
+const std::vector<std::string>& graspChoiceNames() {
+  static const std::vector<std::string> names = namesOf(kChoiceNames);
   return names;
 }
 

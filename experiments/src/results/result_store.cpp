@@ -15,15 +15,16 @@ namespace apm::experiments {
 namespace {
 
 // Column order of the table; reads and the schema check use the same list.
-constexpr std::array<const char*, 29> kColumns{
+constexpr std::array<const char*, 30> kColumns{
     "id",           "sweep_key",      "cell_label",   "policy",       "scene_kind",
     "seed",         "quality_threshold", "stable_window", "ig_weight", "momentum",
     "outcome",      "detail",         "views",        "base_distance_m", "steps",
     "grasp_attempts", "grasp_quality", "plan_ms_mean", "plan_ms_max",  "wall_s",
     "criterion",    "attempts_json",  "config_json",  "detector",     "preset",
-    "max_views",    "grasp_rule",     "baseline_arms", "exec_check"};
-// Versions 2 (after its upgrade to 3) and 3 had the first 24.
+    "max_views",    "grasp_rule",     "baseline_arms", "exec_check", "grasp_choice"};
+// Versions 2 (after its upgrade to 3) and 3 had the first 24, version 4 the first 29.
 constexpr std::size_t kVersion3Columns = 24;
+constexpr std::size_t kVersion4Columns = 29;
 
 // grasp_attempts and grasp_quality (the last attempt's) repeat what attempts_json holds, for
 // queries by hand. Overrides are NULL when unset (the policy's default). Seeds are stored as the int64 with the
@@ -61,6 +62,7 @@ CREATE TABLE %TABLE% (
   grasp_rule        TEXT    CHECK (grasp_rule IN ('any', 'side_only', 'actpermoma_side_only')),
   baseline_arms     TEXT    CHECK (baseline_arms IN ('reference', 'ranked', 'local_yaw')),
   exec_check        INTEGER CHECK (exec_check IN (0, 1)),
+  grasp_choice      TEXT    CHECK (grasp_choice IN ('best_reach', 'best_quality_reachable')),
   UNIQUE (cell_label, scene_kind, seed)
 );
 )sql";
@@ -75,6 +77,12 @@ std::string createSql(const std::string& table) {
 constexpr const char* kUpgradeFrom2Sql = R"sql(
 ALTER TABLE episodes ADD COLUMN detector TEXT NOT NULL DEFAULT 'geometric'
   CHECK (detector IN ('geometric', 'vgn'));
+)sql";
+
+// Version 4 had no grasp choice: every episode of it executed the authors' (NULL: the preset's).
+constexpr const char* kUpgradeFrom4Sql = R"sql(
+ALTER TABLE episodes ADD COLUMN grasp_choice TEXT
+  CHECK (grasp_choice IN ('best_reach', 'best_quality_reachable'));
 )sql";
 
 class Statement {
@@ -158,7 +166,7 @@ std::string columnList(std::size_t count) {
   return out;
 }
 
-// Rebuilds the table in version 4's schema (a CHECK cannot be altered in place): every row read
+// Rebuilds the table in the current schema (a CHECK cannot be altered in place): every row read
 // as the old version wrote it, its spec as asVersion4 says, written again with its sweep key.
 void rebuildAsVersion4(sqlite3* db, const std::string& ctx) {
   exec(db, createSql("episodes_v4").c_str(), ctx);
@@ -190,10 +198,11 @@ void upgrade(sqlite3* db, const std::string& ctx) {
   try {
     const std::int64_t version = singleInt(db, "PRAGMA user_version", ctx);
     if (version == 2) exec(db, kUpgradeFrom2Sql, ctx + ": upgrading schema version 2");
-    if (version == 2 || version == 3) {
+    if (version == 2 || version == 3)
       rebuildAsVersion4(db, ctx + ": upgrading schema version " + std::to_string(version));
+    if (version == 4) exec(db, kUpgradeFrom4Sql, ctx + ": upgrading schema version 4");
+    if (version >= 2 && version <= 4)
       exec(db, ("PRAGMA user_version = " + std::to_string(ResultStore::kSchemaVersion)).c_str(), ctx);
-    }
     exec(db, "COMMIT", ctx);
   } catch (...) {
     sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
@@ -232,6 +241,7 @@ void bindResult(Statement& st, const EpisodeResult& r, const std::string& sweep_
   o.grasp_rule ? st.bindText(++i, toString(*o.grasp_rule)) : st.bindNull(++i);
   o.baseline_arms ? st.bindText(++i, toString(*o.baseline_arms)) : st.bindNull(++i);
   o.exec_check ? st.bindInt(++i, *o.exec_check ? 1 : 0) : st.bindNull(++i);
+  o.grasp_choice ? st.bindText(++i, toString(*o.grasp_choice)) : st.bindNull(++i);
 }
 
 int toInt(std::int64_t v, const std::string& ctx, const char* column) {
@@ -249,6 +259,7 @@ void readSetup(const Statement& st, EpisodeSpec& spec) {
   if (!st.isNull(26)) o.grasp_rule = graspRuleFromString(st.text(26));
   if (!st.isNull(27)) o.baseline_arms = baselineArmsFromString(st.text(27));
   if (!st.isNull(28)) o.exec_check = sqlite3_column_int64(s, 28) != 0;
+  if (!st.isNull(29)) o.grasp_choice = graspChoiceFromString(st.text(29));
 }
 
 // Column indices follow kColumns; with_setup: the row has the setup columns (version 4).
@@ -330,8 +341,10 @@ ResultStore::ResultStore(const std::filesystem::path& path, Open mode) : path_(p
         sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
         throw;
       }
-    } else if (version == 2 || version == 3) {
-      checkColumns(db_, ctx, kVersion3Columns - (version == 2 ? 1 : 0), version);
+    } else if (version >= 2 && version <= 4) {
+      checkColumns(db_, ctx,
+                   version == 4 ? kVersion4Columns : kVersion3Columns - (version == 2 ? 1 : 0),
+                   version);
       upgrade(db_, ctx);
     } else if (version != kSchemaVersion) {
       throw std::runtime_error(ctx + ": schema version " + std::to_string(version) +

@@ -22,7 +22,14 @@
 
 namespace apm::core {
 
+// Which of a path's grasps the arm executes at its goal. J_exec is eq. (3) either way.
+enum class GraspChoice {
+  BestReach,             // the authors': the grasp with the highest R
+  BestQualityReachable,  // the highest-quality grasp with R > 0 (the detector's ranking first)
+};
+
 struct PathUtilityConfig {
+  GraspChoice grasp_choice = GraspChoice::BestReach;
   bool distance_weighting = true;  // false: no-weights ablation (section III)
   double min_distance_m = 0.3;     // clamp of eq. (2)'s dist (reference min_path_length)
   double min_exec_length_m = 0.01; // clamp of eq. (3)'s len: none in the reference (1 cm keeps
@@ -68,7 +75,8 @@ struct ReachQuery {
 
 struct ExecUtility {
   double j_exec = 0.0;       // eq. (3)
-  int best_grasp = -1;       // index into the grasps; -1 when none reaches (R = 0)
+  int best_grasp = -1;       // the grasp to execute (grasp_choice), index into the grasps; -1
+                             // when none reaches (R = 0)
   double best_reach = 0.0;   // its R
   double base_yaw_rad = 0.0; // its best yaw
 };
@@ -76,7 +84,8 @@ struct ExecUtility {
 [[nodiscard]] double execLengthDivisor(double path_length_m, const PathUtilityConfig& config);
 
 // eq. (3) for a path of length path_length_m ending at goal_xy; `grasps` are the stable ones.
-// Ties keep the earlier grasp (the tracker orders them by quality).
+// Ties keep the earlier grasp (the tracker orders them by quality), so BestQualityReachable takes
+// the first grasp with R > 0.
 [[nodiscard]] ExecUtility pathExecutionUtility(const ReachabilitySource& reach,
                                                std::span<const Grasp> grasps,
                                                const Eigen::Vector2d& goal_xy,

@@ -62,6 +62,7 @@ struct PolicyOverrides {
   std::optional<GraspRule> grasp_rule;
   std::optional<BaselineArms> baseline_arms;
   std::optional<bool> exec_check;           // ActPerMoMa's executability check
+  std::optional<core::GraspChoice> grasp_choice;  // ActPerMoMa's executed grasp
   bool operator==(const PolicyOverrides&) const = default;
 };
 

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "apm/core/path_utility.hpp"
 #include "apm/sim/scene.hpp"
 
 namespace apm::experiments {
@@ -45,6 +46,12 @@ enum class BaselineArms : std::uint8_t {
 [[nodiscard]] BaselineArms baselineArmsFromString(const std::string& name);
 [[nodiscard]] const std::vector<std::string>& baselineArmsNames();
 
+// ActPerMoMa's executed grasp (core::GraspChoice): "best_reach" (the authors'),
+// "best_quality_reachable".
+[[nodiscard]] const char* toString(core::GraspChoice choice);
+[[nodiscard]] core::GraspChoice graspChoiceFromString(const std::string& name);
+[[nodiscard]] const std::vector<std::string>& graspChoiceNames();
+
 enum class Preset : std::uint8_t { Reference, Robot };
 // "reference", "robot".
 [[nodiscard]] const char* toString(Preset preset);
@@ -61,6 +68,9 @@ struct EpisodeSetup {
   // authors' J_exec from the reachability map alone, the arm activated once any path reaches.
   bool exec_check = false;
   int max_views = 30;       // the view budget
+  // Which reachable grasp ActPerMoMa executes: the authors' highest-R one, or the detector's
+  // best-ranked one the map rates reachable.
+  core::GraspChoice grasp_choice = core::GraspChoice::BestReach;
   // The rule's top grasps dropped inside the detector, before its non-maximum suppression
   // (false: after the detection, before the stability check, as the authors' ActPerMoMa).
   bool top_grasps_dropped_in_detector = false;

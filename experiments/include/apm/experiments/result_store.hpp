@@ -46,9 +46,9 @@ struct ResultFilter {
 
 class ResultStore {
  public:
-  // 2: criterion and attempts; 3: detector; 4: preset and setup (older files are upgraded when
-  // opened).
-  static constexpr int kSchemaVersion = 4;
+  // 2: criterion and attempts; 3: detector; 4: preset and setup; 5: grasp choice (older files
+  // are upgraded when opened).
+  static constexpr int kSchemaVersion = 5;
   enum class Open { CreateIfMissing, ExistingOnly };
 
   explicit ResultStore(const std::filesystem::path& path, Open mode = Open::CreateIfMissing);
