@@ -50,6 +50,8 @@ commands:
                                                 ActPerMoMa's executed grasp: the one the map
                                                 rates best (the authors'), or the detector's
                                                 best-ranked one the map rates reachable
+          --table-check on|off                  drop grasps whose open gripper reaches below
+                                                the table top (default: the preset's)
           --criterion reference|physical        which success criterion decides (and so
                                                 whether a failed grasp is retried); both are
                                                 reported (default reference)
@@ -110,7 +112,7 @@ int main(int argc, char** argv) {
         {"demo", {{"scene", "seed", "views", "arc-deg", "config", "out"}, {"noise"}}},
         {"episode",
          {{"policy", "scene", "seed", "preset", "views", "grasp-rule", "baseline-arms", "exec-check",
-           "grasp-choice", "criterion", "detector", "vgn-weights", "models", "reachability", "out"},
+           "grasp-choice", "table-check", "criterion", "detector", "vgn-weights", "models", "reachability", "out"},
           {"noise"}}},
         {"help", {}}};
     const auto cl = apm::app::parseCommandLine(args, commands);

@@ -43,6 +43,7 @@ void readSetupFlags(const CommandLine& cl, experiments::EpisodeSpec& spec) {
   o.baseline_arms = namedFlag(cl, "baseline-arms", experiments::baselineArmsFromString);
   o.exec_check = namedFlag(cl, "exec-check", onOff);
   o.grasp_choice = namedFlag(cl, "grasp-choice", experiments::graspChoiceFromString);
+  o.table_check = namedFlag(cl, "table-check", onOff);
 }
 
 }  // namespace

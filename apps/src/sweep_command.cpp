@@ -32,8 +32,8 @@ constexpr const char* kUsage =
     "  run    --db PATH --episodes N [--policies LIST] [--scenes LIST] [--seed-start S]\n"
     "         [--threads T] [--quality LIST] [--stable-window LIST] [--ig-weight LIST]\n"
     "         [--momentum LIST] [--views LIST] [--grasp-rules LIST] [--baseline-arms LIST]\n"
-    "         [--exec-check LIST] [--grasp-choices LIST] [--criteria LIST] [--detectors LIST]\n"
-    "         [--presets LIST] [--dry-run]\n"
+    "         [--exec-check LIST] [--grasp-choices LIST] [--table-check LIST] [--criteria LIST]\n"
+    "         [--detectors LIST] [--presets LIST] [--dry-run]\n"
     "         policies: naive,random,breyer,actpermoma,actpermoma_ig_only,actpermoma_no_weights\n"
     "                   (default naive,random,breyer,actpermoma: Table II)\n"
     "         scenes:   simple,complex,complex_hard,complex_occluded (default: the first three)\n"
@@ -48,7 +48,8 @@ constexpr const char* kUsage =
     "                   \"actpermoma robot\")\n"
     "         setup overrides: --views N, --grasp-rules any,side_only,actpermoma_side_only,\n"
     "                   --baseline-arms reference,ranked,local_yaw, --exec-check on,off,\n"
-    "                   --grasp-choices best_reach,best_quality_reachable (ActPerMoMa's grasp)\n"
+    "                   --grasp-choices best_reach,best_quality_reachable (ActPerMoMa's grasp),\n"
+    "                   --table-check on,off (the open gripper kept above the table)\n"
     "         each override value adds one cell per policy (Table I's rows); an override flag\n"
     "         takes a list and may be repeated; episodes already\n"
     "         in the database are skipped, so rerunning a command resumes it\n"
@@ -68,7 +69,7 @@ struct UsageError : std::invalid_argument {
 std::vector<std::string> joinRepeatedOverrides(const std::vector<std::string>& args) {
   static const std::vector<std::string> kRepeatable = {
       "quality", "stable-window", "ig-weight", "momentum", "views", "grasp-rules", "baseline-arms",
-      "exec-check", "grasp-choices"};
+      "exec-check", "grasp-choices", "table-check"};
   std::vector<std::string> out;
   std::map<std::string, std::size_t> slot;  // flag -> index of its value in `out`
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -250,6 +251,10 @@ ex::SweepGrid gridFrom(const CommandLine& cl) {
     const core::GraspChoice choice = named(c, "grasp-choices", ex::graspChoiceFromString);
     cell([choice](ex::PolicyOverrides& o) { o.grasp_choice = choice; });
   }
+  for (const std::string& e : listOrEmpty(cl, "table-check")) {
+    if (e != "on" && e != "off") throw UsageError("--table-check: '" + e + "' (expected on or off)");
+    cell([on = e == "on"](ex::PolicyOverrides& o) { o.table_check = on; });
+  }
   if (std::string e = grid.validate(); !e.empty()) throw UsageError(e);
   return grid;
 }
@@ -393,7 +398,7 @@ const std::map<std::string, std::vector<std::string>>& commandFlags() {
   static const std::map<std::string, std::vector<std::string>> flags = {
       {"run", {"db", "episodes", "policies", "scenes", "seed-start", "threads", "quality",
                "stable-window", "ig-weight", "momentum", "views", "grasp-rules", "baseline-arms",
-               "exec-check", "grasp-choices", "criteria", "detectors", "presets"}},
+               "exec-check", "grasp-choices", "table-check", "criteria", "detectors", "presets"}},
       {"report", {"db", "out"}},
       {"status", {"db"}},
   };

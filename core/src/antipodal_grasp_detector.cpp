@@ -481,6 +481,8 @@ std::string AntipodalGraspDetectorConfig::validate() const {
     err << "quality_threshold must be in [0, 1]; ";
   if (nms_size_vox < 1 || nms_size_vox > 15) err << "nms_size_vox must be in [1, 15]; ";
   if (!std::isfinite(min_height_above_origin_m)) err << "min_height_above_origin_m must be finite; ";
+  if (!(table_clearance_m >= 0.0 && table_clearance_m < 0.1))
+    err << "table_clearance_m must be in [0, 0.1); ";
   if (!(max_approach_up_z >= -1.0 && max_approach_up_z <= 1.0))
     err << "max_approach_up_z must be in [-1, 1]; ";
   if (!(top_grasp_min_down_z >= 0.0 && top_grasp_min_down_z <= 1.0))
@@ -514,7 +516,9 @@ std::vector<Grasp> AntipodalGraspDetector::detect(const TsdfVolume& tsdf, const 
                              .min_z_W = tsdf.origin_W().z() + cfg.min_height_above_origin_m,
                              .max_approach_up_z = cfg.max_approach_up_z,
                              .reject_top_grasps = cfg.reject_top_grasps,
-                             .top_grasp_min_down_z = cfg.top_grasp_min_down_z};
+                             .top_grasp_min_down_z = cfg.top_grasp_min_down_z,
+                             .min_gripper_z_W = minGripperZ_W(cfg.table_check, tsdf.origin_W().z(),
+                                                              cfg.table_clearance_m)};
   // Where a pair's centre may lie for some orientation to pass the filters: the Reference points
   // sit t ahead of the centre (box) and d - t behind it (height) along the approach, so a centre
   // may lie up to t outside the box and up to d - t below the height limit. Exact for

@@ -1,6 +1,11 @@
 #include "apm/core/grasp_admissibility.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include "apm/core/tsdf_volume.hpp"
 
 namespace apm::core {
 namespace {
@@ -47,6 +52,23 @@ Eigen::Vector3d boxFilterPoint_W(const Eigen::Isometry3d& T_W_G, const GripperMo
   return points == GraspFilterPoints::Reference ? fingertip_W(T_W_G, gripper) : T_W_G.translation();
 }
 
+namespace {
+
+// The lowest corner of the open gripper's three boxes.
+double lowestGripperZ_W(const Eigen::Isometry3d& T_W_G, const GripperModel& gripper) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const OrientedBox& box : gripperBoxes(T_W_G, gripper)) {
+    // A box's lowest corner lies |R_zk| * h_k below its centre along each of its axes k.
+    const Eigen::Matrix3d& R = box.T_W_B.linear();
+    double drop = 0.0;
+    for (int k = 0; k < 3; ++k) drop += std::abs(R(2, k)) * box.half_extents_m[k];
+    lowest = std::min(lowest, box.T_W_B.translation().z() - drop);
+  }
+  return lowest;
+}
+
+}  // namespace
+
 bool graspAdmissible(const Eigen::Isometry3d& T_W_G, const Aabb& target_box_W,
                      const GraspFilters& f) {
   const double approach_z = T_W_G.linear().col(2).z();
@@ -54,7 +76,13 @@ bool graspAdmissible(const Eigen::Isometry3d& T_W_G, const Aabb& target_box_W,
   if (f.reject_top_grasps && approach_z < -f.top_grasp_min_down_z) return false;
   if (!(heightFilterPoint_W(T_W_G, f.gripper, f.points).z() > f.min_z_W + kHeightTieMargin_m))
     return false;
-  return target_box_W.contains(boxFilterPoint_W(T_W_G, f.gripper, f.points));
+  if (!target_box_W.contains(boxFilterPoint_W(T_W_G, f.gripper, f.points))) return false;
+  return !std::isfinite(f.min_gripper_z_W) || lowestGripperZ_W(T_W_G, f.gripper) > f.min_gripper_z_W;
+}
+
+double minGripperZ_W(bool table_check, double tsdf_origin_z_W, double table_clearance_m) {
+  if (!table_check) return -std::numeric_limits<double>::infinity();
+  return tsdf_origin_z_W - TsdfVolume::kOriginAboveBottom_m + table_clearance_m;
 }
 
 }  // namespace apm::core

@@ -43,7 +43,8 @@ GraspFilters filtersOf(const VgnGraspDetectorConfig& c, const TsdfVolume& tsdf) 
           .min_z_W = tsdf.origin_W().z() + c.min_height_above_origin_m,
           .max_approach_up_z = c.max_approach_up_z,
           .reject_top_grasps = c.reject_top_grasps,
-          .top_grasp_min_down_z = c.top_grasp_min_down_z};
+          .top_grasp_min_down_z = c.top_grasp_min_down_z,
+          .min_gripper_z_W = minGripperZ_W(c.table_check, tsdf.origin_W().z(), c.table_clearance_m)};
 }
 
 // Zeroes the voxels at or above q_th whose grasp is inadmissible (below it select() drops them).
@@ -67,6 +68,8 @@ std::string VgnGraspDetectorConfig::validate() const {
   std::ostringstream err;
   err << prefixed(gripper.validate(), "gripper") << prefixed(postprocess.validate(), "postprocess");
   if (!std::isfinite(min_height_above_origin_m)) err << "min_height_above_origin_m must be finite; ";
+  if (!(table_clearance_m >= 0.0 && table_clearance_m < 0.1))
+    err << "table_clearance_m must be in [0, 0.1); ";
   if (!(max_approach_up_z >= -1.0 && max_approach_up_z <= 1.0))
     err << "max_approach_up_z must be in [-1, 1]; ";
   if (!(top_grasp_min_down_z >= 0.0 && top_grasp_min_down_z <= 1.0))

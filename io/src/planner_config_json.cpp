@@ -185,6 +185,8 @@ void read(FieldReader& r, core::AntipodalGraspDetectorConfig& c) {
   r.boolean("reject_top_grasps", c.reject_top_grasps);
   r.number("top_grasp_min_down_z", c.top_grasp_min_down_z);
   r.enumeration("filter_points", c.filter_points, kGraspFilterPoints);
+  r.boolean("table_check", c.table_check);
+  r.number("table_clearance_m", c.table_clearance_m);
   r.integer("surface_stride", c.surface_stride);
   r.boolean("target_contacts_only", c.target_contacts_only);
   nested(r, "target_segmentation", c.target_segmentation);
@@ -311,6 +313,8 @@ void read(FieldReader& r, core::VgnGraspDetectorConfig& c) {
   r.boolean("reject_top_grasps", c.reject_top_grasps);
   r.number("top_grasp_min_down_z", c.top_grasp_min_down_z);
   r.enumeration("filter_points", c.filter_points, kGraspFilterPoints);
+  r.boolean("table_check", c.table_check);
+  r.number("table_clearance_m", c.table_clearance_m);
   r.boolean("filter_before_selection", c.filter_before_selection);
 }
 
@@ -448,6 +452,8 @@ json toJson(const core::AntipodalGraspDetectorConfig& c) {
           {"reject_top_grasps", c.reject_top_grasps},
           {"top_grasp_min_down_z", c.top_grasp_min_down_z},
           {"filter_points", enumName(c.filter_points, kGraspFilterPoints)},
+          {"table_check", c.table_check},
+          {"table_clearance_m", c.table_clearance_m},
           {"surface_stride", c.surface_stride},
           {"target_contacts_only", c.target_contacts_only},
           {"target_segmentation", toJson(c.target_segmentation)}};
@@ -655,6 +661,8 @@ json toJson(const core::VgnGraspDetectorConfig& c) {
           {"reject_top_grasps", c.reject_top_grasps},
           {"top_grasp_min_down_z", c.top_grasp_min_down_z},
           {"filter_points", enumName(c.filter_points, kGraspFilterPoints)},
+          {"table_check", c.table_check},
+          {"table_clearance_m", c.table_clearance_m},
           {"filter_before_selection", c.filter_before_selection}};
 }
 

@@ -3,6 +3,7 @@
 // origin 1 cm above a table at z = 0, plus 3 cm).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -152,9 +153,47 @@ TEST(GraspAdmissibility, NamesRoundTripAndAnUnknownNameIsNamed) {
   }
 }
 
+// The slow reference: every one of the 8 corners of each of the gripper's boxes.
+double lowestCornerZ(const Eigen::Isometry3d& T_W_G, const apm::core::GripperModel& gripper) {
+  double lowest = INFINITY;
+  for (const apm::core::OrientedBox& b : apm::core::gripperBoxes(T_W_G, gripper))
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d sign((corner & 1) ? 1 : -1, (corner & 2) ? 1 : -1, (corner & 4) ? 1 : -1);
+      lowest = std::min(lowest, (b.T_W_B * sign.cwiseProduct(b.half_extents_m)).z());
+    }
+  return lowest;
+}
+
+TEST(GraspAdmissibility, TableCheckKeepsEveryGripperCornerAboveTheTable) {
+  // The TSDF origin 1 cm above a table at z = 0; 2 mm clearance.
+  const double table_limit = apm::core::minGripperZ_W(true, 0.01, 0.002);
+  EXPECT_NEAR(table_limit, 0.002, 1e-15);
+  EXPECT_EQ(apm::core::minGripperZ_W(false, 0.01, 0.002), -INFINITY);
+  GraspFilters f = filters(GraspFilterPoints::Reference);
+  f.min_z_W = -1.0;  // only the table check decides here
+  // A side grasp 5 cm up clears the table; tilted 60 degrees down, its fingertips dip below it.
+  EXPECT_TRUE(graspAdmissible(grasp(0.0, {0.0, 0.0, 0.05}), kWide, f));
+  f.min_gripper_z_W = table_limit;
+  EXPECT_TRUE(graspAdmissible(grasp(0.0, {0.0, 0.0, 0.05}), kWide, f));
+  EXPECT_FALSE(graspAdmissible(grasp(60.0, {0.0, 0.0, 0.015}), kWide, f));
+  // Against the corner enumeration, for tilts 0-90 degrees and heights 0-8 cm.
+  int admitted = 0, refused = 0;
+  for (int deg = 0; deg <= 90; deg += 5)
+    for (int mm = 0; mm <= 80; mm += 4) {
+      const Eigen::Isometry3d T = grasp(deg, {0.0, 0.0, mm * 1e-3});
+      const bool expected = lowestCornerZ(T, f.gripper) > table_limit;
+      EXPECT_EQ(graspAdmissible(T, kWide, f), expected) << deg << " deg, " << mm << " mm";
+      (expected ? admitted : refused) += 1;
+    }
+  EXPECT_GT(admitted, 50);
+  EXPECT_GT(refused, 50);
+}
+
 TEST(GraspAdmissibility, BothDetectorsDefaultToTheReferencePoints) {
   EXPECT_EQ(apm::core::AntipodalGraspDetectorConfig{}.filter_points, GraspFilterPoints::Reference);
   EXPECT_EQ(apm::core::VgnGraspDetectorConfig{}.filter_points, GraspFilterPoints::Reference);
+  EXPECT_FALSE(apm::core::AntipodalGraspDetectorConfig{}.table_check);  // the reference: none
+  EXPECT_FALSE(apm::core::VgnGraspDetectorConfig{}.table_check);
   EXPECT_EQ(GraspFilters{}.points, GraspFilterPoints::Reference);
 }
 

@@ -68,6 +68,7 @@ TEST(EpisodeJson, SpecRoundTripsAndOverridesAreOptional) {
   s.overrides.baseline_arms = BaselineArms::Ranked;
   s.overrides.exec_check = false;
   s.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
+  s.overrides.table_check = true;
   EXPECT_EQ(toJson(s).at("overrides").at("grasp_choice"), "best_quality_reachable");
   EXPECT_EQ(toJson(s).at("preset"), "robot");
   EXPECT_EQ(toJson(s).at("overrides").at("grasp_rule"), "actpermoma_side_only");

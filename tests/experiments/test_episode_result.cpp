@@ -79,6 +79,9 @@ TEST(CellLabel, SetupOverridesThenPresetThenCriterionThenDetector) {
   EXPECT_EQ(cellLabel(s), "actpermoma exec_check=on robot physical vgn");
   s.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
   EXPECT_EQ(cellLabel(s), "actpermoma exec_check=on choice=best_quality_reachable robot physical vgn");
+  s.overrides.table_check = true;
+  EXPECT_EQ(cellLabel(s),
+            "actpermoma exec_check=on choice=best_quality_reachable table_check=on robot physical vgn");
 }
 
 TEST(EpisodeSetup, PresetsPerSceneKindAndOverridesOverThem) {
@@ -112,6 +115,9 @@ TEST(EpisodeSetup, PresetsPerSceneKindAndOverridesOverThem) {
   spec.overrides.baseline_arms = BaselineArms::Ranked;
   EXPECT_EQ(ref.grasp_choice, core::GraspChoice::BestReach);
   EXPECT_EQ(robot.grasp_choice, core::GraspChoice::BestReach);
+  EXPECT_FALSE(ref.table_check);
+  spec.overrides.table_check = true;
+  EXPECT_TRUE(resolvedSetup(spec).table_check);
   spec.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
   EXPECT_EQ(resolvedSetup(spec).grasp_choice, core::GraspChoice::BestQualityReachable);
   EXPECT_EQ(graspChoiceFromString(toString(core::GraspChoice::BestQualityReachable)),

@@ -156,14 +156,14 @@ TEST(ReportCsv, QuotingAndEpisodeRows) {
   ASSERT_EQ(ls.size(), 1U + 16U);
   EXPECT_EQ(ls[0],
             "scene_kind,cell,policy,seed,quality_threshold,stable_window,ig_weight,momentum,"
-            "criterion,detector,preset,grasp_rule,baseline_arms,exec_check,grasp_choice,max_views,outcome,"
+            "criterion,detector,preset,grasp_rule,baseline_arms,exec_check,grasp_choice,table_check,max_views,outcome,"
             "detail,views,base_distance_m,steps,grasp_attempts,grasp_quality,"
             "plan_ms_mean,plan_ms_max,wall_s,attempts_json,config_json");
   const std::string success_attempt =
       "\"[{\"\"physical\"\":\"\"success\"\",\"\"physical_detail\"\":\"\"judged\"\",\"\"quality\"\":0.9,"
       "\"\"reference\"\":\"\"success\"\",\"\"reference_detail\"\":\"\"judged\"\",\"\"step\"\":1}]\"";
   // The setup's columns are what the episode resolved to (the reference preset by default).
-  const std::string setup = "geometric,reference,any,reference,false,best_reach,30,";
+  const std::string setup = "geometric,reference,any,reference,false,best_reach,false,30,";
   EXPECT_EQ(ls[1], "simple,naive,naive,0,,,,,reference," + setup + "success,ok,3,2,2,1,0.9,10,50,30," +
                        success_attempt + ",{}");
   EXPECT_TRUE(hasLine(csv, "complex,actpermoma q=0.7,actpermoma,0,0.7,,,,reference," + setup +
@@ -171,7 +171,7 @@ TEST(ReportCsv, QuotingAndEpisodeRows) {
                            "0.9,10,50,30," + success_attempt + ",{}"));
   EXPECT_EQ(ls.back(),
             "complex_hard,breyer,breyer,1,,,,,reference,geometric,reference,side_only,reference,"
-            "false,best_reach,40,no_arm_plan,\"no plan, \"\"RRTConnect\"\" "
+            "false,best_reach,false,40,no_arm_plan,\"no plan, \"\"RRTConnect\"\" "
             "timed out\",4,2.2,2,1,0.9,11,50,31,"
             "\"[{\"\"physical\"\":\"\"no_arm_plan\"\",\"\"physical_detail\"\":\"\"judged\"\",\"\"quality\"\":0.9,"
             "\"\"reference\"\":\"\"no_arm_plan\"\",\"\"reference_detail\"\":\"\"judged\"\",\"\"step\"\":1}]\","

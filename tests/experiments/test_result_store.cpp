@@ -56,6 +56,7 @@ TEST(ResultStore, RoundTripsEveryFieldOnARealFile) {
   big.spec.overrides.ig_weight = 3.0;
   big.spec.overrides.momentum = 0.0;
   big.spec.overrides.grasp_choice = core::GraspChoice::BestQualityReachable;
+  big.spec.overrides.table_check = true;
   big.config_json = "{\"a\":1}";
   big.detail = std::string("nul \0 inside", 12);
   in.push_back(big);
@@ -260,6 +261,7 @@ TEST(ResultStore, AVersion4FileGainsTheGraspChoiceItsEpisodesDidNotOverride) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].spec.overrides.exec_check, true);
   EXPECT_EQ(rows[0].spec.overrides.grasp_choice, std::nullopt);  // the preset's: best_reach
+  EXPECT_EQ(rows[0].spec.overrides.table_check, std::nullopt);
   EXPECT_EQ(resolvedSetup(rows[0].spec).grasp_choice, core::GraspChoice::BestReach);
   EXPECT_TRUE(store.contains(rows[0].spec));
   EpisodeSpec quality = rows[0].spec;

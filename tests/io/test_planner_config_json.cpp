@@ -334,6 +334,8 @@ core::AntipodalGraspDetectorConfig changedDetector() {
   c.reject_top_grasps = true;
   c.top_grasp_min_down_z = 0.8;
   c.filter_points = core::GraspFilterPoints::ContactCentre;
+  c.table_check = true;
+  c.table_clearance_m = 0.005;
   c.surface_stride = 2;
   c.target_contacts_only = false;
   c.target_segmentation.min_component_voxels = 6;

@@ -31,6 +31,8 @@ TEST(VgnDetectorConfigJson, EveryFieldRoundTrips) {
   c.reject_top_grasps = true;
   c.top_grasp_min_down_z = 0.5;
   c.filter_before_selection = false;
+  c.table_check = true;
+  c.table_clearance_m = 0.004;
   core::VgnGraspDetectorConfig back;
   fromJson(toJson(c), back);
   EXPECT_EQ(back, c);

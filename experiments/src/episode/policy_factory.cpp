@@ -85,6 +85,7 @@ void applyGraspRule(const EpisodeSetup& setup, const std::string& policy,
   const bool drops = dropsTopGrasps(setup.grasp_rule, policy);
   perception.top_grasp_max_angle_rad = drops ? kTopGraspAngleFromDownRad : 0.0;
   detector.reject_top_grasps = drops && setup.top_grasps_dropped_in_detector;
+  detector.table_check = setup.table_check;
   if (detector.reject_top_grasps) detector.top_grasp_min_down_z = std::cos(kTopGraspAngleFromDownRad);
 }
 
@@ -211,6 +212,8 @@ core::VgnGraspDetectorConfig vgnFromGeometric(const core::AntipodalGraspDetector
   v.reject_top_grasps = g.reject_top_grasps;
   v.top_grasp_min_down_z = g.top_grasp_min_down_z;
   v.filter_points = g.filter_points;
+  v.table_check = g.table_check;
+  v.table_clearance_m = g.table_clearance_m;
   return v;
 }
 

@@ -59,6 +59,7 @@ json toJson(const PolicyOverrides& o) {
   if (o.baseline_arms) j["baseline_arms"] = toString(*o.baseline_arms);
   if (o.exec_check) j["exec_check"] = *o.exec_check;
   if (o.grasp_choice) j["grasp_choice"] = toString(*o.grasp_choice);
+  if (o.table_check) j["table_check"] = *o.table_check;
   return j;
 }
 
@@ -67,6 +68,7 @@ json toJson(const EpisodeSetup& s) {
               {"baseline_arms", toString(s.baseline_arms)},
               {"exec_check", s.exec_check},
               {"grasp_choice", toString(s.grasp_choice)},
+              {"table_check", s.table_check},
               {"max_views", s.max_views},
               {"top_grasps_dropped_in_detector", s.top_grasps_dropped_in_detector},
               {"vgn_reference_postprocess", s.vgn_reference_postprocess}};
@@ -118,7 +120,7 @@ json toJson(const EpisodeResult& r) {
 PolicyOverrides policyOverridesFromJson(const json& j, const std::string& context) {
   FieldReader r(j, context);
   r.only({"quality_threshold", "stable_window", "ig_weight", "momentum", "max_views", "grasp_rule",
-          "baseline_arms", "exec_check", "grasp_choice"});
+          "baseline_arms", "exec_check", "grasp_choice", "table_check"});
   PolicyOverrides o;
   if (const auto v = r.optional("quality_threshold")) o.quality_threshold = v->number();
   if (const auto v = r.optional("stable_window")) o.stable_window = v->int32();
@@ -129,6 +131,7 @@ PolicyOverrides policyOverridesFromJson(const json& j, const std::string& contex
   if (const auto v = r.optional("baseline_arms")) o.baseline_arms = named(*v, baselineArmsFromString);
   if (const auto v = r.optional("exec_check")) o.exec_check = v->boolean();
   if (const auto v = r.optional("grasp_choice")) o.grasp_choice = named(*v, graspChoiceFromString);
+  if (const auto v = r.optional("table_check")) o.table_check = v->boolean();
   return o;
 }
 

@@ -149,6 +149,7 @@ EpisodeSetup resolvedSetup(const EpisodeSpec& spec) {
   if (o.baseline_arms) s.baseline_arms = *o.baseline_arms;
   if (o.exec_check) s.exec_check = *o.exec_check;
   if (o.grasp_choice) s.grasp_choice = *o.grasp_choice;
+  if (o.table_check) s.table_check = *o.table_check;
   return s;
 }
 
@@ -164,6 +165,7 @@ std::string cellLabel(const EpisodeSpec& spec) {
   if (o.baseline_arms) label += std::string(" arms=") + toString(*o.baseline_arms);
   if (o.exec_check) label += std::string(" exec_check=") + (*o.exec_check ? "on" : "off");
   if (o.grasp_choice) label += std::string(" choice=") + toString(*o.grasp_choice);
+  if (o.table_check) label += std::string(" table_check=") + (*o.table_check ? "on" : "off");
   if (spec.preset == Preset::Robot) label += " robot";
   if (spec.criterion == SuccessCriterion::Physical) label += " physical";
   if (spec.detector == GraspDetectorKind::Vgn) label += " vgn";

@@ -15,13 +15,14 @@ namespace apm::experiments {
 namespace {
 
 // Column order of the table; reads and the schema check use the same list.
-constexpr std::array<const char*, 30> kColumns{
+constexpr std::array<const char*, 31> kColumns{
     "id",           "sweep_key",      "cell_label",   "policy",       "scene_kind",
     "seed",         "quality_threshold", "stable_window", "ig_weight", "momentum",
     "outcome",      "detail",         "views",        "base_distance_m", "steps",
     "grasp_attempts", "grasp_quality", "plan_ms_mean", "plan_ms_max",  "wall_s",
     "criterion",    "attempts_json",  "config_json",  "detector",     "preset",
-    "max_views",    "grasp_rule",     "baseline_arms", "exec_check", "grasp_choice"};
+    "max_views",    "grasp_rule",     "baseline_arms", "exec_check", "grasp_choice",
+    "table_check"};
 // Versions 2 (after its upgrade to 3) and 3 had the first 24, version 4 the first 29.
 constexpr std::size_t kVersion3Columns = 24;
 constexpr std::size_t kVersion4Columns = 29;
@@ -63,6 +64,7 @@ CREATE TABLE %TABLE% (
   baseline_arms     TEXT    CHECK (baseline_arms IN ('reference', 'ranked', 'local_yaw')),
   exec_check        INTEGER CHECK (exec_check IN (0, 1)),
   grasp_choice      TEXT    CHECK (grasp_choice IN ('best_reach', 'best_quality_reachable')),
+  table_check       INTEGER CHECK (table_check IN (0, 1)),
   UNIQUE (cell_label, scene_kind, seed)
 );
 )sql";
@@ -79,10 +81,11 @@ ALTER TABLE episodes ADD COLUMN detector TEXT NOT NULL DEFAULT 'geometric'
   CHECK (detector IN ('geometric', 'vgn'));
 )sql";
 
-// Version 4 had no grasp choice: every episode of it executed the authors' (NULL: the preset's).
+// Version 4 had no grasp choice and no table check: its episodes ran the preset's (NULL).
 constexpr const char* kUpgradeFrom4Sql = R"sql(
 ALTER TABLE episodes ADD COLUMN grasp_choice TEXT
   CHECK (grasp_choice IN ('best_reach', 'best_quality_reachable'));
+ALTER TABLE episodes ADD COLUMN table_check INTEGER CHECK (table_check IN (0, 1));
 )sql";
 
 class Statement {
@@ -242,6 +245,7 @@ void bindResult(Statement& st, const EpisodeResult& r, const std::string& sweep_
   o.baseline_arms ? st.bindText(++i, toString(*o.baseline_arms)) : st.bindNull(++i);
   o.exec_check ? st.bindInt(++i, *o.exec_check ? 1 : 0) : st.bindNull(++i);
   o.grasp_choice ? st.bindText(++i, toString(*o.grasp_choice)) : st.bindNull(++i);
+  o.table_check ? st.bindInt(++i, *o.table_check ? 1 : 0) : st.bindNull(++i);
 }
 
 int toInt(std::int64_t v, const std::string& ctx, const char* column) {
@@ -260,6 +264,7 @@ void readSetup(const Statement& st, EpisodeSpec& spec) {
   if (!st.isNull(27)) o.baseline_arms = baselineArmsFromString(st.text(27));
   if (!st.isNull(28)) o.exec_check = sqlite3_column_int64(s, 28) != 0;
   if (!st.isNull(29)) o.grasp_choice = graspChoiceFromString(st.text(29));
+  if (!st.isNull(30)) o.table_check = sqlite3_column_int64(s, 30) != 0;
 }
 
 // Column indices follow kColumns; with_setup: the row has the setup columns (version 4).

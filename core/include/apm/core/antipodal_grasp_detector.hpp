@@ -95,6 +95,10 @@ struct AntipodalGraspDetectorConfig {
   // Which gripper points the box and height filters test (grasp_admissibility.hpp): Reference
   // (the authors': finger base for the height, fingertip for the box) or ContactCentre.
   GraspFilterPoints filter_points = GraspFilterPoints::Reference;
+  // Ours: drop grasps whose open gripper reaches below the table top + table_clearance_m (the
+  // TSDF starts 1 cm above the table, so the collision test does not see it); off: the reference.
+  bool table_check = false;
+  double table_clearance_m = 0.002;
   int surface_stride = 1;               // use every n-th contact (1 = all)
   bool target_contacts_only = true;     // both contacts on the target's observed surface
   TargetSegmentationConfig target_segmentation;

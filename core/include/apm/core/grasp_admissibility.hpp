@@ -13,6 +13,7 @@
 // fingertips reach d further along the approach, so a steep approach on a low object can put
 // them (and the open fingers' lower edges) below the table top, which lies outside the TSDF.
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -53,11 +54,20 @@ struct GraspFilters {
   double max_approach_up_z = 0.0;       // approach z_W.z above this = from below
   bool reject_top_grasps = false;
   double top_grasp_min_down_z = 0.7071; // a top grasp: z_W.z < -this
+  // Every corner of the open gripper's boxes (gripper_model.hpp) must lie above this: the table
+  // top plus a clearance, which the TSDF does not see (it starts above the table). -infinity:
+  // no such check (the reference's).
+  double min_gripper_z_W = -std::numeric_limits<double>::infinity();
 };
+
+// Table checks of the detector configs: the table top lies TsdfVolume::kOriginAboveBottom_m
+// below the TSDF origin; off gives -infinity.
+[[nodiscard]] double minGripperZ_W(bool table_check, double tsdf_origin_z_W,
+                                   double table_clearance_m);
 
 // Whether a grasp at T_W_G passes every filter: its box point inside target_box_W, its height
 // point above min_z_W (by more than 1e-9 m, so that a point exactly at the limit fails whatever
-// the rounding), not from below, not a rejected top grasp.
+// the rounding), not from below, not a rejected top grasp, the open gripper above min_gripper_z_W.
 [[nodiscard]] bool graspAdmissible(const Eigen::Isometry3d& T_W_G, const Aabb& target_box_W,
                                    const GraspFilters& filters);
 

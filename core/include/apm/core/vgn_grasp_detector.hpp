@@ -42,6 +42,8 @@ struct VgnGraspDetectorConfig {
   double top_grasp_min_down_z = 0.7071;
   // The points the box and height filters test; Reference: the finger base and the fingertip.
   GraspFilterPoints filter_points = GraspFilterPoints::Reference;
+  bool table_check = false;          // the open gripper above the table top + clearance
+  double table_clearance_m = 0.002;
   bool filter_before_selection = true;  // filters before NMS (else after it, as the reference)
 
   [[nodiscard]] std::string validate() const;  // empty when usable, else the field named

@@ -63,6 +63,7 @@ struct PolicyOverrides {
   std::optional<BaselineArms> baseline_arms;
   std::optional<bool> exec_check;           // ActPerMoMa's executability check
   std::optional<core::GraspChoice> grasp_choice;  // ActPerMoMa's executed grasp
+  std::optional<bool> table_check;          // the open gripper kept above the table
   bool operator==(const PolicyOverrides&) const = default;
 };
 

@@ -71,6 +71,9 @@ struct EpisodeSetup {
   // Which reachable grasp ActPerMoMa executes: the authors' highest-R one, or the detector's
   // best-ranked one the map rates reachable.
   core::GraspChoice grasp_choice = core::GraspChoice::BestReach;
+  // Every policy's detector drops grasps whose open gripper reaches below the table top (which
+  // its TSDF does not see); off: the reference's filters only.
+  bool table_check = false;
   // The rule's top grasps dropped inside the detector, before its non-maximum suppression
   // (false: after the detection, before the stability check, as the authors' ActPerMoMa).
   bool top_grasps_dropped_in_detector = false;

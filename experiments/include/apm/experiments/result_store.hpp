@@ -46,7 +46,7 @@ struct ResultFilter {
 
 class ResultStore {
  public:
-  // 2: criterion and attempts; 3: detector; 4: preset and setup; 5: grasp choice (older files
+  // 2: criterion and attempts; 3: detector; 4: preset and setup; 5: grasp choice and table check (older files
   // are upgraded when opened).
   static constexpr int kSchemaVersion = 5;
   enum class Open { CreateIfMissing, ExistingOnly };
