@@ -51,7 +51,9 @@ class Reader {
   bool getArray(std::vector<T>& v, std::uint64_t count) {
     if (count > (size_ - pos_) / sizeof(T)) return false;
     v.resize(static_cast<std::size_t>(count));
-    std::memcpy(v.data(), data_ + pos_, static_cast<std::size_t>(count) * sizeof(T));
+    // An empty vector's data() may be null, and memcpy from or to null is undefined even for 0
+    // bytes (UBSan reports it).
+    if (count != 0) std::memcpy(v.data(), data_ + pos_, static_cast<std::size_t>(count) * sizeof(T));
     pos_ += static_cast<std::size_t>(count) * sizeof(T);
     return true;
   }
