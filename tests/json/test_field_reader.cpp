@@ -200,9 +200,25 @@ TEST(FieldReader, NonFiniteNumbersAreRejected) {
     expectFault([&] { (void)r.required("xs").vector<2>(); }, ErrorKind::OutOfRange, "c.xs[1]",
                 "must be finite");
   }
-  // In text, a number beyond a double's range does not parse.
-  expectFault([] { (void)apm::json::parse(R"({"x": 1e400})", "c"); }, ErrorKind::Malformed, "c",
-              "invalid JSON: number overflow parsing '1e400'");
+  // In text, a number beyond a double's range does not parse, and NaN is no JSON: either names
+  // the value's path in the document, the context in the message.
+  const Fault overflow = faultOf([] { (void)apm::json::parse(R"({"x": 1e400})", "c"); });
+  EXPECT_EQ(overflow.kind, ErrorKind::Malformed);
+  EXPECT_EQ(overflow.field, "x");
+  EXPECT_EQ(overflow.what, "c: x: invalid JSON: number overflow parsing '1e400'");
+  for (const auto& [text, path] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"a": {"b": [1, 2, 1e999]}})", "a.b[2]"},
+           {R"({"a": [{"x": 1}, {"y": NaN}]})", "a[1].y"},
+           {R"({"a": 1, "b": Infinity})", "b"},
+           {R"([1e400])", "[0]"}}) {
+    const Fault f = faultOf([&text] { (void)apm::json::parse(text, "c"); });
+    EXPECT_EQ(f.kind, ErrorKind::Malformed) << text;
+    EXPECT_EQ(f.field, path) << text;
+    EXPECT_EQ(f.what.rfind("c: " + path + ": invalid JSON: ", 0), 0u) << f.what;
+  }
+  // A syntax error that is about no one value still names the context.
+  EXPECT_EQ(faultOf([] { (void)apm::json::parse(R"({"x": 1)", "c"); }).field, "c");
+  EXPECT_EQ(faultOf([] { (void)apm::json::parse(R"({"x" 1})", "c"); }).field, "c");
 }
 
 TEST(FieldReader, OptionalFieldsKeepTheirDefaultsRequiredOnesMustBeThere) {

@@ -23,7 +23,8 @@ enum class ErrorKind {
 class JsonError : public std::invalid_argument {
  public:
   // what() is "<field>: <detail>", or the detail alone when field is empty. For a document that
-  // does not parse, field is the context it was parsed as ("scene", a file's path).
+  // does not parse, field is the context it was parsed as ("scene", a file's path), or the path
+  // of the value it broke at when that is known (parse.hpp).
   JsonError(ErrorKind kind, std::string field, std::string detail);
 
   [[nodiscard]] ErrorKind kind() const { return kind_; }

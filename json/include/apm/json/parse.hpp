@@ -2,7 +2,10 @@
 // Text to JSON for outside input (request bodies, config and scene files, stored records). A
 // syntax error, a number too large for a double, nesting deeper than the limit or a key given
 // twice is a JsonError of kind Malformed whose field is `context`, e.g.
-// "scene: invalid JSON: parse error at line 1, column 2: ...".
+// "scene: invalid JSON: parse error at line 1, column 2: ...". When the error is in a value (a
+// number too large for a double, NaN or another word that is no JSON), the field is instead
+// that value's path inside the document and the message names both:
+// "body: seed: invalid JSON: number overflow parsing '1e400'" (field "seed").
 #include <string>
 #include <string_view>
 
