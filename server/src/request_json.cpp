@@ -20,8 +20,14 @@ constexpr const char* kBody = "request body";
 ApiError toApiError(const apm::json::JsonError& e) {
   if (e.kind() == ErrorKind::OutOfRange) return ApiError(422, "out_of_range", e.what(), e.field());
   if (e.field().empty()) return ApiError(400, "bad_request", std::string(kBody) + ": " + e.detail());
-  if (e.kind() == ErrorKind::Malformed) return ApiError(400, "bad_request", e.what());
+  // A document that does not parse names its context ("request body"), or the value it broke at.
+  if (e.kind() == ErrorKind::Malformed)
+    return ApiError(400, "bad_request", e.what(), e.field() == kBody ? std::string() : e.field());
   return ApiError(400, "bad_request", e.what(), e.field());
+}
+
+nlohmann::json parseBody(const std::string& body) {
+  return readingRequest([&] { return apm::json::parse(body, kBody); });
 }
 
 nlohmann::json parseBodyObject(const std::string& body, std::initializer_list<const char*> known) {
@@ -33,13 +39,15 @@ nlohmann::json parseBodyObject(const std::string& body, std::initializer_list<co
   });
 }
 
-std::string requiredString(const nlohmann::json& object, const char* field) {
-  return readingRequest([&] { return FieldReader(object, "").required(field).string(); });
+std::string requiredString(const nlohmann::json& object, const char* field,
+                           const std::string& context) {
+  return readingRequest([&] { return FieldReader(object, context).required(field).string(); });
 }
 
 std::int64_t requiredInteger(const nlohmann::json& object, const char* field, std::int64_t lo,
-                             std::int64_t hi) {
-  return readingRequest([&] { return FieldReader(object, "").required(field).integer(lo, hi); });
+                             std::int64_t hi, const std::string& context) {
+  return readingRequest(
+      [&] { return FieldReader(object, context).required(field).integer(lo, hi); });
 }
 
 }  // namespace apm::server

@@ -4,6 +4,8 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "apm/json/field_reader.hpp"
 #include "apm/server/api_error.hpp"
@@ -28,8 +30,7 @@ Answer answerOf(const std::function<void()>& f) {
 }
 
 TEST(RequestJson, MalformedBodiesAre400WithoutAField) {
-  for (const char* body : {R"({"kind": "complex", "seed": 7)", "", R"({"seed": 1, "seed": 2})",
-                           R"({"seed": 1e400})"}) {
+  for (const char* body : {R"({"kind": "complex", "seed": 7)", "", R"({"seed": 1, "seed": 2})"}) {
     const Answer a = answerOf([&] { (void)parseBodyObject(body, {"kind", "seed"}); });
     EXPECT_EQ(a.status, 400) << body;
     EXPECT_EQ(a.field, "") << body;
@@ -44,6 +45,30 @@ TEST(RequestJson, MalformedBodiesAre400WithoutAField) {
   const Answer too_deep = answerOf([&] { (void)parseBodyObject("{\"kind\": " + deep + "}", {"kind"}); });
   EXPECT_EQ(too_deep.status, 400);
   EXPECT_EQ(too_deep.message, "request body: invalid JSON: nested deeper than 64 levels");
+}
+
+TEST(RequestJson, ANumberTooLargeOrNaNNamesItsField) {
+  for (const auto& [body, field] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"seed": 1e400})", "seed"},
+           {R"({"kind": "simple", "seed": NaN})", "seed"},
+           {R"({"scene": {"kind": "simple", "seed": -1e999}})", "scene.seed"},
+           {R"({"target": {"point_m": [0, Infinity, 0]}})", "target.point_m[1]"}}) {
+    const Answer a = answerOf([&] { (void)parseBodyObject(body, {"kind", "seed", "scene", "target"}); });
+    EXPECT_EQ(a.status, 400) << body;
+    EXPECT_EQ(a.field, field) << body;
+    EXPECT_EQ(a.message.rfind("request body: " + field + ": invalid JSON: ", 0), 0u) << a.message;
+  }
+}
+
+TEST(RequestJson, NestedFieldsAreNamedByTheirWholePath) {
+  const nlohmann::json body = parseBodyObject(R"({"scene": {"kind": 3, "seed": -1}})", {"scene"});
+  const Answer kind = answerOf([&] { (void)requiredString(body["scene"], "kind", "scene"); });
+  EXPECT_EQ(kind.status, 400);
+  EXPECT_EQ(kind.field, "scene.kind");
+  const Answer seed = answerOf([&] { (void)requiredInteger(body["scene"], "seed", 0, 9, "scene"); });
+  EXPECT_EQ(seed.status, 422);
+  EXPECT_EQ(seed.field, "scene.seed");
+  EXPECT_EQ(seed.message, "scene.seed: must be in [0, 9] (got -1)");
 }
 
 TEST(RequestJson, FieldsAreNamedAsTheClientWroteThem) {

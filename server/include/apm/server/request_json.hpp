@@ -14,17 +14,25 @@
 
 namespace apm::server {
 
+// The body as JSON (any value): 400 when it does not parse.
+[[nodiscard]] nlohmann::json parseBody(const std::string& body);
 // The body as a JSON object whose fields are all in `known`.
 [[nodiscard]] nlohmann::json parseBodyObject(const std::string& body,
                                              std::initializer_list<const char*> known);
 
-[[nodiscard]] std::string requiredString(const nlohmann::json& object, const char* field);
+// `context` is where `object` sits in the body ("" for the body itself, "scene" for a nested
+// object), so an error names the field's whole path: "scene.seed".
+[[nodiscard]] std::string requiredString(const nlohmann::json& object, const char* field,
+                                         const std::string& context = "");
 // An integer in [lo, hi].
 [[nodiscard]] std::int64_t requiredInteger(const nlohmann::json& object, const char* field,
-                                           std::int64_t lo, std::int64_t hi);
+                                           std::int64_t lo, std::int64_t hi,
+                                           const std::string& context = "");
 
 // The answer to a request whose reading failed: 422 for a value out of range, 400 for the other
-// kinds, the field as the reader named it (paths relative to the body: "seed", "scene.kind").
+// kinds, the field as the reader named it (paths relative to the body: "seed", "scene.kind";
+// for JSON that does not parse, the value where it broke when known: a number too large for a
+// double or a NaN).
 [[nodiscard]] ApiError toApiError(const apm::json::JsonError& e);
 
 // Runs `read`, which reads (part of) a request with apm::json's reader, turning its JsonError
