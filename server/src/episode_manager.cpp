@@ -1,11 +1,16 @@
 #include "apm/server/episode_manager.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 #include "apm/server/api_error.hpp"
+#include "apm/server/utf8.hpp"
 
 namespace apm::server {
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 bool isActive(const std::string& status) {
   return status == "queued" || status == "running" || status == "paused";
@@ -17,42 +22,56 @@ struct EpisodeManager::Episode {
   std::string id;
   bool manual = false;
   nlohmann::json labels;
-  nlohmann::json request;  // toJson(EpisodeRequest)
-  std::unique_ptr<EpisodeHandle> handle;
   std::mutex step_mutex;  // one stepper at a time
   // Published after every step, so readers never wait for one.
   mutable std::mutex view_mutex;
+  nlohmann::json request;  // toJson(EpisodeRequest); dropped once ended with a database
+  std::shared_ptr<EpisodeHandle> handle;  // the planner; dropped once ended
   std::string status;
   std::string error;
+  std::string stop_reason;
   nlohmann::json result;
-  nlohmann::json last_snapshot;
   // Serialised once: compact text is ~5x smaller than the parsed tree, and it is what a reader
-  // is sent anyway.
+  // is sent anyway. The last one is parsed again when a view asks for it.
   std::vector<std::shared_ptr<const std::string>> snapshots;
+  std::size_t steps = 0;
+  bool in_store_only = false;  // ended and compacted: the database holds its request and steps
+  Clock::time_point touched = Clock::now();  // created, or last stepped by hand
 
   std::string currentStatus() const {
     std::lock_guard lock(view_mutex);
     return status;
   }
+  std::shared_ptr<EpisodeHandle> currentHandle() const {
+    std::lock_guard lock(view_mutex);
+    return handle;
+  }
+  bool inStoreOnly() const {
+    std::lock_guard lock(view_mutex);
+    return in_store_only;
+  }
   nlohmann::json view(bool with_snapshot) const {
     std::lock_guard lock(view_mutex);
     nlohmann::json v{{"id", id},       {"status", status}, {"manual", manual},
-                     {"labels", labels}, {"steps", snapshots.size()}, {"result", result}};
+                     {"labels", labels}, {"steps", steps}, {"result", result}};
     if (!error.empty()) v["error"] = error;
-    if (with_snapshot) v["last_snapshot"] = last_snapshot;
+    if (!stop_reason.empty()) v["stop_reason"] = stop_reason;
+    if (with_snapshot)
+      v["last_snapshot"] =
+          snapshots.empty() ? nlohmann::json() : nlohmann::json::parse(*snapshots.back());
     return v;
   }
   // After a step (or a stop): copies what the handle holds and sets the status. Returns the
   // new snapshot's text (null when none was taken).
   std::shared_ptr<const std::string> publish(bool stepped) {
     nlohmann::json r = handle->result();
-    nlohmann::json snap = stepped ? handle->lastSnapshot() : nlohmann::json();
-    auto text = stepped ? std::make_shared<const std::string>(snap.dump()) : nullptr;
+    auto text = stepped ? std::make_shared<const std::string>(dumpJson(handle->lastSnapshot()))
+                        : nullptr;
     std::lock_guard lock(view_mutex);
     result = std::move(r);
     if (stepped) {
       snapshots.push_back(text);
-      last_snapshot = std::move(snap);
+      ++steps;
     }
     if (handle->finished())
       status = handle->stoppedByUser() ? "stopped" : "finished";
@@ -67,7 +86,7 @@ struct EpisodeManager::Episode {
   }
   std::size_t stepCount() const {
     std::lock_guard lock(view_mutex);
-    return snapshots.size();
+    return steps;
   }
 };
 
@@ -91,6 +110,8 @@ EpisodeManager::EpisodeManager(std::shared_ptr<const EpisodeBackend> backend,
     : backend_(std::move(backend)), config_(config) {
   if (!backend_) throw std::invalid_argument("EpisodeManager: no backend");
   if (config_.workers < 1) throw std::invalid_argument("EpisodeManager: workers must be >= 1");
+  if (config_.manual_idle_timeout_ms < 1)
+    throw std::invalid_argument("EpisodeManager: manual_idle_timeout_ms must be >= 1");
   if (config_.store) {
     config_.store->endInterruptedEpisodes();
     next_id_ = config_.store->lastEpisodeNumber() + 1;
@@ -98,6 +119,7 @@ EpisodeManager::EpisodeManager(std::shared_ptr<const EpisodeBackend> backend,
     config_.listeners.insert(config_.listeners.begin(), config_.store);
   }
   for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { workerLoop(); });
+  reaper_ = std::thread([this] { reaperLoop(); });
 }
 
 EpisodeManager::~EpisodeManager() {
@@ -107,37 +129,54 @@ EpisodeManager::~EpisodeManager() {
     shutting_down_ = true;
   }
   work_cv_.notify_all();
+  reaper_cv_.notify_all();
   for (std::thread& t : workers_) t.join();
+  reaper_.join();
 }
 
-nlohmann::json EpisodeManager::create(const EpisodeRequest& request, const nlohmann::json& labels,
-                                      bool manual) {
+std::size_t EpisodeManager::activeCount() const {
+  std::size_t active = admitting_;
+  for (const auto& [id, other] : episodes_) active += isActive(other->currentStatus()) ? 1 : 0;
+  return active;
+}
+
+nlohmann::json EpisodeManager::create(const EpisodeRequest& request, nlohmann::json labels,
+                                      bool manual, const Admit& admit) {
   auto e = std::make_shared<Episode>();
   e->manual = manual;
-  e->labels = labels;
   e->request = toJson(request);
   e->handle = backend_->open(request);  // may be slow: outside the lock
   e->status = manual ? "paused" : "queued";
   e->result = e->handle->result();
-  nlohmann::json view;
   {
     std::lock_guard lock(mutex_);
-    std::size_t active = 0;
-    for (const auto& [id, other] : episodes_) active += isActive(other->currentStatus()) ? 1 : 0;
-    if (active >= config_.max_active)
+    if (activeCount() >= config_.max_active)
       throw ApiError(429, "too_many_episodes",
                      "the server runs " + std::to_string(config_.max_active) +
                          " episodes already; stop one or wait");
+    ++admitting_;  // holds its place while admit() runs outside the lock
+  }
+  try {
+    if (admit) admit(labels);
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    --admitting_;
+    throw;
+  }
+  e->labels = std::move(labels);
+  {
+    std::lock_guard lock(mutex_);
+    --admitting_;
     e->id = "episode-" + std::to_string(next_id_++);
     episodes_[e->id] = e;
     order_.push_back(e->id);
-    view = e->view(false);
     // Told before a worker can take a step, so every listener hears Created first.
-    notify({EpisodeEvent::Kind::Created, e->id, view, e->request, nullptr, 0});
+    notify({EpisodeEvent::Kind::Created, e->id, e->view(false), e->request, nullptr, 0});
     if (!manual) queue_.push_back(e);
     forgetOldest();
   }
   work_cv_.notify_one();
+  reaper_cv_.notify_one();
   return e->view(true);
 }
 
@@ -162,7 +201,8 @@ void EpisodeManager::endedConflict(const std::string& id) const {
 }
 
 nlohmann::json EpisodeManager::get(const std::string& id) const {
-  if (const auto e = findInMemory(id)) return e->view(true);
+  const auto e = findInMemory(id);
+  if (e && !e->inStoreOnly()) return e->view(true);
   if (config_.store)
     if (auto view = config_.store->episodeView(id, true)) return std::move(*view);
   throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
@@ -170,7 +210,7 @@ nlohmann::json EpisodeManager::get(const std::string& id) const {
 
 std::string EpisodeManager::steps(const std::string& id) const {
   const auto e = findInMemory(id);
-  if (!e) {
+  if (!e || e->inStoreOnly()) {
     if (config_.store)
       if (auto text = config_.store->episodeSteps(id)) return std::move(*text);
     throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
@@ -181,7 +221,7 @@ std::string EpisodeManager::steps(const std::string& id) const {
 
 EpisodeLog EpisodeManager::log(const std::string& id) const {
   const auto e = findInMemory(id);
-  if (!e) {
+  if (!e || e->inStoreOnly()) {
     if (config_.store)
       if (auto stored = config_.store->episodeLog(id)) return std::move(*stored);
     throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
@@ -220,8 +260,28 @@ void EpisodeManager::runStep(Episode& e) {
   const nlohmann::json view = e.view(false);
   if (snapshot)
     notify({EpisodeEvent::Kind::Stepped, e.id, view, nullptr, snapshot, e.stepCount() - 1});
-  if (!isActive(view.at("status").get<std::string>()))
-    notify({EpisodeEvent::Kind::Ended, e.id, view, nullptr, nullptr, 0});
+  if (isActive(view.at("status").get<std::string>())) return;
+  notify({EpisodeEvent::Kind::Ended, e.id, view, nullptr, nullptr, 0});
+  compact(e);
+}
+
+// Caller holds e.step_mutex; the episode has ended and its listeners know. Its planner goes;
+// with a database that has every step, its request, result and snapshots go too.
+void EpisodeManager::compact(Episode& e) {
+  std::shared_ptr<EpisodeHandle> handle;  // released outside the lock: it may take a while
+  bool stored = false;
+  if (config_.store) {
+    const auto view = config_.store->episodeView(e.id, false);
+    stored = view && view->value("steps", std::size_t{0}) == e.stepCount() &&
+             !isActive(view->value("status", ""));
+  }
+  std::lock_guard lock(e.view_mutex);
+  handle = std::move(e.handle);
+  if (!stored) return;
+  e.in_store_only = true;
+  e.request = nlohmann::json();
+  e.result = nlohmann::json();
+  std::vector<std::shared_ptr<const std::string>>().swap(e.snapshots);
 }
 
 nlohmann::json EpisodeManager::step(const std::string& id) {
@@ -237,14 +297,20 @@ nlohmann::json EpisodeManager::step(const std::string& id) {
     e->status = "running";
   }
   runStep(*e);
-  return e->view(true);
+  {
+    std::lock_guard lock(e->view_mutex);
+    e->touched = Clock::now();
+  }
+  reaper_cv_.notify_one();
+  return get(id);
 }
 
 nlohmann::json EpisodeManager::stop(const std::string& id) {
   const auto e = find(id);
-  if (!isActive(e->currentStatus()))
+  const auto handle = e->currentHandle();
+  if (!handle || !isActive(e->currentStatus()))
     throw ApiError(409, "conflict", "episode '" + id + "' has ended (" + e->currentStatus() + ")");
-  e->handle->stop();
+  handle->stop();
   // A paused or still queued episode has no stepper to notice: end it here.
   const std::string status = e->currentStatus();
   if (status == "paused" || status == "queued") {
@@ -252,7 +318,48 @@ nlohmann::json EpisodeManager::stop(const std::string& id) {
     const std::string now = e->currentStatus();
     if (now == "paused" || now == "queued") runStep(*e);
   }
-  return e->view(true);
+  return get(id);
+}
+
+// A paused episode nobody stepped for the idle timeout: stopped like by a user, saying why.
+void EpisodeManager::expireIdle(const std::shared_ptr<Episode>& e) {
+  std::unique_lock step_lock(e->step_mutex, std::try_to_lock);
+  if (!step_lock.owns_lock() || e->currentStatus() != "paused") return;  // stepped meanwhile
+  {
+    std::lock_guard lock(e->view_mutex);
+    if (Clock::now() - e->touched < std::chrono::milliseconds(config_.manual_idle_timeout_ms))
+      return;
+    const int ms = config_.manual_idle_timeout_ms;
+    e->stop_reason = "idle: not stepped for " +
+                     (ms % 1000 == 0 ? std::to_string(ms / 1000) + " s" : std::to_string(ms) + " ms");
+  }
+  e->handle->stop();
+  runStep(*e);
+}
+
+void EpisodeManager::reaperLoop() {
+  const auto idle = std::chrono::milliseconds(config_.manual_idle_timeout_ms);
+  std::unique_lock lock(mutex_);
+  while (!shutting_down_) {
+    std::vector<std::shared_ptr<Episode>> due;
+    auto wake = Clock::now() + idle;
+    for (const auto& [id, e] : episodes_) {
+      if (!e->manual || e->currentStatus() != "paused") continue;
+      std::lock_guard view_lock(e->view_mutex);
+      const auto deadline = e->touched + idle;
+      if (deadline <= Clock::now())
+        due.push_back(e);
+      else
+        wake = std::min(wake, deadline);
+    }
+    if (!due.empty()) {
+      lock.unlock();
+      for (const auto& e : due) expireIdle(e);
+      lock.lock();
+      continue;
+    }
+    reaper_cv_.wait_until(lock, wake);
+  }
 }
 
 void EpisodeManager::remove(const std::string& id) {
@@ -288,6 +395,14 @@ std::size_t EpisodeManager::stopAll() {
     }
   }
   return stopped;
+}
+
+bool EpisodeManager::usesScene(const std::string& scene_id) const {
+  std::lock_guard lock(mutex_);
+  return std::any_of(episodes_.begin(), episodes_.end(), [&scene_id](const auto& entry) {
+    const nlohmann::json& labels = entry.second->labels;  // set before it is in the map
+    return labels.is_object() && labels.value("scene_id", "") == scene_id;
+  });
 }
 
 void EpisodeManager::workerLoop() {

@@ -9,29 +9,33 @@
 
 #include "apm/server/api_error.hpp"
 #include "apm/server/request_json.hpp"
+#include "apm/server/utf8.hpp"
 #include "api_shared.hpp"
 
 namespace apm::server {
 namespace {
 
-// The scene an episode runs on: an existing one by id, or {kind, seed} generated now.
-SceneRecord sceneOf(const nlohmann::json& body, SceneRegistry& scenes) {
+// The scene an episode runs on: an existing one by id, or {kind, seed} generated now (its id
+// empty: it is stored only once the episode is accepted).
+SceneRecord sceneOf(const nlohmann::json& body, const SceneRegistry& scenes) {
   const bool by_id = body.contains("scene_id");
   if (by_id == body.contains("scene"))
     throw ApiError(400, "bad_request", "give exactly one of scene_id and scene", "scene");
   if (by_id) {
     const std::string id = requiredString(body, "scene_id");
     auto record = scenes.find(id);
-    if (!record) throw ApiError(404, "not_found", "no scene '" + id + "'", "scene_id");
+    if (!record) throw ApiError(404, "not_found", "no scene '" + echoText(id) + "'", "scene_id");
     return *record;
   }
   const nlohmann::json& scene = body["scene"];
   if (!scene.is_object()) throw ApiError(400, "bad_request", "scene must be an object", "scene");
   for (const auto& [key, value] : scene.items())
     if (key != "kind" && key != "seed")
-      throw ApiError(400, "bad_request", "unknown field 'scene." + key + "'", "scene." + key);
-  return scenes.create(requiredString(scene, "kind"),
-                       static_cast<std::uint64_t>(requiredInteger(scene, "seed", 0, kMaxSeed)));
+      throw ApiError(400, "bad_request", "unknown field 'scene." + echoText(key) + "'",
+                     "scene." + echoText(key));
+  return scenes.generate(requiredString(scene, "kind", "scene"),
+                         static_cast<std::uint64_t>(requiredInteger(scene, "seed", 0, kMaxSeed, "scene")),
+                         "scene.kind");
 }
 
 std::array<double, 3> point3(const nlohmann::json& target, const char* field) {
@@ -70,7 +74,8 @@ UserTarget targetOf(const nlohmann::json& target) {
                    "target");
   for (const auto& [key, value] : target.items())
     if (key != "min_m" && key != "max_m" && key != "point_m")
-      throw ApiError(400, "bad_request", "unknown field 'target." + key + "'", "target." + key);
+      throw ApiError(400, "bad_request", "unknown field 'target." + echoText(key) + "'",
+                     "target." + echoText(key));
   if (!target.contains("point_m")) return targetBoxOf(target);
   if (target.contains("min_m") || target.contains("max_m"))
     throw ApiError(400, "bad_request", "give target as {min_m, max_m} or {point_m}, not both",
@@ -120,7 +125,7 @@ Response createEpisode(const Request& r, const ApiContext& c) {
   if (body.contains("policy")) request.policy = requiredString(body, "policy");
   const auto policies = c.episodes->backend().policies();
   if (std::find(policies.begin(), policies.end(), request.policy) == policies.end())
-    throw ApiError(422, "out_of_range", "unknown policy '" + request.policy + "'", "policy");
+    throw ApiError(422, "out_of_range", "unknown policy '" + echoText(request.policy) + "'", "policy");
   if (body.contains("criterion")) request.criterion = requiredString(body, "criterion");
   if (request.criterion != "reference" && request.criterion != "physical")
     throw ApiError(422, "out_of_range", "criterion must be reference or physical", "criterion");
@@ -136,7 +141,11 @@ Response createEpisode(const Request& r, const ApiContext& c) {
                         {"scene_kind", scene.kind}, {"scene_seed", scene.seed},
                         {"seed", request.seed}};
   if (request.target) labels["target"] = body["target"];  // as given, checked by targetOf
-  return jsonReply(201, c.episodes->create(request, labels, manual));
+  // A scene made for this request is stored once the episode is accepted, not before.
+  const auto admit = [&scene, &c](nlohmann::json& accepted) {
+    if (scene.id.empty()) accepted["scene_id"] = c.scenes->add(scene).id;
+  };
+  return jsonReply(201, c.episodes->create(request, std::move(labels), manual, admit));
 }
 
 }  // namespace

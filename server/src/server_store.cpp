@@ -6,6 +6,7 @@
 #include "apm/json/json_error.hpp"
 #include "apm/json/parse.hpp"
 #include "sqlite_db.hpp"
+#include "apm/server/utf8.hpp"
 
 namespace apm::server {
 namespace {
@@ -84,6 +85,10 @@ ServerStore::ServerStore(const std::filesystem::path& path) : path_(path) {
   SqliteStatement wal(*db_, "PRAGMA journal_mode = WAL");
   if (!wal.step() || wal.text(0) != "wal") throw std::runtime_error(db_->context() + ": cannot use WAL");
   db_->exec("PRAGMA synchronous = NORMAL");
+  // Which episodes name a scene, for makeRoomForScene (an index, not a schema change: a file
+  // without it reads the same, and gets it here).
+  db_->exec("CREATE INDEX IF NOT EXISTS episodes_by_scene ON episodes "
+            "(json_extract(view_json, '$.labels.scene_id'))");
 }
 
 ServerStore::~ServerStore() = default;
@@ -97,7 +102,7 @@ void ServerStore::putScene(const SceneRecord& record) {
       .bind(2, static_cast<std::int64_t>(idNumber(record.id, "scene-")))
       .bind(3, record.kind)
       .bind(4, static_cast<std::int64_t>(record.seed))
-      .bind(5, record.scene.dump())
+      .bind(5, dumpJson(record.scene))
       .run();
 }
 
@@ -113,6 +118,24 @@ std::optional<SceneRecord> ServerStore::scene(const std::string& id) const {
 std::uint64_t ServerStore::lastSceneNumber() const {
   std::lock_guard lock(mutex_);
   return static_cast<std::uint64_t>(db_->scalar("SELECT coalesce(max(seq), 0) FROM scenes"));
+}
+
+std::size_t ServerStore::sceneCount() const {
+  std::lock_guard lock(mutex_);
+  return static_cast<std::size_t>(db_->scalar("SELECT count(*) FROM scenes"));
+}
+
+bool ServerStore::makeRoomForScene(std::size_t max_scenes) {
+  std::lock_guard lock(mutex_);
+  const auto count = static_cast<std::size_t>(db_->scalar("SELECT count(*) FROM scenes"));
+  if (count < max_scenes) return true;
+  SqliteStatement(*db_,
+                  "DELETE FROM scenes WHERE id IN (SELECT s.id FROM scenes s WHERE NOT EXISTS "
+                  "(SELECT 1 FROM episodes e WHERE json_extract(e.view_json, '$.labels.scene_id') "
+                  "= s.id) ORDER BY s.seq LIMIT ?1)")
+      .bind(1, static_cast<std::int64_t>(count - max_scenes + 1))
+      .run();
+  return db_->changes() == static_cast<std::int64_t>(count - max_scenes + 1);
 }
 
 // --- episodes
@@ -138,8 +161,8 @@ void ServerStore::write(const EpisodeEvent& event) {
         .bind(1, event.id)
         .bind(2, static_cast<std::int64_t>(idNumber(event.id, "episode-")))
         .bind(3, event.view.at("status").get<std::string>())
-        .bind(4, event.view.dump())
-        .bind(5, event.request.dump())
+        .bind(4, dumpJson(event.view))
+        .bind(5, dumpJson(event.request))
         .run();
   } else {
     if (event.kind == Kind::Stepped && event.snapshot)
@@ -152,7 +175,7 @@ void ServerStore::write(const EpisodeEvent& event) {
         .bind(1, event.id)
         .bind(2, event.view.at("status").get<std::string>())
         .bind(3, event.view.value("steps", std::int64_t{0}))
-        .bind(4, event.view.dump())
+        .bind(4, dumpJson(event.view))
         .run();
   }
   tx.commit();
@@ -246,7 +269,7 @@ std::size_t ServerStore::endInterruptedEpisodes() {
     view["error"] = "interrupted: the server stopped before the episode ended";
     SqliteStatement(*db_, "UPDATE episodes SET status = 'error', view_json = ?2 WHERE id = ?1")
         .bind(1, id)
-        .bind(2, view.dump())
+        .bind(2, dumpJson(view))
         .run();
   }
   tx.commit();
@@ -261,8 +284,8 @@ void ServerStore::putSweep(const StoredSweep& sweep) {
       .bind(1, sweep.id)
       .bind(2, static_cast<std::int64_t>(idNumber(sweep.id, "sweep-")))
       .bind(3, sweep.status)
-      .bind(4, sweep.spec.dump())
-      .bind(5, sweep.progress.dump())
+      .bind(4, dumpJson(sweep.spec))
+      .bind(5, dumpJson(sweep.progress))
       .run();
 }
 

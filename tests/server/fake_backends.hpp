@@ -70,6 +70,11 @@ inline ApiContext testContext(std::size_t max_scenes = 10000, int steps = 3, int
   backend->steps = steps;
   backend->step_ms = step_ms;
   c.episodes = std::make_shared<EpisodeManager>(backend, episodes);
+  // As the server wires it: a scene an episode names is kept when making room.
+  c.scenes->setInUse([weak = std::weak_ptr<EpisodeManager>(c.episodes)](const std::string& id) {
+    const auto m = weak.lock();
+    return m && m->usesScene(id);
+  });
   return c;
 }
 

@@ -114,6 +114,40 @@ TEST(EpisodesApi, TooManyActiveEpisodesIs429) {
   EXPECT_EQ(nlohmann::json::parse(r.body)["error"]["code"], "too_many_episodes");
 }
 
+TEST(EpisodesApi, ARefusedEpisodeLeavesNoSceneBehind) {
+  ApiContext context = test::testContext(10000, 100000, 1, managerConfig(1, 2, 1000));
+  HttpServer http(EpisodesServer::config(), makeApiRouter(context));
+  http.start();
+  const auto post = [&http](const std::string& body) {
+    return request(http.port(), "POST", "/api/episodes", body).status;
+  };
+  EXPECT_EQ(post(R"({"scene": {"kind": "simple", "seed": 1}, "policy": "telepathy"})"), 422);
+  EXPECT_EQ(post(R"({"scene": {"kind": "simple", "seed": 1}, "criterion": "vibes"})"), 422);
+  EXPECT_EQ(context.scenes->size(), 0U);  // refused before it was accepted
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(post(R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})"), 201);
+  EXPECT_EQ(context.scenes->size(), 2U);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(post(R"({"scene": {"kind": "complex", "seed": 2}})"), 429);
+  EXPECT_EQ(context.scenes->size(), 2U);  // none for the five refused
+}
+
+TEST(EpisodesApi, APausedEpisodeNobodyStepsIsStoppedAfterTheIdleTimeout) {
+  EpisodeManagerConfig c = managerConfig(1, 1, 1000);
+  c.manual_idle_timeout_ms = 300;
+  EpisodesServer s(100, 1, c);
+  const std::string stepped = idOf(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 1}, "manual": true})"));
+  EXPECT_EQ(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 2}})").status, 429);  // its slot
+  for (int i = 0; i < 4; ++i) {  // stepped well within the timeout: it stays
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    ASSERT_EQ(s.post("/api/episodes/" + stepped + "/step").status, 200);
+  }
+  EXPECT_EQ(s.get("/api/episodes/" + stepped)["status"], "paused");
+  const auto e = s.waitFor(stepped, "stopped");  // then left alone
+  EXPECT_EQ(e["status"], "stopped");
+  EXPECT_EQ(e["steps"], 4);
+  EXPECT_NE(e.value("stop_reason", "").find("idle"), std::string::npos) << e.dump();
+  EXPECT_EQ(s.post("/api/episodes", R"({"scene": {"kind": "simple", "seed": 2}, "manual": true})").status, 201);
+}
+
 TEST(EpisodesApi, ListFiltersAndPagesNewestFirst) {
   EpisodesServer s;
   std::vector<std::string> ids;
@@ -169,7 +203,13 @@ TEST(EpisodesApi, BadRequestsAreJsonErrorsNamingTheField) {
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "manual": "yes"})", 400, "manual"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1, "size": 2}})", 400, "scene.size"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "seed": -3})", 422, "seed"},
-                        Case{R"({"scene": {"kind": "kitchen", "seed": 1}})", 422, "kind"},
+                        Case{R"({"scene": {"kind": "kitchen", "seed": 1}})", 422, "scene.kind"},
+                        Case{R"({"scene": {"kind": 3, "seed": 1}})", 400, "scene.kind"},
+                        Case{R"({"scene": {"kind": "simple", "seed": -1}})", 422, "scene.seed"},
+                        Case{R"({"scene": {"kind": "simple", "seed": "x"}})", 400, "scene.seed"},
+                        Case{R"({"scene": {"kind": "simple"}})", 400, "scene.seed"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1e400}})", 400, "scene.seed"},
+                        Case{R"({"scene": {"kind": "simple", "seed": 1}, "seed": NaN})", 400, "seed"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": [1, 2]})", 400, "target"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0, 0]}})", 400, "target.max_m"},
                         Case{R"({"scene": {"kind": "simple", "seed": 1}, "target": {"min_m": [0, 0], "max_m": [1, 1, 1]}})", 400, "target.min_m"},

@@ -73,11 +73,28 @@ TEST(ScenesApi, BadInputIsAJsonErrorNamingTheField) {
   EXPECT_EQ(request(s.http.port(), "GET", "/api/health").status, 200);  // still serving
 }
 
-TEST(ScenesApi, TheCapOnScenesIs429) {
+TEST(ScenesApi, PastTheCapTheOldestSceneNoEpisodeNamesGoes) {
   ScenesServer s({}, 2);
-  for (int i = 0; i < 2; ++i)
-    EXPECT_EQ(request(s.http.port(), "POST", "/api/scenes", R"({"kind": "simple", "seed": 1})").status, 201);
-  const auto r = request(s.http.port(), "POST", "/api/scenes", R"({"kind": "simple", "seed": 1})");
+  const auto create = [&s](int seed) {
+    return request(s.http.port(), "POST", "/api/scenes",
+                   R"({"kind": "simple", "seed": )" + std::to_string(seed) + "}");
+  };
+  const auto found = [&s](const std::string& id) {
+    return request(s.http.port(), "GET", "/api/scenes/" + id).status == 200;
+  };
+  ASSERT_EQ(create(1).status, 201);  // scene-1
+  const auto episode = request(s.http.port(), "POST", "/api/episodes",
+                               R"({"scene_id": "scene-1", "manual": true})");
+  ASSERT_EQ(episode.status, 201) << episode.body;
+  ASSERT_EQ(create(2).status, 201);  // scene-2
+  ASSERT_EQ(create(3).status, 201);  // scene-3: scene-1 is named, scene-2 goes
+  EXPECT_TRUE(found("scene-1"));
+  EXPECT_FALSE(found("scene-2"));
+  EXPECT_TRUE(found("scene-3"));
+  // Every scene named by an episode: none can go.
+  ASSERT_EQ(request(s.http.port(), "POST", "/api/episodes", R"({"scene_id": "scene-3", "manual": true})").status,
+            201);
+  const auto r = create(4);
   EXPECT_EQ(r.status, 429);
   EXPECT_EQ(parsed(r)["error"]["code"], "too_many_scenes");
 }

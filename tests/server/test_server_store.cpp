@@ -147,6 +147,51 @@ TEST(ServerStore, EpisodesForgottenFromMemoryAreReadBack) {
   EXPECT_EQ(m.list({}, 0, 10)["total"], 0);
 }
 
+TEST(ServerStore, AnEndedEpisodeIsReadBackFromTheDatabaseTheSameAsItWas) {
+  apm::test::TempDir dir;
+  auto store = std::make_shared<ServerStore>(dir / "s.sqlite");
+  EpisodeManager with_store(backend(3), withStore(store));
+  EpisodeManager in_memory(backend(3));
+  const std::string a = with_store.create(requestOn(1), {{"policy", "naive"}}, false)["id"];
+  const std::string b = in_memory.create(requestOn(1), {{"policy", "naive"}}, false)["id"];
+  const nlohmann::json va = waitEnded(with_store, a);
+  const nlohmann::json vb = waitEnded(in_memory, b);
+  ASSERT_EQ(va["status"], "finished");
+  // The same answers either way, whether kept in memory or read back.
+  auto without_id = [](nlohmann::json v) {
+    v.erase("id");
+    return v;
+  };
+  EXPECT_EQ(without_id(with_store.get(a)), without_id(in_memory.get(b)));
+  EXPECT_EQ(with_store.steps(a), in_memory.steps(b));
+  EXPECT_EQ(nlohmann::json::parse(with_store.steps(a)).size(), 3U);
+  const EpisodeLog la = with_store.log(a);
+  const EpisodeLog lb = in_memory.log(b);
+  EXPECT_EQ(la.request, lb.request);
+  EXPECT_EQ(la.result, lb.result);
+  ASSERT_EQ(la.snapshots.size(), 3U);
+  EXPECT_EQ(*la.snapshots.back(), *lb.snapshots.back());
+  EXPECT_EQ(status([&] { (void)with_store.stop(a); }), 409);
+  EXPECT_EQ(status([&] { (void)with_store.step(a); }), 409);
+}
+
+TEST(ServerStore, PastTheCapTheOldestSceneNoStoredEpisodeNamesGoes) {
+  apm::test::TempDir dir;
+  auto store = std::make_shared<ServerStore>(dir / "s.sqlite");
+  SceneRegistry scenes(std::make_shared<test::FakeSceneSource>(), 2, store);
+  EpisodeManager m(backend(1), withStore(store));
+  const std::string first = scenes.create("simple", 1).id;
+  (void)m.create(requestOn(1), {{"scene_id", first}}, true);  // names scene-1
+  (void)scenes.create("simple", 2);
+  const std::string third = scenes.create("simple", 3).id;  // scene-2 goes
+  EXPECT_TRUE(scenes.find(first));
+  EXPECT_FALSE(scenes.find("scene-2"));
+  EXPECT_TRUE(scenes.find(third));
+  EXPECT_EQ(scenes.size(), 2U);
+  (void)m.create(requestOn(2), {{"scene_id", third}}, true);
+  EXPECT_EQ(status([&] { (void)scenes.create("simple", 4); }), 429);  // both named
+}
+
 TEST(ServerStore, EpisodesADeadProcessLeftRunningEndAsErrors) {
   apm::test::TempDir dir;
   const auto path = dir / "s.sqlite";

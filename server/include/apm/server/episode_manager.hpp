@@ -1,11 +1,15 @@
 #pragma once
 // The server's episodes: each runs on a worker thread to its end, or, when manual, waits for
-// POST .../step. At most max_active episodes are queued or running at once (more: 429). Status:
-// queued, running, paused (manual, between steps), finished, stopped, error. Thread-safe; a
-// reader never waits for a planning step (each episode publishes a copy after every step).
+// POST .../step. At most max_active episodes are queued, running or paused at once (more: 429);
+// a paused one nobody steps for manual_idle_timeout_ms is stopped, so it does not hold its slot
+// for ever. Status: queued, running, paused (manual, between steps), finished, stopped, error.
+// An ended episode keeps only what its view needs in memory: its planner goes at once, and with
+// a database its snapshots too (read back from it when asked for). Thread-safe; a reader never
+// waits for a planning step (each episode publishes a copy after every step).
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,9 +28,12 @@ namespace apm::server {
 struct EpisodeManagerConfig {
   int workers = 1;              // threads running automatic episodes
   std::size_t max_active = 8;   // queued + running + paused
-  // Ended episodes kept in memory, the oldest forgotten first: a 30-step episode's snapshots are
-  // about 1.6 MB of JSON.
+  // Ended episodes kept in memory, the oldest forgotten first (a database still has them). With
+  // a database one costs its view (a few kB); without one its snapshots as well (a 30-step
+  // episode's are about 1.6 MB of JSON).
   std::size_t max_kept = 200;
+  // A paused (manual) episode not stepped for this long is stopped, its stop_reason saying so.
+  int manual_idle_timeout_ms = 600'000;
   // Told of every creation, step, end and removal (the WebSocket hub), after the store.
   std::vector<std::shared_ptr<EpisodeListener>> listeners;
   // Optional database: every episode is written through it, ids continue after a restart, and
@@ -41,9 +48,15 @@ class EpisodeManager {
   EpisodeManager(const EpisodeManager&) = delete;
   EpisodeManager& operator=(const EpisodeManager&) = delete;
 
-  // Opens the episode (backend errors pass through) and queues it, or parks it paused when
-  // manual. Returns its view. 429 past max_active.
-  nlohmann::json create(const EpisodeRequest& request, const nlohmann::json& labels, bool manual);
+  // Called once an episode is accepted, before it gets its id: it may store what the episode
+  // refers to and add to its labels; a throw refuses the episode after all.
+  using Admit = std::function<void(nlohmann::json& labels)>;
+
+  // Opens the episode (backend errors pass through), refuses it with 429 past max_active, admits
+  // it, and queues it, or parks it paused when manual. Nothing of a refused one is kept. Returns
+  // its view.
+  nlohmann::json create(const EpisodeRequest& request, nlohmann::json labels, bool manual,
+                        const Admit& admit = {});
   // {id, status, manual, labels, steps, result, last_snapshot}; 404 for an unknown id.
   [[nodiscard]] nlohmann::json get(const std::string& id) const;
   // Every step's snapshot so far, as a JSON array's text.
@@ -61,6 +74,8 @@ class EpisodeManager {
   void remove(const std::string& id);
   // Halts every active episode; returns how many.
   std::size_t stopAll();
+  // Whether an episode in memory names this scene (labels.scene_id).
+  [[nodiscard]] bool usesScene(const std::string& scene_id) const;
 
   [[nodiscard]] const EpisodeBackend& backend() const { return *backend_; }
 
@@ -71,20 +86,27 @@ class EpisodeManager {
   // In memory or stored: the ended episode's status for a 409; throws 404 when unknown.
   [[noreturn]] void endedConflict(const std::string& id) const;
   void workerLoop();
+  void reaperLoop();
+  void expireIdle(const std::shared_ptr<Episode>& e);
   void runStep(Episode& e);
+  void compact(Episode& e);
   void forgetOldest();
+  [[nodiscard]] std::size_t activeCount() const;  // caller holds mutex_
   void notify(const EpisodeEvent& event) const;
 
   std::shared_ptr<const EpisodeBackend> backend_;
   EpisodeManagerConfig config_;
   mutable std::mutex mutex_;
   std::condition_variable work_cv_;
+  std::condition_variable reaper_cv_;
   std::map<std::string, std::shared_ptr<Episode>> episodes_;
   std::deque<std::string> order_;                  // creation order
   std::deque<std::shared_ptr<Episode>> queue_;      // automatic episodes waiting for a worker
   std::uint64_t next_id_ = 1;
+  std::size_t admitting_ = 0;  // accepted, not yet in episodes_: they count as active
   bool shutting_down_ = false;
   std::vector<std::thread> workers_;
+  std::thread reaper_;
 };
 
 }  // namespace apm::server

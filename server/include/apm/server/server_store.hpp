@@ -48,6 +48,10 @@ class ServerStore : public EpisodeListener {
   void putScene(const SceneRecord& record);
   [[nodiscard]] std::optional<SceneRecord> scene(const std::string& id) const;
   [[nodiscard]] std::uint64_t lastSceneNumber() const;
+  [[nodiscard]] std::size_t sceneCount() const;
+  // Deletes the oldest scenes no stored episode names (labels.scene_id) until fewer than
+  // max_scenes are left; false when that cannot be done.
+  bool makeRoomForScene(std::size_t max_scenes);
 
   // --- episodes ("episode-N"), written through onEpisodeEvent
   void onEpisodeEvent(const EpisodeEvent& event) noexcept override;
