@@ -42,6 +42,28 @@ nlohmann::json sceneSchema() {
 }
 
 
+// What the server answers before any route is reached (http_session.hpp, site_policy.hpp):
+// documented on every operation, without replacing a route's own description of a status.
+void addServerWideResponses(nlohmann::json& paths) {
+  const auto add = [](nlohmann::json& responses, const char* status, const char* description) {
+    if (!responses.contains(status)) responses[status] = errorResponseDoc(description);
+  };
+  for (auto& [path, methods] : paths.items())
+    for (auto& [method, op] : methods.items()) {
+      const bool open = path == "/api/health";
+      op["security"] = open ? nlohmann::json::array()
+                            : nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
+      nlohmann::json& r = op["responses"];
+      add(r, "400", "malformed request: Host missing or given twice, a path with a NUL, an "
+                    "encoded separator (%2F, %5C) or bytes that are not UTF-8");
+      if (!open) add(r, "401", "a token is set and the request lacks it");
+      if (method != "get") add(r, "403", "a state change from a foreign Origin");
+      if (op.contains("requestBody")) add(r, "415", "the body is not sent as application/json");
+      add(r, "421", "the Host is not this server's (--allowed-hosts names others)");
+      add(r, "503", "the server has as many connections open as it takes; try again");
+    }
+}
+
 }  // namespace
 
 nlohmann::json openApiDocument(const ApiInfo& info) {
@@ -90,14 +112,19 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
       {"responses",
        {{"200", {{"description", "{stopped: episodes halted, sweeps_stopped: sweeps halted}"}}},
         {"401", errorResponseDoc("a token is set and the request lacks it")}}}};
+  addServerWideResponses(paths);
   return {{"openapi", "3.0.3"},
           {"info",
            {{"title", "actpermoma planning server"},
             {"version", info.version},
             {"description",
              "Active perception for mobile manipulation (ActPerMoMa) over REST. Errors are JSON: "
-             "{\"error\": {\"code\", \"message\", \"field\"?}}. Live state over the WebSocket "
-             "/ws (with a token: the Authorization header or ?access_token=): send "
+             "{\"error\": {\"code\", \"message\", \"field\"?}}. Every request must name "
+             "this server in its Host (421 otherwise); a state change or a WebSocket from a "
+             "browser must come from the server's own Origin or a trusted one (403); a body is "
+             "sent as application/json (415). With a token every route but /api/health needs it: "
+             "'Authorization: Bearer <token>', or ?access_token=<token> on a GET. Live state over "
+             "the WebSocket /ws (with a token: the Authorization header or ?access_token=): send "
              "{\"op\": \"subscribe\", \"topic\": \"episode:<id>\" | \"episodes\" | \"sweep:<id>\"}; "
              "the server pushes {\"type\": \"step\", \"episode\", \"index\", \"snapshot\"} (the "
              "episode log's schema), {\"type\": \"episode\", \"event\", \"view\"}, {\"type\": "
@@ -140,7 +167,7 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
     if (store)
       health["database"] = {{"path", store->path().string()}, {"write_errors", store->writeErrors()}};
     return jsonReply(200, health);
-  });
+  }, Access::Open);  // a liveness probe carries no token
   const std::string document = openApiDocument(info).dump(1);
   router->add("GET", "/api/openapi.json", [document](const Request&) {
     return Response{200, "application/json", document};
@@ -153,8 +180,7 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
         const std::string kind = requiredString(body, "kind");
         const auto seed = static_cast<std::uint64_t>(requiredInteger(body, "seed", 0, kMaxSeed));
         return jsonReply(201, scenes->create(kind, seed).toJson());
-      },
-      /*mutating=*/true);
+      });
   router->add("GET", "/api/scenes/{id}", [scenes](const Request& r) {
     const auto record = scenes->find(r.params.at("id"));
     if (!record) throw ApiError(404, "not_found", "no scene '" + r.params.at("id") + "'", "id");
@@ -172,8 +198,7 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
       [episodes, sweeps](const Request&) {
         const std::size_t sweeps_stopped = sweeps ? sweeps->stopAll() : 0;
         return jsonReply(200, {{"stopped", episodes->stopAll()}, {"sweeps_stopped", sweeps_stopped}});
-      },
-      true);
+      });
   return router;
 }
 

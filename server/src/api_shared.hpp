@@ -9,6 +9,7 @@
 
 #include "apm/server/api_error.hpp"
 #include "apm/server/router.hpp"
+#include "apm/server/utf8.hpp"
 
 namespace apm::server {
 
@@ -38,7 +39,7 @@ inline long long queryInteger(const Request& r, const char* name, long long fall
 }
 
 inline Response jsonReply(int status, const nlohmann::json& body) {
-  return {status, "application/json", body.dump()};
+  return {status, "application/json", dumpJson(body)};
 }
 
 inline nlohmann::json jsonResponseDoc(const std::string& description, const std::string& schema_ref) {

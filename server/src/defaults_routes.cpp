@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "api_shared.hpp"
+#include "apm/server/utf8.hpp"
 
 namespace apm::server {
 namespace {
@@ -119,7 +120,7 @@ void addDefaultsRoutes(Router& router, const ApiContext& context) {
   if (!context.scenes || !context.episodes)
     throw std::invalid_argument("addDefaultsRoutes: no scene registry or episode manager");
   // The table is fixed for the server's life: built once, sent as text.
-  const std::string body = defaultsOf(context).dump();
+  const std::string body = dumpJson(defaultsOf(context));
   router.add("GET", "/api/defaults",
              [body](const Request&) { return Response{200, "application/json", body}; });
 }

@@ -153,7 +153,7 @@ Response createEpisode(const Request& r, const ApiContext& c) {
 void addEpisodeRoutes(Router& router, const ApiContext& context) {
   const ApiContext c = context;
   const auto& m = c.episodes;
-  router.add("POST", "/api/episodes", [c](const Request& r) { return createEpisode(r, c); }, true);
+  router.add("POST", "/api/episodes", [c](const Request& r) { return createEpisode(r, c); });
   router.add("GET", "/api/episodes", [m](const Request& r) {
     const auto query = [&r](const char* name) {
       const auto it = r.query.find(name);
@@ -168,16 +168,15 @@ void addEpisodeRoutes(Router& router, const ApiContext& context) {
   router.add("GET", "/api/episodes/{id}/steps",
              [m](const Request& r) { return Response{200, "application/json", m->steps(r.params.at("id"))}; });
   router.add("POST", "/api/episodes/{id}/step",
-             [m](const Request& r) { return jsonReply(200, m->step(r.params.at("id"))); }, true);
+             [m](const Request& r) { return jsonReply(200, m->step(r.params.at("id"))); });
   router.add("POST", "/api/episodes/{id}/stop",
-             [m](const Request& r) { return jsonReply(200, m->stop(r.params.at("id"))); }, true);
+             [m](const Request& r) { return jsonReply(200, m->stop(r.params.at("id"))); });
   router.add(
       "DELETE", "/api/episodes/{id}",
       [m](const Request& r) {
         m->remove(r.params.at("id"));
         return Response{204, "application/json", ""};
-      },
-      true);
+      });
 }
 
 namespace {

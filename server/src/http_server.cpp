@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <iostream>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -10,69 +11,44 @@
 
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
-#include <boost/beast/websocket.hpp>
 
-#include "apm/server/api_error.hpp"
-#include "apm/server/static_files.hpp"
+#include "apm/server/site_policy.hpp"
+#include "connection_slots.hpp"
+#include "header_watch.hpp"
+#include "http_session.hpp"
 #include "ws_session.hpp"
 
 namespace apm::server {
 namespace {
 
 namespace beast = boost::beast;
-namespace http = beast::http;
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
 
-constexpr std::uint32_t kHeaderLimitBytes = 16 * 1024;
+// At the connection cap, a connection that has waited this long for a request's headers is
+// dropped for a new one (header_watch.hpp): real clients send theirs at once.
+constexpr auto kSlowHeaderGrace = std::chrono::seconds(1);
 
-Response refuse(int status, const std::string& code, const std::string& message) {
-  return {status, "application/json", errorBody(code, message)};
-}
-
-// The request line's target split into a decoded path and its query.
-Request toRequest(const http::request<http::string_body>& req) {
-  Request r;
-  r.method = std::string(req.method_string());
-  const std::string target(req.target());
-  const auto q = target.find('?');
-  r.path = percentDecode(target.substr(0, q), false);
-  if (q != std::string::npos) r.query = parseQuery(target.substr(q + 1));
-  r.body = req.body();
-  if (const auto it = req.find(http::field::authorization); it != req.end())
-    r.authorization = std::string(it->value());
-  return r;
-}
-
-bool isApi(const std::string& path) { return path == "/api" || path.rfind("/api/", 0) == 0; }
-
-constexpr const char* kWebSocketPath = "/ws";
-
-// The bearer header, or the access_token query parameter (a browser cannot set headers on a
-// WebSocket). Throws ApiError 400 for a malformed query.
-bool upgradeAuthorised(const http::request<http::string_body>& req, const std::string& token) {
-  if (token.empty()) return true;
-  if (const auto it = req.find(http::field::authorization);
-      it != req.end() && it->value() == "Bearer " + token)
-    return true;
-  const std::string target(req.target());
-  const auto q = target.find('?');
-  if (q == std::string::npos) return false;
-  const auto query = parseQuery(target.substr(q + 1));
-  const auto it = query.find("access_token");
-  return it != query.end() && it->second == token;
+ConnectionCaps capsOf(const ServerConfig& c) {
+  return {c.max_http_connections, c.max_websockets, c.max_websockets_per_origin};
 }
 
 }  // namespace
 
 struct HttpServer::Impl {
-  // Declared before the io_context: sessions still queued in it count down as it is destroyed.
-  std::atomic<int> sessions{0};
+  Impl(ServerConfig c, std::shared_ptr<const Router> r, std::shared_ptr<WsHub> h)
+      : config(std::move(c)), router(std::move(r)), hub(std::move(h)), slots(capsOf(config)) {}
+
   ServerConfig config;
   std::shared_ptr<const Router> router;
   std::shared_ptr<WsHub> hub;  // null: no /ws
-  std::atomic<bool> closing{false};  // stop() has begun: no new sessions
+  // Declared before the io_context: sessions still queued in it give their slots back (and
+  // read the context) as it is destroyed.
+  ConnectionSlots slots;
+  HeaderWatch watch;
+  std::optional<SitePolicy> site;        // once the port is bound
+  std::optional<HttpContext> context;    // the same
+  std::atomic<bool> closing{false};      // stop() has begun: no new sessions
   std::mutex ws_mutex;
   std::vector<std::weak_ptr<WsSession>> ws_sessions;
   net::io_context ioc;
@@ -85,144 +61,41 @@ struct HttpServer::Impl {
   bool stopping = false;
   bool finished = false;
 
-  Response handle(const http::request<http::string_body>& raw) const;
   void accept();
+  void runIo();
   void track(const std::shared_ptr<WsSession>& session);
   std::vector<std::shared_ptr<WsSession>> liveWebSockets();
   void closeWebSockets();
 };
 
-namespace {
-
-class Session : public std::enable_shared_from_this<Session> {
- public:
-  Session(tcp::socket socket, HttpServer::Impl& server, bool over_capacity)
-      : stream_(std::move(socket)), server_(server), slot_(server.sessions),
-        over_capacity_(over_capacity) {}
-
-  void run() {
-    net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read(); });
-  }
-
- private:
-  void read() {
-    parser_.emplace();
-    parser_->body_limit(server_.config.body_limit_bytes);
-    parser_->header_limit(kHeaderLimitBytes);
-    stream_.expires_after(std::chrono::seconds(server_.config.read_timeout_s));
-    http::async_read(stream_, buffer_, *parser_,
-                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                       self->onRead(ec);
-                     });
-  }
-
-  void onRead(beast::error_code ec) {
-    if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
-        ec == net::error::operation_aborted || ec == net::error::connection_reset)
-      return close();
-    if (ec == http::error::body_limit)
-      return write(refuse(413, "payload_too_large",
-                          "request body over " + std::to_string(server_.config.body_limit_bytes) +
-                              " bytes"),
-                   false);
-    if (ec == http::error::header_limit)
-      return write(refuse(431, "headers_too_large", "request headers too large"), false);
-    if (ec) return write(refuse(400, "bad_request", "malformed HTTP request: " + ec.message()), false);
-    const auto& req = parser_->get();
-    if (over_capacity_)
-      return write(refuse(503, "too_many_sessions",
-                          "the server has " + std::to_string(server_.config.max_sessions) +
-                              " open connections; try again"),
-                   false);
-    if (beast::websocket::is_upgrade(req)) return upgrade();
-    write(server_.handle(req), req.keep_alive());
-  }
-
-  // Hands the connection to a WebSocket session, or refuses it with a JSON error.
-  void upgrade() {
-    const auto& req = parser_->get();
-    const std::string target(req.target());
-    const std::string path = target.substr(0, target.find('?'));
-    if (path != kWebSocketPath || !server_.hub)
-      return write(refuse(404, "not_found", "no WebSocket endpoint at " + path), false);
-    if (server_.closing)
-      return write(refuse(503, "shutting_down", "the server is shutting down"), false);
-    bool authorised = false;
-    try {
-      authorised = upgradeAuthorised(req, server_.config.token);
-    } catch (const ApiError& e) {
-      return write(refuse(e.status(), e.code(), e.what()), false);
-    }
-    if (!authorised)
-      return write(refuse(401, "unauthorized",
-                          "the WebSocket needs 'Authorization: Bearer <token>' or "
-                          "'?access_token=<token>'"),
-                   false);
-    auto session =
-        std::make_shared<WsSession>(stream_.release_socket(), server_.hub, std::move(slot_));
-    server_.track(session);
-    session->run(parser_->release());
-  }
-
-  void write(const Response& response, bool keep_alive) {
-    auto res = std::make_shared<http::response<http::string_body>>(
-        static_cast<http::status>(response.status), 11);
-    res->set(http::field::server, "actpermoma");
-    res->set(http::field::content_type, response.content_type);
-    res->set(http::field::cache_control, "no-store");
-    res->body() = response.body;
-    res->keep_alive(keep_alive);
-    res->prepare_payload();
-    http::async_write(stream_, *res,
-                      [self = shared_from_this(), res, keep_alive](beast::error_code ec, std::size_t) {
-                        if (ec || !keep_alive) return self->close();
-                        self->read();
-                      });
-  }
-
-  void close() {
-    beast::error_code ignored;
-    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
-  }
-
-  beast::tcp_stream stream_;
-  beast::flat_buffer buffer_;
-  std::optional<http::request_parser<http::string_body>> parser_;
-  HttpServer::Impl& server_;
-  SessionSlot slot_;  // handed to the WebSocket on an upgrade
-  bool over_capacity_;
-};
-
-}  // namespace
-
-Response HttpServer::Impl::handle(const http::request<http::string_body>& raw) const {
-  Request request;
-  try {
-    request = toRequest(raw);
-  } catch (const ApiError& e) {
-    return refuse(e.status(), e.code(), e.what());
-  }
-  if (isApi(request.path)) return router->dispatch(std::move(request), config.token);
-  if (hub && request.path == kWebSocketPath)
-    return refuse(426, "upgrade_required", "/ws is a WebSocket endpoint: send an Upgrade request");
-  if (request.method != "GET" && request.method != "HEAD")
-    return refuse(405, "method_not_allowed", request.method + " is not allowed on static files");
-  if (config.web_dir.empty()) {
-    if (request.path == "/" || request.path == "/index.html") return builtinIndexPage();
-    return refuse(404, "not_found", "no file " + request.path);
-  }
-  return serveStatic(config.web_dir, request.path);
-}
-
 void HttpServer::Impl::accept() {
   acceptor->async_accept(net::make_strand(ioc), [this](beast::error_code ec, tcp::socket socket) {
     if (ec == net::error::operation_aborted || !acceptor->is_open()) return;
     if (!ec && !closing) {
-      const bool over = sessions.load() >= config.max_sessions;
-      std::make_shared<Session>(std::move(socket), *this, over)->run();
+      // Accepting is one chain of handlers: no other thread takes a slot meanwhile.
+      const bool make_room =
+          slots.httpOpen() >= slots.caps().http && watch.dropOldest(kSlowHeaderGrace);
+      auto slot = slots.http(/*past_cap=*/make_room);
+      std::make_shared<HttpSession>(std::move(socket), *context, std::move(slot))->run();
     }
     accept();
   });
+}
+
+// Every session answers what its handlers throw; should anything still escape one, it must not
+// end the thread (and with it the process): it is said and the thread serves on.
+void HttpServer::Impl::runIo() {
+  for (;;) {
+    try {
+      ioc.run();
+      return;
+    } catch (const std::exception& e) {
+      std::cerr << "actpermoma-server: an I/O handler threw (" << e.what() << "); serving on"
+                << std::endl;
+    } catch (...) {
+      std::cerr << "actpermoma-server: an I/O handler threw; serving on" << std::endl;
+    }
+  }
 }
 
 void HttpServer::Impl::track(const std::shared_ptr<WsSession>& session) {
@@ -253,14 +126,11 @@ void HttpServer::Impl::closeWebSockets() {
 }
 
 HttpServer::HttpServer(ServerConfig config, std::shared_ptr<const Router> router,
-                       std::shared_ptr<WsHub> hub)
-    : impl_(std::make_unique<Impl>()) {
+                       std::shared_ptr<WsHub> hub) {
   if (const auto err = config.validate(); !err.empty())
     throw std::invalid_argument("server config: " + err);
   if (!router) throw std::invalid_argument("HttpServer: no router");
-  impl_->config = std::move(config);
-  impl_->router = std::move(router);
-  impl_->hub = std::move(hub);
+  impl_ = std::make_unique<Impl>(std::move(config), std::move(router), std::move(hub));
 }
 
 HttpServer::~HttpServer() { stop(); }
@@ -284,14 +154,19 @@ void HttpServer::start() {
     throw std::runtime_error("cannot listen on " + s.config.host + ":" +
                              std::to_string(s.config.port) + ": " + ec.message());
   s.port = s.acceptor->local_endpoint().port();
+  s.site.emplace(s.config, s.port);
+  s.context.emplace(HttpContext{s.config, *s.router, s.hub, s.slots, s.watch, *s.site, s.closing,
+                                [&s](const std::shared_ptr<WsSession>& ws) { s.track(ws); }});
   s.accept();
-  for (int i = 0; i < s.config.threads; ++i) s.threads.emplace_back([&s] { s.ioc.run(); });
+  for (int i = 0; i < s.config.threads; ++i) s.threads.emplace_back([&s] { s.runIo(); });
   std::lock_guard lock(s.mutex);
   s.started = true;
 }
 
 std::uint16_t HttpServer::port() const { return impl_->port; }
-int HttpServer::openSessions() const { return impl_->sessions.load(); }
+int HttpServer::openHttpConnections() const { return impl_->slots.httpOpen(); }
+int HttpServer::openWebSockets() const { return impl_->slots.webSocketsOpen(); }
+int HttpServer::openSessions() const { return openHttpConnections() + openWebSockets(); }
 
 void HttpServer::stop() {
   Impl& s = *impl_;

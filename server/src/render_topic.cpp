@@ -4,6 +4,7 @@
 #include <charconv>
 
 #include "apm/server/step_renderer.hpp"
+#include "apm/server/utf8.hpp"
 
 namespace apm::server {
 namespace {
@@ -45,7 +46,7 @@ std::optional<RenderTopic> parseRenderTopic(const std::string& topic, std::strin
     return fail(why, "the episode id of a render topic must be 1 to 128 letters, digits, '-', '_' or '.'");
   const auto& views = renderViews();
   if (std::find(views.begin(), views.end(), t.view) == views.end())
-    return fail(why, "unknown view '" + t.view.substr(0, 32) + "' (overview, tsdf, ig, paths, depth)");
+    return fail(why, "unknown view '" + echoText(t.view, 32) + "' (overview, tsdf, ig, paths, depth)");
   if (parts.size() == 3) {
     const std::size_t x = parts[2].find('x');
     using L = RenderSizeLimits;

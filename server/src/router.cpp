@@ -4,7 +4,9 @@
 #include <sstream>
 
 #include "apm/server/api_error.hpp"
+#include "apm/server/bearer_token.hpp"
 #include "apm/server/request_json.hpp"
+#include "apm/server/utf8.hpp"
 
 namespace apm::server {
 namespace {
@@ -57,7 +59,8 @@ std::string percentDecode(const std::string& s, bool plus_is_space) {
     if (s[i] == '%') {
       const int hi = i + 2 < s.size() ? hexValue(s[i + 1]) : -1;
       const int lo = i + 2 < s.size() ? hexValue(s[i + 2]) : -1;
-      if (hi < 0 || lo < 0) throw ApiError(400, "bad_request", "malformed percent escape in '" + s + "'");
+      if (hi < 0 || lo < 0)
+        throw ApiError(400, "bad_request", "malformed percent escape in '" + echoText(s) + "'");
       out += static_cast<char>(hi * 16 + lo);
       i += 2;
     } else {
@@ -81,8 +84,8 @@ std::map<std::string, std::string> parseQuery(const std::string& query) {
 }
 
 void Router::add(const std::string& method, const std::string& pattern, Handler handler,
-                 bool mutating) {
-  routes_.push_back({method, splitPath(pattern), pattern, std::move(handler), mutating});
+                 Access access) {
+  routes_.push_back({method, splitPath(pattern), pattern, std::move(handler), access});
 }
 
 Response Router::dispatch(Request request, const std::string& token) const {
@@ -95,8 +98,13 @@ Response Router::dispatch(Request request, const std::string& token) const {
       allowed += (allowed.empty() ? "" : ", ") + route.method;
       continue;
     }
-    if (route.mutating && !token.empty() && request.authorization != "Bearer " + token)
-      return errorResponse(401, "unauthorized", "this endpoint needs 'Authorization: Bearer <token>'");
+    const bool query_allowed = request.method == "GET" || request.method == "HEAD";
+    if (route.access == Access::Token && !token.empty() &&
+        !tokenPresented(token, request.authorization, request.query, query_allowed))
+      return errorResponse(401, "unauthorized",
+                           query_allowed ? "this endpoint needs 'Authorization: Bearer <token>' "
+                                           "or '?access_token=<token>'"
+                                         : "this endpoint needs 'Authorization: Bearer <token>'");
     request.params = std::move(params);
     try {
       return route.handler(request);
@@ -108,13 +116,15 @@ Response Router::dispatch(Request request, const std::string& token) const {
       return errorResponse(api.status(), api.code(), api.what(), api.field());
     } catch (const std::exception& e) {
       return errorResponse(500, "internal", std::string("internal error: ") + e.what());
+    } catch (...) {
+      return errorResponse(500, "internal", "internal error");
     }
   }
   if (!allowed.empty())
     return errorResponse(405, "method_not_allowed",
-                         request.method + " is not allowed on " + request.path + " (allowed: " +
-                             allowed + ")");
-  return errorResponse(404, "not_found", "no endpoint " + request.path);
+                         echoText(request.method, 16) + " is not allowed on " +
+                             echoText(request.path) + " (allowed: " + allowed + ")");
+  return errorResponse(404, "not_found", "no endpoint " + echoText(request.path));
 }
 
 std::vector<std::pair<std::string, std::string>> Router::routes() const {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "apm/server/api_error.hpp"
+#include "apm/server/utf8.hpp"
 
 namespace apm::server {
 namespace {
@@ -189,7 +190,7 @@ void SweepManager::changed(Sweep& s, bool force_store) {
   const nlohmann::json view = s.view();
   if (config_.publish)
     config_.publish("sweep:" + s.id,
-                    std::make_shared<const std::string>(nlohmann::json{{"type", "sweep"}, {"view", view}}.dump()),
+                    std::make_shared<const std::string>(dumpJson(nlohmann::json{{"type", "sweep"}, {"view", view}})),
                     /*droppable=*/isActive(view["status"]));
   if (!config_.store) return;
   const auto now = std::chrono::steady_clock::now();

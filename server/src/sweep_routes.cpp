@@ -39,11 +39,10 @@ void addSweepRoutes(Router& router, std::shared_ptr<SweepManager> sweeps) {
       "POST", "/api/sweeps",
       [sweeps](const Request& r) {
         // The backend checks the fields (it knows the policies and scene kinds).
-        const nlohmann::json body = readingRequest([&] { return apm::json::parse(r.body, "body"); });
+        const nlohmann::json body = parseBody(r.body);
         if (!body.is_object()) throw ApiError(400, "bad_request", "the body must be a JSON object");
         return jsonReply(201, need(sweeps).create(body));
-      },
-      true);
+      });
   router.add("GET", "/api/sweeps", [sweeps](const Request&) { return jsonReply(200, need(sweeps).list()); });
   router.add("GET", "/api/sweeps/{id}",
              [sweeps](const Request& r) { return jsonReply(200, need(sweeps).get(r.params.at("id"))); });
@@ -51,7 +50,7 @@ void addSweepRoutes(Router& router, std::shared_ptr<SweepManager> sweeps) {
              [sweeps](const Request& r) { return results(r, need(sweeps)); });
   router.add(
       "POST", "/api/sweeps/{id}/stop",
-      [sweeps](const Request& r) { return jsonReply(200, need(sweeps).stop(r.params.at("id"))); }, true);
+      [sweeps](const Request& r) { return jsonReply(200, need(sweeps).stop(r.params.at("id"))); });
 }
 
 namespace {

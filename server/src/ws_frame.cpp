@@ -1,4 +1,5 @@
 #include "apm/server/ws_frame.hpp"
+#include "apm/server/utf8.hpp"
 
 #include <cstdint>
 #include <stdexcept>
@@ -13,7 +14,7 @@ std::shared_ptr<const std::string> makeBinaryFrame(const nlohmann::json& header,
                                                    std::string_view payload) {
   if (!header.is_object())
     throw std::invalid_argument("binary frame: header must be a JSON object");
-  const std::string text = header.dump();
+  const std::string text = dumpJson(header);
   const auto n = static_cast<std::uint32_t>(text.size());
   std::string frame;
   frame.reserve(kLengthBytes + text.size() + payload.size());

@@ -1,6 +1,7 @@
 #include "apm/server/ws_hub.hpp"
 
 #include "apm/server/render_topic.hpp"
+#include "apm/server/utf8.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -40,7 +41,7 @@ double unixMilliseconds() {
 
 // Concatenated, not parsed and dumped again: the snapshot is already JSON text.
 std::shared_ptr<const std::string> stepMessage(const EpisodeEvent& event) {
-  const std::string id = nlohmann::json(event.id).dump();
+  const std::string id = dumpJson(event.id);
   const std::string index = std::to_string(event.step_index);
   const std::string sent = nlohmann::json(unixMilliseconds()).dump();
   std::string text;
@@ -57,7 +58,7 @@ std::shared_ptr<const std::string> statusMessage(const EpisodeEvent& event) {
                                {"event", eventName(event.kind)},
                                {"episode", event.id},
                                {"view", event.view}};
-  return std::make_shared<const std::string>(message.dump());
+  return std::make_shared<const std::string>(dumpJson(message));
 }
 
 }  // namespace
@@ -74,6 +75,8 @@ std::string WsHubConfig::validate() const {
     err += "max_incoming_message_bytes must be in [256, 2^24]; ";
   if (close_grace_ms < 0 || close_grace_ms > 60'000)
     err += "close_grace_ms must be in [0, 60000]; ";
+  if (stall_timeout_ms < 50 || stall_timeout_ms > 3'600'000)
+    err += "stall_timeout_ms must be in [50, 3600000]; ";
   return err;
 }
 
@@ -92,10 +95,10 @@ std::string WsHub::topicError(const std::string& topic) {
     if (topic.rfind(prefix, 0) != 0) continue;
     const std::string id = topic.substr(prefix.size());
     if (id.empty() || id.size() > kMaxIdChars || !std::all_of(id.begin(), id.end(), isIdChar))
-      return "the id in '" + topic + "' must be 1 to 128 letters, digits, '-', '_' or '.'";
+      return "the id in '" + echoText(topic) + "' must be 1 to 128 letters, digits, '-', '_' or '.'";
     return {};
   }
-  return "unknown topic '" + topic.substr(0, kMaxIdChars) +
+  return "unknown topic '" + echoText(topic, kMaxIdChars) +
          "' (expected 'episodes', 'episode:<id>', 'sweep:<id>' or 'render:<id>:<view>')";
 }
 
@@ -202,6 +205,7 @@ WsHubStats WsHub::stats() const {
     out.peak_queued_bytes = std::max(out.peak_queued_bytes, q.peak_queued_bytes);
     out.dropped += q.dropped;
   }
+  out.stalled_closed = stalled_closed_.load();
   return out;
 }
 

@@ -11,6 +11,7 @@ bool WsSendQueue::fits(const WsMessage& message) const {
 }
 
 bool WsSendQueue::dropOldest(bool droppable_only) {
+  overflowed_ = true;
   const auto it = droppable_only ? std::find_if(queue_.begin(), queue_.end(),
                                                 [](const WsMessage& m) { return m.droppable; })
                                  : queue_.begin();
@@ -28,6 +29,7 @@ bool WsSendQueue::push(WsMessage message) {
   while (!fits(message)) {
     if (dropOldest(true)) continue;
     if (message.droppable) {  // only kept messages wait: they matter more than this one
+      overflowed_ = true;
       ++dropped_total_;
       ++dropped_unreported_;
       return false;
@@ -44,7 +46,10 @@ bool WsSendQueue::push(WsMessage message) {
 
 std::optional<WsMessage> WsSendQueue::pop() {
   std::lock_guard lock(mutex_);
+  overflowed_ = false;
+  alarmed_ = false;
   if (dropped_unreported_ > 0) {
+    ++taken_;
     auto notice = std::make_shared<const std::string>(R"({"type":"dropped","count":)" +
                                                       std::to_string(dropped_unreported_) + "}");
     dropped_unreported_ = 0;
@@ -56,8 +61,21 @@ std::optional<WsMessage> WsSendQueue::pop() {
   }
   WsMessage next = std::move(queue_.front());
   queue_.pop_front();
+  ++taken_;
   bytes_ -= next.payload->size();
   return next;
+}
+
+std::optional<std::uint64_t> WsSendQueue::overflowAlarm() {
+  std::lock_guard lock(mutex_);
+  if (!overflowed_ || alarmed_) return std::nullopt;
+  alarmed_ = true;
+  return taken_;
+}
+
+std::uint64_t WsSendQueue::taken() const {
+  std::lock_guard lock(mutex_);
+  return taken_;
 }
 
 WsQueueStats WsSendQueue::stats() const {

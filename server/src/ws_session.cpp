@@ -4,6 +4,7 @@
 
 #include "apm/json/json_error.hpp"
 #include "apm/json/parse.hpp"
+#include "apm/server/utf8.hpp"
 
 namespace apm::server {
 namespace {
@@ -13,16 +14,17 @@ namespace http = beast::http;
 namespace websocket = beast::websocket;
 namespace net = boost::asio;
 
-constexpr std::size_t kEchoedTopicChars = 128;
+constexpr std::size_t kEchoedBytes = 128;  // of an op or a topic
 
 }  // namespace
 
-WsSession::WsSession(Socket socket, std::shared_ptr<WsHub> hub, SessionSlot slot)
+WsSession::WsSession(Socket socket, std::shared_ptr<WsHub> hub, ConnectionSlots::Slot slot)
     : ws_(std::move(socket)),
       strand_(ws_.get_executor()),
       hub_(std::move(hub)),
       slot_(std::move(slot)),
-      queue_(hub_->config().queue) {
+      queue_(hub_->config().queue),
+      stall_timer_(strand_) {
   // Small messages (replies, status) must not wait for the client's delayed ACK.
   beast::error_code ignored;
   beast::get_lowest_layer(ws_).socket().set_option(net::ip::tcp::no_delay(true), ignored);
@@ -63,10 +65,14 @@ void WsSession::read() {
 void WsSession::onRead(beast::error_code ec) {
   // Closed by the client, timed out, or a message over the size cap (Beast closes with 1009).
   if (ec) return end();
-  if (ws_.got_text())
-    handleText(beast::buffers_to_string(buffer_.data()));
-  else
-    replyError("binary messages are not accepted; send JSON text");
+  try {
+    if (ws_.got_text())
+      handleText(beast::buffers_to_string(buffer_.data()));
+    else
+      replyError("binary messages are not accepted; send JSON text");
+  } catch (const std::exception&) {
+    replyError("internal error while handling the message");
+  }
   buffer_.consume(buffer_.size());
   read();
 }
@@ -76,7 +82,7 @@ void WsSession::handleText(const std::string& text) {
   try {
     message = apm::json::parse(text, "message");  // nesting-limited: outside input
   } catch (const apm::json::JsonError& e) {
-    return replyError(e.what());
+    return replyError(e.what(), e.field() == "message" ? std::string() : e.field());
   }
   if (!message.is_object()) return replyError("a message must be a JSON object");
   const auto op = message.find("op");
@@ -84,21 +90,25 @@ void WsSession::handleText(const std::string& text) {
     return replyError("'op' must be a string: subscribe, unsubscribe or ping", "op");
   if (*op == "ping") return reply(R"({"type":"pong"})");
   if (*op != "subscribe" && *op != "unsubscribe")
-    return replyError("unknown op '" + op->get<std::string>().substr(0, kEchoedTopicChars) +
+    return replyError("unknown op '" + echoText(op->get<std::string>(), kEchoedBytes) +
                           "' (expected subscribe, unsubscribe or ping)",
                       "op");
   const auto topic_it = message.find("topic");
   if (topic_it == message.end() || !topic_it->is_string())
     return replyError("'topic' must be a string", "topic");
   const std::string topic = topic_it->get<std::string>();
-  const std::string echoed = nlohmann::json(topic.substr(0, kEchoedTopicChars)).dump();
+  // A topic subscribed to is one of the hub's forms (ASCII): it goes back whole.
+  const auto confirm = [&](const char* type) {
+    reply(dumpJson({{"type", type}, {"topic", topic}}));
+  };
   if (*op == "unsubscribe") {
-    if (!hub_->unsubscribe(*this, topic)) return replyError("not subscribed to " + echoed, "topic");
-    return reply(R"({"type":"unsubscribed","topic":)" + echoed + "}");
+    if (!hub_->unsubscribe(*this, topic))
+      return replyError("not subscribed to '" + echoText(topic, kEchoedBytes) + "'", "topic");
+    return confirm("unsubscribed");
   }
   switch (hub_->subscribe(*this, topic)) {
     case WsHub::SubscribeResult::Ok:
-      return reply(R"({"type":"subscribed","topic":)" + echoed + "}");
+      return confirm("subscribed");
     case WsHub::SubscribeResult::BadTopic:
       return replyError(WsHub::topicError(topic), "topic");
     case WsHub::SubscribeResult::TooMany:
@@ -115,18 +125,36 @@ void WsSession::reply(std::string text) {
 void WsSession::replyError(const std::string& message, const std::string& field) {
   nlohmann::json e{{"type", "error"}, {"message", message}};
   if (!field.empty()) e["field"] = field;
-  reply(e.dump());
+  reply(dumpJson(e));
 }
 
 void WsSession::deliver(const WsMessage& message) noexcept {
   try {
-    if (!queue_.push(message)) return;  // the writer is running and will get to it
+    const bool start_writer = queue_.push(message);  // else the writer will get to it
+    const auto overflow = queue_.overflowAlarm();
+    if (!start_writer && !overflow) return;
     // Expired while this session is being destroyed: nothing is written any more.
-    if (auto self = weak_from_this().lock())
-      net::post(strand_, [self = std::move(self)] { self->writeNext(); });
+    auto self = weak_from_this().lock();
+    if (!self) return;
+    if (start_writer) net::post(strand_, [self] { self->writeNext(); });
+    if (overflow) net::post(strand_, [self, taken = *overflow] { self->watchStall(taken); });
   } catch (const std::exception&) {
     // Out of memory: this client misses the message.
   }
+}
+
+// The queue began to overflow with `taken` messages taken so far: if the client has taken none
+// more when the timeout ends, it is not reading, and goes (no close frame could reach it).
+void WsSession::watchStall(std::uint64_t taken) {
+  if (ended_) return;
+  stall_timer_.expires_after(std::chrono::milliseconds(hub_->config().stall_timeout_ms));
+  stall_timer_.async_wait([self = shared_from_this(), taken](beast::error_code ec) {
+    if (ec || self->ended_ || self->queue_.taken() != taken) return;
+    self->hub_->countStalledClose();
+    self->end();
+    beast::error_code ignored;
+    beast::get_lowest_layer(self->ws_).socket().close(ignored);
+  });
 }
 
 void WsSession::writeNext() {
@@ -156,6 +184,7 @@ void WsSession::shutdown() {
 
 void WsSession::end() {
   ended_ = true;
+  stall_timer_.cancel();
   hub_->detach(*this);
 }
 

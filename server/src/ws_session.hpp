@@ -1,9 +1,12 @@
 #pragma once
 // One WebSocket connection, upgraded from an HTTP session on /ws: it reads the client's
 // subscribe / unsubscribe / ping messages and answers them, and writes what the hub queues
-// for it, one write in flight, from its bounded send queue. Everything on the socket happens on
-// the connection's strand; deliver() may be called from any thread.
-#include <atomic>
+// for it, one write in flight, from its bounded send queue. A client that takes nothing while
+// its queue overflows for the hub's stall_timeout_ms is disconnected (it holds a slot and a
+// full queue, and reads nothing anyway). Everything on the socket happens on the connection's
+// strand; deliver() may be called from any thread. What the client sent is echoed sanitised and
+// cut between code points (utf8.hpp); a throw while handling a message is answered as an error
+// message.
 #include <memory>
 #include <string>
 #include <utility>  // before Asio: Boost 1.74's awaitable.hpp uses std::exchange unincluded
@@ -15,33 +18,17 @@
 
 #include "apm/server/ws_hub.hpp"
 #include "apm/server/ws_send_queue.hpp"
+#include "connection_slots.hpp"
 
 namespace apm::server {
-
-// One open connection in the server's session count while it lives; an HTTP session hands its
-// slot to the WebSocket it becomes, so the upgrade is never counted twice.
-class SessionSlot {
- public:
-  explicit SessionSlot(std::atomic<int>& count) : count_(&count) { ++*count_; }
-  SessionSlot(SessionSlot&& other) noexcept : count_(std::exchange(other.count_, nullptr)) {}
-  SessionSlot(const SessionSlot&) = delete;
-  SessionSlot& operator=(const SessionSlot&) = delete;
-  SessionSlot& operator=(SessionSlot&&) = delete;
-  ~SessionSlot() {
-    if (count_) --*count_;
-  }
-
- private:
-  std::atomic<int>* count_;
-};
 
 class WsSession final : public WsSubscriber, public std::enable_shared_from_this<WsSession> {
  public:
   using Socket = boost::asio::ip::tcp::socket;
   using UpgradeRequest = boost::beast::http::request<boost::beast::http::string_body>;
 
-  // `slot` counts this session while it lives (the server's session cap).
-  WsSession(Socket socket, std::shared_ptr<WsHub> hub, SessionSlot slot);
+  // `slot` counts this session while it lives (the server's WebSocket caps).
+  WsSession(Socket socket, std::shared_ptr<WsHub> hub, ConnectionSlots::Slot slot);
   ~WsSession() override;
   WsSession(const WsSession&) = delete;
   WsSession& operator=(const WsSession&) = delete;
@@ -62,14 +49,16 @@ class WsSession final : public WsSubscriber, public std::enable_shared_from_this
   void reply(std::string text);
   void replyError(const std::string& message, const std::string& field = {});
   void writeNext();
+  void watchStall(std::uint64_t taken);
   void end();
 
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
   boost::asio::any_io_executor strand_;  // copied once: shutdown() posts from other threads
   boost::beast::flat_buffer buffer_;
   std::shared_ptr<WsHub> hub_;
-  SessionSlot slot_;
+  ConnectionSlots::Slot slot_;
   WsSendQueue queue_;
+  boost::asio::steady_timer stall_timer_;
   bool accepted_ = false;  // on the strand
   bool ended_ = false;     // on the strand: closing or closed, nothing more is written
 };

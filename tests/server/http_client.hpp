@@ -1,5 +1,7 @@
 #pragma once
-// A real HTTP/1.1 client (Boost.Beast, synchronous) for the server tests.
+// A real HTTP/1.1 client (Boost.Beast, synchronous) for the server tests. It names the server in
+// Host and sends a body as JSON, as the UI does; `headers` override either (an empty value: the
+// header is left out).
 #include <map>
 #include <string>
 
@@ -24,8 +26,14 @@ inline ClientResponse request(std::uint16_t port, const std::string& method,
   beast::tcp_stream stream(ioc);
   stream.connect(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port));
   http::request<http::string_body> req(http::string_to_verb(method), target, 11);
-  req.set(http::field::host, "127.0.0.1");
-  for (const auto& [k, v] : headers) req.set(k, v);
+  req.set(http::field::host, "127.0.0.1:" + std::to_string(port));  // the server checks it
+  if (!body.empty()) req.set(http::field::content_type, "application/json");  // as the UI does
+  for (const auto& [k, v] : headers) {
+    if (v.empty())
+      req.erase(k);  // {"Content-Type", ""}: send none
+    else
+      req.set(k, v);
+  }
   req.body() = body;
   req.prepare_payload();
   http::write(stream, req);

@@ -5,7 +5,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -91,9 +93,9 @@ TEST(HttpServer, GarbageIs400AndTheServerGoesOn) {
   EXPECT_EQ(request(s.port(), "GET", "/api/health").status, 200);
 }
 
-TEST(HttpServer, AnIdleConnectionIsClosedAfterTheReadTimeout) {
+TEST(HttpServer, AnIdleConnectionIsClosedAfterTheHeaderTimeout) {
   ServerConfig c = testConfig();
-  c.read_timeout_s = 1;
+  c.header_timeout_s = 1;
   RunningServer s(c);
   boost::asio::io_context ioc;
   boost::asio::ip::tcp::socket socket(ioc);
@@ -111,20 +113,62 @@ TEST(HttpServer, AnIdleConnectionIsClosedAfterTheReadTimeout) {
 
 TEST(HttpServer, ConnectionsPastTheCapAre503) {
   ServerConfig c = testConfig();
-  c.max_sessions = 1;
+  c.max_http_connections = 1;
   RunningServer s(c);
   boost::asio::io_context ioc;
-  boost::asio::ip::tcp::socket holder(ioc);  // holds the only session open
+  boost::asio::ip::tcp::socket holder(ioc);  // holds the only connection open
   holder.connect({boost::asio::ip::make_address("127.0.0.1"), s.port()});
-  for (int i = 0; i < 200 && s.http.openSessions() < 1; ++i)
+  for (int i = 0; i < 200 && s.http.openHttpConnections() < 1; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_EQ(s.http.openSessions(), 1);
+  ASSERT_EQ(s.http.openHttpConnections(), 1);
   const auto r = request(s.port(), "GET", "/api/health");
   EXPECT_EQ(r.status, 503);
-  EXPECT_EQ(errorCode(r), "too_many_sessions");
+  EXPECT_EQ(errorCode(r), "too_many_connections");
   holder.close();
-  for (int i = 0; i < 200 && s.http.openSessions() > 0; ++i)
+  for (int i = 0; i < 200 && s.http.openHttpConnections() > 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(request(s.port(), "GET", "/api/health").status, 200);
+}
+
+TEST(HttpServer, AtTheCapAConnectionSlowWithItsHeadersMakesRoom) {
+  ServerConfig c = testConfig();
+  c.max_http_connections = 2;
+  RunningServer s(c);
+  boost::asio::io_context ioc;
+  std::vector<boost::asio::ip::tcp::socket> slow;
+  for (int i = 0; i < 2; ++i) {  // both send half a request line, and no more
+    slow.emplace_back(ioc);
+    slow.back().connect({boost::asio::ip::make_address("127.0.0.1"), s.port()});
+    boost::asio::write(slow.back(), boost::asio::buffer(std::string("GET /api/health HT")));
+  }
+  for (int i = 0; i < 200 && s.http.openHttpConnections() < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(request(s.port(), "GET", "/api/health").status, 503);  // too fresh to be dropped
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  EXPECT_EQ(request(s.port(), "GET", "/api/health").status, 200);  // one of them made room
+  EXPECT_EQ(request(s.port(), "GET", "/api/health").status, 200);  // and the other
+}
+
+TEST(HttpServer, HeadersMustArriveBeforeTheHeaderDeadline) {
+  ServerConfig c = testConfig();
+  c.header_timeout_s = 1;
+  RunningServer s(c);
+  boost::asio::io_context ioc;
+  boost::asio::ip::tcp::socket socket(ioc);
+  socket.connect({boost::asio::ip::make_address("127.0.0.1"), s.port()});
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const char* part : {"GET /api/health HTTP/1.1\r\n", "Host: 127.0.0.1\r\n", "X-Slow: 1\r\n"}) {
+    boost::asio::write(socket, boost::asio::buffer(std::string(part)));  // a slowloris trickle
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  }
+  char byte = 0;
+  boost::system::error_code ec;
+  socket.read_some(boost::asio::buffer(&byte, 1), ec);  // dropped without an answer
+  EXPECT_TRUE(ec == boost::asio::error::eof || ec == boost::asio::error::connection_reset)
+      << ec.message();
+  const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(waited_s, 0.9);
+  EXPECT_LT(waited_s, 5.0);
   EXPECT_EQ(request(s.port(), "GET", "/api/health").status, 200);
 }
 
@@ -173,23 +217,38 @@ TEST(HttpServer, WithoutAWebFolderTheIndexLinksTheApiDocument) {
   EXPECT_EQ(nlohmann::json::parse(doc.body)["openapi"], "3.0.3");
 }
 
-TEST(HttpServer, MutatingRoutesNeedTheBearerToken) {
+TEST(HttpServer, WithATokenEveryRouteButHealthNeedsIt) {
   auto router = std::make_shared<Router>();
-  router->add("POST", "/api/things", [](const Request& r) { return Response{201, "application/json", r.body}; },
-              /*mutating=*/true);
+  router->add("POST", "/api/things", [](const Request& r) { return Response{201, "application/json", r.body}; });
   router->add("GET", "/api/things", [](const Request&) { return Response{200, "application/json", "[]"}; });
+  router->add("GET", "/api/open", [](const Request&) { return Response{200, "application/json", "{}"}; },
+              Access::Open);
+  const WebRoot web;
   ServerConfig c = testConfig();
   c.token = "s3cret";
+  c.web_dir = (web.root / "web").string();
   RunningServer s(c, router);
-  auto r = request(s.port(), "POST", "/api/things", "{}");
+  const std::map<std::string, std::string> json{{"Content-Type", "application/json"}};
+  auto r = request(s.port(), "POST", "/api/things", "{}", json);
   EXPECT_EQ(r.status, 401);
   EXPECT_EQ(errorCode(r), "unauthorized");
-  r = request(s.port(), "POST", "/api/things", "{}", {{"Authorization", "Bearer wrong"}});
+  r = request(s.port(), "POST", "/api/things", "{}",
+              {{"Authorization", "Bearer wrong"}, {"Content-Type", "application/json"}});
   EXPECT_EQ(r.status, 401);
-  r = request(s.port(), "POST", "/api/things", "{\"a\":1}", {{"Authorization", "Bearer s3cret"}});
+  r = request(s.port(), "POST", "/api/things", "{\"a\":1}",
+              {{"Authorization", "Bearer s3cret"}, {"Content-Type", "application/json"}});
   EXPECT_EQ(r.status, 201);
   EXPECT_EQ(r.body, "{\"a\":1}");
-  EXPECT_EQ(request(s.port(), "GET", "/api/things").status, 200);  // reading needs none
+  // Reading needs it too: the header, or the query for what a browser loads without headers.
+  EXPECT_EQ(request(s.port(), "GET", "/api/things").status, 401);
+  EXPECT_EQ(request(s.port(), "GET", "/api/things", "", {{"Authorization", "Bearer s3cret"}}).status, 200);
+  EXPECT_EQ(request(s.port(), "GET", "/api/things?access_token=s3cret").status, 200);
+  EXPECT_EQ(request(s.port(), "GET", "/api/things?access_token=s3cre").status, 401);
+  // ... but only there: a state change in a query would end up in logs and histories.
+  EXPECT_EQ(request(s.port(), "POST", "/api/things?access_token=s3cret", "{}", json).status, 401);
+  EXPECT_EQ(request(s.port(), "GET", "/api/open").status, 200);
+  EXPECT_EQ(request(s.port(), "GET", "/").status, 200);  // the UI's files: it asks for the token
+  EXPECT_EQ(request(s.port(), "GET", "/js/app.js").status, 200);
 }
 
 TEST(HttpServer, AHandlerThatThrowsIs500AndTheServerGoesOn) {

@@ -99,7 +99,7 @@ TEST(ScenesApi, PastTheCapTheOldestSceneNoEpisodeNamesGoes) {
   EXPECT_EQ(parsed(r)["error"]["code"], "too_many_scenes");
 }
 
-TEST(ScenesApi, CreatingNeedsTheTokenWhenOneIsSet) {
+TEST(ScenesApi, CreatingAndReadingNeedTheTokenWhenOneIsSet) {
   ServerConfig c;
   c.token = "t0k";
   ScenesServer s(c);
@@ -107,8 +107,9 @@ TEST(ScenesApi, CreatingNeedsTheTokenWhenOneIsSet) {
   EXPECT_EQ(request(s.http.port(), "POST", "/api/scenes", body).status, 401);
   const auto ok = request(s.http.port(), "POST", "/api/scenes", body, {{"Authorization", "Bearer t0k"}});
   ASSERT_EQ(ok.status, 201);
-  // Reading needs none.
-  EXPECT_EQ(request(s.http.port(), "GET", "/api/scenes/" + parsed(ok)["id"].get<std::string>()).status, 200);
+  const std::string path = "/api/scenes/" + parsed(ok)["id"].get<std::string>();
+  EXPECT_EQ(request(s.http.port(), "GET", path).status, 401);
+  EXPECT_EQ(request(s.http.port(), "GET", path, "", {{"Authorization", "Bearer t0k"}}).status, 200);
 }
 
 }  // namespace

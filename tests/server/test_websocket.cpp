@@ -276,17 +276,27 @@ TEST(WebSocket, WithoutAHubTheEndpointIs404) {
   EXPECT_EQ(request(s.http.port(), "GET", "/api/health").status, 200);
 }
 
-TEST(WebSocket, WebSocketsCountInTheSessionCap) {
+TEST(WebSocket, WebSocketsHaveTheirOwnCapsInAllAndPerOrigin) {
   ServerConfig config = testConfig();
-  config.max_sessions = 2;
+  config.max_http_connections = 2;
+  config.max_websockets = 3;
+  config.max_websockets_per_origin = 2;
   WsServer s(3, 1, {}, config);
-  WsClient a(s.http.port());
-  WsClient b(s.http.port());
+  const std::string own = "http://127.0.0.1:" + std::to_string(s.http.port());
+  WsClient a(s.http.port(), "/ws", {{"Origin", own}});
+  WsClient b(s.http.port(), "/ws", {{"Origin", own}});
   ASSERT_TRUE(a.connected());
   ASSERT_TRUE(b.connected());
-  EXPECT_EQ(s.http.openSessions(), 2);  // an upgrade hands its HTTP session's slot over
-  EXPECT_EQ(request(s.http.port(), "GET", "/api/health").status, 503);
-  EXPECT_EQ(WsClient(s.http.port()).upgradeStatus(), 503);
+  EXPECT_EQ(s.http.openWebSockets(), 2);
+  EXPECT_EQ(WsClient(s.http.port(), "/ws", {{"Origin", own}}).upgradeStatus(), 503);  // per Origin
+  WsClient c(s.http.port());  // no Origin: another key
+  ASSERT_TRUE(c.connected());
+  EXPECT_EQ(WsClient(s.http.port()).upgradeStatus(), 503);  // in all
+  // An upgrade hands its HTTP slot back: HTTP is served as before.
+  for (int i = 0; i < 200 && s.http.openHttpConnections() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(s.http.openHttpConnections(), 0);
+  EXPECT_EQ(request(s.http.port(), "GET", "/api/health").status, 200);
 }
 
 TEST(WebSocket, PublishReachesTheSweepsSubscribers) {
@@ -359,6 +369,29 @@ TEST(WebSocket, AClientThatStopsReadingSlowsNoEpisodeAndIsToldWhatItLost) {
   EXPECT_GT(dropped, 0U);
   EXPECT_EQ(dropped + static_cast<std::uint64_t>(steps), 400U);  // only steps were dropped
   EXPECT_EQ(last_index, 399);  // latest wins: the newest step is never lost
+}
+
+TEST(WebSocket, AClientThatTakesNothingWhileItsQueueOverflowsIsDisconnected) {
+  auto backend = std::make_shared<PaddedEpisodeBackend>();  // 400 steps of 32 KiB
+  WsHubConfig limits;
+  limits.queue.max_bytes = 256 * 1024;
+  limits.stall_timeout_ms = 300;
+  WsServer s(backend, limits);
+  WsClient idle(s.http.port(), "/ws", {}, /*receive_buffer_bytes=*/4096);
+  WsClient reader(s.http.port());
+  ASSERT_TRUE(idle.connected());
+  ASSERT_TRUE(reader.connected());
+  EXPECT_EQ(subscribe(idle, "episode:episode-1")["type"], "subscribed");
+  (void)s.runToEnd();  // the idle one reads nothing meanwhile
+  for (int i = 0; i < 200 && s.hub->stats().stalled_closed == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(s.hub->stats().stalled_closed, 1U);
+  EXPECT_EQ(s.hub->stats().sessions, 1U);  // the reader
+  for (int i = 0; i < 200 && s.http.openWebSockets() > 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(s.http.openWebSockets(), 1);  // its slot is free again
+  reader.send({{"op", "ping"}});
+  EXPECT_EQ(reader.readJson()["type"], "pong");
 }
 
 TEST(WebSocket, StopClosesTheWebSocketsAndReturnsPromptly) {

@@ -49,7 +49,8 @@ class WsClient {
     }));
     // Asynchronous: only then does Beast hand back a declined upgrade's response.
     websocket::response_type res;
-    ws_.async_handshake(res, "127.0.0.1", target, [&ec](beast::error_code e) { ec = e; });
+    ws_.async_handshake(res, "127.0.0.1:" + std::to_string(port), target,
+                        [&ec](beast::error_code e) { ec = e; });
     ioc_.run();
     status_ = static_cast<int>(res.result_int());
     if (ec && status_ == 101) status_ = 0;

@@ -1,11 +1,16 @@
 #pragma once
 // The HTTP side of the planning server (Boost.Beast, after its advanced server): one session per
-// connection reading a request, answering it, and reading the next (one write in flight), with a
-// body limit (413), a read timeout, and a cap on sessions (503 past it). Requests under /api go to
-// the router; everything else is a static file from the web folder (or the built-in index page).
-// With a WebSocket hub, an Upgrade request on /ws becomes a WebSocket session (counted in the
-// session cap; with a token it needs "Authorization: Bearer <token>" or "?access_token=<token>",
-// since browsers cannot set headers on a WebSocket); without one, /ws is 404.
+// connection (http_session.hpp) reading a request, answering it, and reading the next. What one
+// client can cost is bounded by ServerConfig: a header deadline and a read deadline, a body limit
+// (413), and separate caps on HTTP connections (503; at the cap one that has waited over a second
+// for its headers is dropped to make room) and WebSockets (503 on the upgrade, in all and per
+// Origin). Every request must name this server in its Host and, when it changes state, come from
+// its own Origin or a trusted one (site_policy.hpp). Requests under /api go to the router;
+// everything else is a static file from the web folder (or the built-in index page). With a
+// WebSocket hub, an Upgrade request on /ws becomes a WebSocket session (with a token it needs
+// "Authorization: Bearer <token>" or "?access_token=<token>", since browsers cannot set headers
+// on a WebSocket); without one, /ws is 404. Nothing a request sends or makes a handler throw
+// ends the process: it becomes that request's JSON answer.
 // start() binds and runs the I/O threads; stop() sends every WebSocket a close frame ("going
 // away"), closes the listener and every session, waits for the threads, and may be called from
 // a signal handler's thread.
@@ -39,7 +44,9 @@ class HttpServer {
   void stop();
   // Blocks until stop() has finished.
   void wait();
-  [[nodiscard]] int openSessions() const;
+  [[nodiscard]] int openHttpConnections() const;
+  [[nodiscard]] int openWebSockets() const;
+  [[nodiscard]] int openSessions() const;  // both
 
  private:
   std::unique_ptr<Impl> impl_;

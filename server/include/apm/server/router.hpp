@@ -1,8 +1,10 @@
 #pragma once
 // Maps (method, path) to a handler. Patterns are literal segments and "{name}" captures, e.g.
 // "/api/episodes/{id}/step". A path that matches no pattern is 404; one that matches with another
-// method is 405 naming the allowed ones. Handlers throw ApiError for anything the client got
-// wrong; any other exception becomes a 500 and never takes the server down.
+// method is 405 naming the allowed ones. With a token, a route needs it unless added as open
+// (bearer_token.hpp: the header, or ?access_token= on a GET or HEAD). Handlers throw ApiError for
+// anything the client got wrong; any other exception becomes a 500 and never takes the server
+// down. Error messages quote what the client sent sanitised (utf8.hpp).
 #include <functional>
 #include <map>
 #include <string>
@@ -27,11 +29,13 @@ struct Response {
 
 using Handler = std::function<Response(const Request&)>;
 
+// Whether a route needs the server's token (when it has one).
+enum class Access { Token, Open };
+
 class Router {
  public:
-  // mutating: needs the bearer token when the server has one.
   void add(const std::string& method, const std::string& pattern, Handler handler,
-           bool mutating = false);
+           Access access = Access::Token);
   // The response for a request (errors as JSON). `token` empty: no authorisation required.
   [[nodiscard]] Response dispatch(Request request, const std::string& token) const;
   // Every (method, pattern) pair, in the order added (for the API document's test).
@@ -43,7 +47,7 @@ class Router {
     std::vector<std::string> segments;
     std::string pattern;
     Handler handler;
-    bool mutating;
+    Access access;
   };
   std::vector<Route> routes_;
 };

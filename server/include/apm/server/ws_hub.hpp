@@ -19,6 +19,7 @@
 // Client -> server: {"op":"subscribe"|"unsubscribe","topic":t}, {"op":"ping"}.
 // Render frames: topic "render:<id>:<view>[:<w>x<h>]" (render_topic.hpp), filled by a
 // RenderStreamer with one binary frame per step.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -39,6 +40,9 @@ struct WsHubConfig {
   std::size_t max_subscriptions = 64;                  // per session; more is an error message
   std::size_t max_incoming_message_bytes = 16 * 1024;  // a larger client message closes (1009)
   int close_grace_ms = 1000;  // HttpServer::stop() waits this long for close handshakes
+  // A session whose queue overflows and whose client then takes nothing for this long is
+  // disconnected (a client that stopped reading).
+  int stall_timeout_ms = 10'000;
   // Empty when usable; otherwise what is wrong, naming the field.
   [[nodiscard]] std::string validate() const;
 };
@@ -58,6 +62,7 @@ struct WsHubStats {
   std::size_t queued_bytes = 0;       // waiting in every send queue
   std::size_t peak_queued_bytes = 0;  // the most one queue ever held
   std::uint64_t dropped = 0;          // messages lost, summed over attached subscribers
+  std::uint64_t stalled_closed = 0;   // sessions disconnected for not reading, since the start
 };
 
 class WsHub final : public EpisodeListener {
@@ -93,6 +98,8 @@ class WsHub final : public EpisodeListener {
 
   [[nodiscard]] const WsHubConfig& config() const { return config_; }
   [[nodiscard]] WsHubStats stats() const;
+  // A session disconnected its client for not reading (for stats()).
+  void countStalledClose() { ++stalled_closed_; }
 
   // Empty when `topic` is one of the forms above; otherwise why not.
   [[nodiscard]] static std::string topicError(const std::string& topic);
@@ -106,6 +113,7 @@ class WsHub final : public EpisodeListener {
   mutable std::mutex mutex_;
   std::map<std::string, std::set<WsSubscriber*>> topics_;
   std::map<WsSubscriber*, std::set<std::string>> subscribers_;
+  std::atomic<std::uint64_t> stalled_closed_{0};
 };
 
 }  // namespace apm::server

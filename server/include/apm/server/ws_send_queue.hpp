@@ -46,6 +46,12 @@ class WsSendQueue {
   std::optional<WsMessage> pop();
   [[nodiscard]] WsQueueStats stats() const;
 
+  // Once per overflow (a push had to drop) until the next pop: how many messages had been taken
+  // then, so the caller can tell later whether the client has taken any since. Empty otherwise.
+  [[nodiscard]] std::optional<std::uint64_t> overflowAlarm();
+  // Messages popped so far (what the writer has taken for the client).
+  [[nodiscard]] std::uint64_t taken() const;
+
  private:
   bool fits(const WsMessage& message) const;
   bool dropOldest(bool droppable_only);
@@ -57,6 +63,9 @@ class WsSendQueue {
   std::size_t peak_bytes_ = 0;
   std::uint64_t dropped_total_ = 0;
   std::uint64_t dropped_unreported_ = 0;
+  std::uint64_t taken_ = 0;
+  bool overflowed_ = false;  // since the last pop
+  bool alarmed_ = false;     // overflowAlarm() said so since the last pop
   bool writing_ = false;
 };
 
