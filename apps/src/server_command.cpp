@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "apm/app/command_line.hpp"
@@ -103,10 +104,15 @@ std::filesystem::path ServerCommand::resultsDb() const {
 }
 
 std::string serverUsage() {
+  const server::ServerConfig d;
+  const ServerCommand dc;
+  const auto n = [](auto v) { return std::to_string(v); };
   return "usage: actpermoma-server [--host ADDR] [--port N] [--threads N] [--db FILE] [--web DIR]\n"
          "                         [--token T] [--reachability FILE] [--models DIR]\n"
-         "                         [--sweep-threads N]\n"
-         "  --host ADDR          address to listen on (default 127.0.0.1: this machine only)\n"
+         "                         [--sweep-threads N] [--allowed-hosts LIST] [--allowed-origins LIST]\n"
+         "                         [--insecure] [limits below]\n"
+         "  --host ADDR          address to listen on (default 127.0.0.1: this machine only); beyond\n"
+         "                       loopback it needs --token, or --insecure\n"
          "  --port N             TCP port, 0 = any free port (default 8080)\n"
          "  --threads N          I/O threads, and workers running episodes, 1..64 (default 2)\n"
          "  --db FILE            the server's database: scenes, episodes with their steps, sweeps\n"
@@ -114,20 +120,75 @@ std::string serverUsage() {
          "                       sweep results go beside it in FILE-results.sqlite)\n"
          "  --web DIR            folder of the browser UI's files (default: found as below, else a\n"
          "                       built-in index page)\n"
-         "  --token T            require 'Authorization: Bearer T' on mutating endpoints and /ws\n"
+         "  --token T            require 'Authorization: Bearer T' (or ?access_token=T on GET and\n"
+         "                       /ws) on every route but /api/health and the UI's files\n"
          "                       (default: $APM_TOKEN if set, else none)\n"
          "  --reachability FILE  the TIAGo++ reachability map (default: found as below)\n"
          "  --models DIR         the learnt grasp detector's weights folder, holding\n"
          "                       vgn/actpermoma_vgn.vgnw (default: found as below)\n"
          "  --sweep-threads N    threads a sweep runs episodes on, 1..256 (default: every core)\n"
+         "  --allowed-hosts LIST Host names answered besides 127.0.0.1, localhost, [::1] and --host,\n"
+         "                       comma-separated: NAME (any port) or NAME:PORT (others get 421)\n"
+         "  --allowed-origins LIST  Origins trusted to change state and open WebSockets besides the\n"
+         "                       server's own, comma-separated: https://ui.example:8443 (others 403)\n"
+         "  --insecure           listen beyond loopback without a token (anyone who reaches the\n"
+         "                       port can drive the robot)\n"
+         "limits:\n"
+         "  --max-connections N  HTTP connections at once, past it 503 (default " + n(d.max_http_connections) + ")\n"
+         "  --max-websockets N   WebSockets at once, past it 503 (default " + n(d.max_websockets) + ")\n"
+         "  --max-websockets-per-origin N  of them from one Origin (default " + n(d.max_websockets_per_origin) + ")\n"
+         "  --header-timeout S   a request's headers within S seconds, else dropped (default " + n(d.header_timeout_s) + ")\n"
+         "  --read-timeout S     the whole request within S seconds (default " + n(d.read_timeout_s) + ")\n"
+         "  --ws-stall-timeout S a WebSocket taking nothing for S seconds while its queue overflows\n"
+         "                       is closed (default " + n(dc.ws_stall_timeout_s) + ")\n"
+         "  --manual-idle-timeout S  a paused manual episode not stepped for S seconds is stopped\n"
+         "                       (default " + n(dc.manual_idle_timeout_s) + ")\n"
+         "  --max-scenes N       scenes kept; past it the oldest no episode names goes (default " + n(dc.max_scenes) + ")\n"
          "Serves until SIGINT or SIGTERM.\n\n" +
          dataPathsHelp();
 }
 
+namespace {
+
+// "a,b, c" -> {"a", "b", "c"}; empty entries are an error naming the flag.
+std::vector<std::string> listFlag(const CommandLine& cl, const std::string& name) {
+  std::vector<std::string> out;
+  const auto v = stringFlag(cl, name);
+  if (!v) return out;
+  std::string item;
+  std::istringstream in(*v);
+  while (std::getline(in, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (item.empty()) throw std::invalid_argument("--" + name + ": an empty entry in '" + *v + "'");
+    out.push_back(item);
+  }
+  return out;
+}
+
+void parseLimits(const CommandLine& cl, ServerCommand& c) {
+  if (const auto v = intFlag(cl, "max-connections", 1, 10000)) c.config.max_http_connections = static_cast<int>(*v);
+  if (const auto v = intFlag(cl, "max-websockets", 1, 10000)) c.config.max_websockets = static_cast<int>(*v);
+  if (const auto v = intFlag(cl, "max-websockets-per-origin", 1, 10000))
+    c.config.max_websockets_per_origin = static_cast<int>(*v);
+  if (const auto v = intFlag(cl, "header-timeout", 1, 3600)) c.config.header_timeout_s = static_cast<int>(*v);
+  if (const auto v = intFlag(cl, "read-timeout", 1, 3600)) c.config.read_timeout_s = static_cast<int>(*v);
+  if (const auto v = intFlag(cl, "ws-stall-timeout", 1, 3600)) c.ws_stall_timeout_s = static_cast<int>(*v);
+  if (const auto v = intFlag(cl, "manual-idle-timeout", 1, 7 * 24 * 3600))
+    c.manual_idle_timeout_s = static_cast<int>(*v);
+  if (const auto v = intFlag(cl, "max-scenes", 1, 10'000'000)) c.max_scenes = static_cast<std::size_t>(*v);
+}
+
+}  // namespace
+
 ServerCommand parseServerCommand(const std::vector<std::string>& args, const char* env_token) {
   const CommandLine cl = parseCommandLine(
-      args, {"host", "port", "threads", "web", "token", "db", "reachability", "models", "sweep-threads"},
-      {"help"});
+      args,
+      {"host", "port", "threads", "web", "token", "db", "reachability", "models", "sweep-threads",
+       "allowed-hosts", "allowed-origins", "max-connections", "max-websockets",
+       "max-websockets-per-origin", "header-timeout", "read-timeout", "ws-stall-timeout",
+       "manual-idle-timeout", "max-scenes"},
+      {"help", "insecure"});
   if (!cl.command.empty())
     throw std::invalid_argument("unexpected argument '" + cl.command + "' (see --help)");
   ServerCommand c;
@@ -150,6 +211,10 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args, const cha
     c.config.token = *v;
   else if (env_token)
     c.config.token = env_token;
+  c.config.allowed_hosts = listFlag(cl, "allowed-hosts");
+  c.config.allowed_origins = listFlag(cl, "allowed-origins");
+  c.config.insecure = hasSwitch(cl, "insecure");
+  parseLimits(cl, c);
   if (const auto err = c.config.validate(); !err.empty()) throw std::invalid_argument(err);
   return c;
 }
@@ -185,13 +250,17 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
   std::unique_ptr<server::HttpServer> http;
   try {
     api.store = std::make_shared<server::ServerStore>(command.db);
-    api.scenes = std::make_shared<server::SceneRegistry>(std::make_shared<SimSceneSource>(), 10000, api.store);
+    api.scenes = std::make_shared<server::SceneRegistry>(std::make_shared<SimSceneSource>(),
+                                                         command.max_scenes, api.store);
     err << dataPathsLine(paths) << std::endl;
     runner.emplace(paths, err);
     // Every step reaches WebSocket subscribers after the database has it.
-    auto hub = std::make_shared<server::WsHub>();
+    server::WsHubConfig hub_config;
+    hub_config.stall_timeout_ms = command.ws_stall_timeout_s * 1000;
+    auto hub = std::make_shared<server::WsHub>(hub_config);
     server::EpisodeManagerConfig episodes;
     episodes.workers = command.config.threads;
+    episodes.manual_idle_timeout_ms = command.manual_idle_timeout_s * 1000;
     episodes.store = api.store;
     episodes.listeners.push_back(hub);
     // Render frames for WebSocket watchers, drawn on the streamer's thread.
@@ -219,8 +288,12 @@ int runServerCommand(const std::vector<std::string>& args, std::ostream& out, st
     return 1;
   }
   out << "actpermoma-server: listening; open http://" << command.config.host << ":" << http->port()
-      << (command.config.token.empty() ? "" : "  (mutating endpoints need the bearer token)")
+      << (command.config.token.empty() ? "" : "  (every route but /api/health needs the token)")
       << std::endl;
+  if (command.config.token.empty() && !server::isLoopbackAddress(command.config.host))
+    err << "actpermoma-server: warning: listening beyond loopback without a token (--insecure): "
+           "anyone who can reach the port can drive the robot"
+        << std::endl;
   out << "actpermoma-server: database " << command.db.string() << ", sweep results "
       << command.resultsDb().string() << std::endl;
   int received = 0;

@@ -20,7 +20,8 @@ namespace apm::app {
 namespace {
 
 TEST(ServerCommand, FlagsEnvironmentTokenAndErrors) {
-  ServerCommand c = parseServerCommand({"--port", "0", "--host", "0.0.0.0", "--threads", "3"}, nullptr);
+  ServerCommand c =
+      parseServerCommand({"--port", "0", "--host", "0.0.0.0", "--threads", "3", "--insecure"}, nullptr);
   EXPECT_EQ(c.config.port, 0);
   EXPECT_EQ(c.config.host, "0.0.0.0");
   EXPECT_EQ(c.config.threads, 3);
@@ -40,6 +41,46 @@ TEST(ServerCommand, FlagsEnvironmentTokenAndErrors) {
   EXPECT_EQ(d.sweep_threads, 3U);
   EXPECT_EQ(parseServerCommand({}, nullptr).db, kDefaultServerDb);
   EXPECT_THROW((void)parseServerCommand({"serve"}, nullptr), std::invalid_argument);
+}
+
+TEST(ServerCommand, BeyondLoopbackWithoutATokenIsRefusedUnlessInsecure) {
+  try {
+    (void)parseServerCommand({"--host", "0.0.0.0"}, nullptr);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--insecure"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW((void)parseServerCommand({"--host", "0.0.0.0", "--token", "t"}, nullptr));
+  EXPECT_NO_THROW((void)parseServerCommand({"--host", "0.0.0.0"}, "from-env"));
+  EXPECT_TRUE(parseServerCommand({"--host", "0.0.0.0", "--insecure"}, nullptr).config.insecure);
+}
+
+TEST(ServerCommand, WhoMayUseItAndTheLimits) {
+  const ServerCommand c = parseServerCommand(
+      {"--allowed-hosts", "robot.local, proxy:443", "--allowed-origins", "https://ui.example",
+       "--max-connections", "10", "--max-websockets", "6", "--max-websockets-per-origin", "3",
+       "--header-timeout", "4", "--read-timeout", "20", "--ws-stall-timeout", "7",
+       "--manual-idle-timeout", "90", "--max-scenes", "50"},
+      nullptr);
+  EXPECT_EQ(c.config.allowed_hosts, (std::vector<std::string>{"robot.local", "proxy:443"}));
+  EXPECT_EQ(c.config.allowed_origins, (std::vector<std::string>{"https://ui.example"}));
+  EXPECT_EQ(c.config.max_http_connections, 10);
+  EXPECT_EQ(c.config.max_websockets, 6);
+  EXPECT_EQ(c.config.max_websockets_per_origin, 3);
+  EXPECT_EQ(c.config.header_timeout_s, 4);
+  EXPECT_EQ(c.config.read_timeout_s, 20);
+  EXPECT_EQ(c.ws_stall_timeout_s, 7);
+  EXPECT_EQ(c.manual_idle_timeout_s, 90);
+  EXPECT_EQ(c.max_scenes, 50U);
+  const ServerCommand d = parseServerCommand({}, nullptr);
+  EXPECT_EQ(d.config.max_http_connections, 64);
+  EXPECT_TRUE(d.config.allowed_hosts.empty());
+  EXPECT_THROW((void)parseServerCommand({"--allowed-hosts", "a,,b"}, nullptr), std::invalid_argument);
+  EXPECT_THROW((void)parseServerCommand({"--allowed-origins", "ui.example"}, nullptr), std::invalid_argument);
+  EXPECT_THROW((void)parseServerCommand({"--header-timeout", "40"}, nullptr), std::invalid_argument);
+  EXPECT_THROW((void)parseServerCommand({"--max-websockets", "2", "--max-websockets-per-origin", "3"}, nullptr),
+               std::invalid_argument);
+  EXPECT_THROW((void)parseServerCommand({"--max-connections", "0"}, nullptr), std::invalid_argument);
 }
 
 TEST(ServerExecutable, PrintsTheUrlAnswersAndStopsOnSigterm) {
