@@ -1,6 +1,8 @@
 // The REST client: one function per route the page uses, every failure an ApiError carrying the
-// server's {"error": {code, message, field}} (or a network failure, code "network").
+// server's {"error": {code, message, field}} (or a network failure, code "network"). With a token
+// on the server, a 401 asks for it once (token_dialog.ts).
 import type { EpisodeView } from './generated/episode_view';
+import { accessToken, askToken } from './token_dialog';
 import type { StepSnapshot } from './generated/step_snapshot';
 
 export type { EpisodeView, StepSnapshot };
@@ -11,25 +13,26 @@ export class ApiError extends Error {
   }
 }
 
-const TOKEN_KEY = 'apm-token';
+export { accessToken };
 
-// A token given once as ?token=T in the page's URL is kept for the tab's life.
-export function accessToken(): string | null {
-  const fromUrl = new URLSearchParams(location.search).get('token');
-  if (fromUrl) sessionStorage.setItem(TOKEN_KEY, fromUrl);
-  return sessionStorage.getItem(TOKEN_KEY);
-}
-
-async function request<T>(method: string, path: string, body?: unknown): Promise<T> {
+async function send(method: string, path: string, body: unknown, token: string | null): Promise<Response> {
   const headers: Record<string, string> = {};
-  const token = accessToken();
   if (token) headers.Authorization = `Bearer ${token}`;
   if (body !== undefined) headers['Content-Type'] = 'application/json';
-  let response: Response;
   try {
-    response = await fetch(path, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
+    return await fetch(path, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
   } catch (err) {
     throw new ApiError(0, 'network', `the server did not answer ${method} ${path} (${(err as Error).message})`);
+  }
+}
+
+// A 401 asks for the token (token_dialog.ts) and tries once more with what was entered.
+async function request<T>(method: string, path: string, body?: unknown): Promise<T> {
+  const token = accessToken();
+  let response = await send(method, path, body, token);
+  if (response.status === 401) {
+    const entered = await askToken(token !== null);
+    if (entered) response = await send(method, path, body, entered);
   }
   const text = await response.text();
   if (!response.ok) throw errorFrom(response.status, text, `${method} ${path}`);
@@ -110,7 +113,7 @@ export const api = {
 };
 
 // Images and downloads are plain URLs (an <img> cannot send a header): the token rides along.
-function withToken(url: string): string {
+export function withToken(url: string): string {
   const token = accessToken();
   if (!token) return url;
   return `${url}${url.includes('?') ? '&' : '?'}access_token=${enc(token)}`;

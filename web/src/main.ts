@@ -1,6 +1,6 @@
 // The page's shell: the hash router between pages, the connection light, the stop button.
 import './style.css';
-import { api } from './api';
+import { api, withToken } from './api';
 import { showError, showMessage } from './notify';
 import { live } from './ws';
 import * as runPage from './pages/run';
@@ -65,8 +65,15 @@ function wireStopButton(): void {
   };
 }
 
+// The API document's link carries the token too, when the page has one.
+function wireApiLink(): void {
+  const link = document.querySelector<HTMLAnchorElement>('header nav a[href="api/openapi.json"]');
+  if (link) link.onclick = () => { link.href = withToken('api/openapi.json'); };
+}
+
 wireConnectionLight();
 wireStopButton();
+wireApiLink();
 live.start();
 window.addEventListener('hashchange', render);
 render();

@@ -1,8 +1,10 @@
 // The page's one WebSocket to /ws: topics subscribed by the panels, re-subscribed after every
 // reconnect (the server may have restarted), with backoff. Text messages go to the handlers of
 // the topic they belong to; binary render frames (4-byte LE header length, JSON header, PNG) to
-// the render topic's handlers.
-import { accessToken } from './api';
+// the render topic's handlers. The server's token, when the page has one, goes as ?access_token=
+// (a browser's WebSocket cannot set a header); until the page has it (a REST call's 401 asks for
+// it) the upgrade is refused and retried with the backoff.
+import { accessToken } from './token_dialog';
 
 export type ConnectionState = 'connecting' | 'open' | 'closed';
 export type MessageHandler = (message: any) => void;

@@ -4,10 +4,11 @@ import { after, before } from 'node:test';
 import { Server } from './server.mjs';
 import { launchBrowser } from './browser.mjs';
 
-export function serverAndBrowser({ afterStart } = {}) {
+// token: the server is started with --token (its REST helpers send it).
+export function serverAndBrowser({ afterStart, token = null } = {}) {
   const env = { server: null, browser: null };
   before(async () => {
-    env.server = await Server.start();
+    env.server = await Server.start({ token });
     env.browser = await launchBrowser();
     if (afterStart) await afterStart(env);
   });

@@ -40,9 +40,12 @@ export function smallMapPath() {
 }
 
 export class Server {
-  constructor(dir, map) {
+  // extraArgs: more flags for the server (e.g. ['--token', 'T']); token: sent by call() when set.
+  constructor(dir, map, { extraArgs = [], token = null } = {}) {
     this.dir = dir;
     this.map = map;
+    this.extraArgs = extraArgs;
+    this.token = token;
     this.db = join(dir, 'db.sqlite');
     this.port = 0;
     this.url = '';
@@ -50,10 +53,11 @@ export class Server {
     this.stderrText = '';
   }
 
-  // A fresh server in a fresh temp folder.
-  static async start() {
+  // A fresh server in a fresh temp folder; with a token it is started with --token.
+  static async start({ token = null } = {}) {
     const map = smallMapPath();  // before the temp folder, which a failed build would leave behind
-    const server = new Server(mkdtempSync(join(tmpdir(), 'apm-web-e2e-')), map);
+    const extraArgs = token ? ['--token', token] : [];
+    const server = new Server(mkdtempSync(join(tmpdir(), 'apm-web-e2e-')), map, { extraArgs, token });
     try {
       await server.launch(0);
     } catch (err) {
@@ -65,7 +69,7 @@ export class Server {
 
   async launch(port) {
     const args = ['--host', '127.0.0.1', '--port', String(port), '--db', this.db,
-      '--web', join(buildDir, 'web'), '--reachability', this.map];
+      '--web', join(buildDir, 'web'), '--reachability', this.map, ...this.extraArgs];
     const child = spawn(serverBinary, args, { stdio: ['ignore', 'pipe', 'pipe'] });
     this.child = child;
     child.once('exit', (code, signal) => {
@@ -165,6 +169,7 @@ export class Server {
   // A REST call: {status, body} (JSON parsed when the answer is JSON, else the text).
   async call(method, path, body) {
     const init = { method, headers: {} };
+    if (this.token) init.headers.Authorization = `Bearer ${this.token}`;
     if (body !== undefined) {
       init.headers['Content-Type'] = 'application/json';
       init.body = JSON.stringify(body);
