@@ -1,16 +1,22 @@
 include(GoogleTest)
 # One test binary per source folder: every test_*.cpp in tests/<folder> goes into apm_tests_<name>.
+# The arguments after the folder are the libraries; LABEL <label> labels its tests (ctest -L).
 function(apm_test_suite name folder)
+  cmake_parse_arguments(PARSE_ARGV 2 SUITE "" "LABEL" "")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
   if(NOT sources)
     return()
   endif()
   set(target apm_tests_${name})
   add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main apm_warnings)
+  target_link_libraries(${target} PRIVATE ${SUITE_UNPARSED_ARGUMENTS} GTest::gtest_main apm_warnings)
   target_compile_definitions(${target} PRIVATE APM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     APM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  set(labels)
+  if(SUITE_LABEL)
+    set(labels LABELS ${SUITE_LABEL})
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ${labels})
 endfunction()
 
 # Helpers several suites share (no test_*.cpp: not a suite of its own). The JSON Schema checker
@@ -57,6 +63,9 @@ if(TARGET apm_server)
   find_package(Boost 1.74 REQUIRED COMPONENTS system)
   find_package(SQLite3 REQUIRED)
   apm_test_suite(server server apm_server Boost::system SQLite::SQLite3)
+  # The bounded load-and-fault run on loopback (ctest -L reliability); it prints the figures
+  # README's Reliability section quotes.
+  apm_test_suite(reliability reliability LABEL reliability apm_server Boost::system SQLite::SQLite3)
 endif()
 
 # The trainer of the learnt detector's weights (scripts/vgn, Debian's python3-torch): its folded
