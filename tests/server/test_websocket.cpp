@@ -463,6 +463,28 @@ TEST(WsSendQueue, KeptMessagesOutrankANewStepButNotEachOther) {
   EXPECT_EQ(*q.pop()->payload, "removed");
 }
 
+TEST(WsSendQueue, AnOverflowRaisesOneAlarmUntilTheWriterTakesAMessage) {
+  WsSendQueue q({2, 1024});
+  q.push(message("a", true));
+  EXPECT_FALSE(q.overflowAlarm().has_value());  // nothing dropped yet
+  q.pop();  // the writer takes "a" (its write in flight)
+  q.push(message("b", true));
+  q.push(message("c", true));
+  q.push(message("d", true));  // drops "b"
+  const auto alarm = q.overflowAlarm();
+  ASSERT_TRUE(alarm.has_value());
+  EXPECT_EQ(*alarm, 1U);  // one message taken when it began
+  EXPECT_FALSE(q.overflowAlarm().has_value());  // once per overflow
+  q.push(message("e", true));
+  EXPECT_FALSE(q.overflowAlarm().has_value());
+  EXPECT_EQ(q.taken(), 1U);
+  q.pop();  // the client read: the writer goes on
+  EXPECT_GT(q.taken(), *alarm);
+  q.push(message("f", true));
+  q.push(message("g", true));  // overflows again: a new alarm
+  EXPECT_TRUE(q.overflowAlarm().has_value());
+}
+
 TEST(WsSendQueue, BytesStayUnderTheCapAndABigMessageGoesAlone) {
   WsSendQueue q({100, 1024});
   for (int i = 0; i < 50; ++i) q.push(message(std::string(100, 'x'), true));
