@@ -1,5 +1,9 @@
 #include "http_session.hpp"
 
+#include <cctype>
+#include <iterator>
+#include <vector>
+
 #include <boost/beast/websocket.hpp>
 
 #include "apm/server/api_error.hpp"
@@ -100,10 +104,11 @@ void HttpSession::readHeader() {
   parser_->header_limit(kHeaderLimitBytes);
   request_start_ = Clock::now();
   reading_header_ = true;
+  head_ = false;
   ticket_ = context_.watch.begin(
-      [weak = weak_from_this(), executor = stream_.get_executor()] {
-        net::post(executor, [weak] {
-          if (auto self = weak.lock()) self->dropIfSlow();
+      [weak = weak_from_this(), executor = stream_.get_executor(), round = ++header_round_] {
+        net::post(executor, [weak, round] {
+          if (auto self = weak.lock()) self->dropIfSlow(round);
         });
       });
   stream_.expires_after(std::chrono::seconds(context_.config.header_timeout_s));
@@ -113,8 +118,10 @@ void HttpSession::readHeader() {
                           });
 }
 
-void HttpSession::dropIfSlow() {
-  if (reading_header_) closeNow();  // its read ends with operation_aborted
+// Still waiting for the same request's headers (not a later request's): its read ends with
+// operation_aborted.
+void HttpSession::dropIfSlow(std::uint64_t round) {
+  if (reading_header_ && round == header_round_) closeNow();
 }
 
 void HttpSession::onHeader(beast::error_code ec) {
@@ -237,6 +244,8 @@ void HttpSession::write(const Response& response, bool keep_alive) {
 
 template <class Message>
 void HttpSession::send(std::shared_ptr<Message> message, bool keep_alive) {
+  // The client must take the answer within the read timeout (a handler may have taken long).
+  stream_.expires_after(std::chrono::seconds(context_.config.read_timeout_s));
   http::async_write(stream_, *message,
                     [self = shared_from_this(), message, keep_alive](beast::error_code ec, std::size_t) {
                       if (ec) return self->closeNow();

@@ -9,6 +9,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -68,7 +69,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void finish(const Response& response);  // answers, then shuts the connection down
   void lingerThenClose();
   void drain();
-  void dropIfSlow();
+  void dropIfSlow(std::uint64_t round);
   void closeNow();
 
   boost::beast::tcp_stream stream_;
@@ -78,6 +79,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<ConnectionSlots::Slot> slot_;
   std::optional<HeaderWatch::Ticket> ticket_;
   bool reading_header_ = false;
+  std::uint64_t header_round_ = 0;  // which request's headers are awaited
   Clock::time_point request_start_;
   RequestTarget target_;
   bool head_ = false;  // answer with the headers only
