@@ -36,7 +36,8 @@ Reply call(std::uint16_t port, http::verb verb, const std::string& target, const
   beast::tcp_stream stream(ioc);
   stream.connect({boost::asio::ip::make_address("127.0.0.1"), port});
   http::request<http::string_body> req(verb, target, 11);
-  req.set(http::field::host, "127.0.0.1");
+  req.set(http::field::host, "127.0.0.1:" + std::to_string(port));  // the server checks it
+  if (!body.empty()) req.set(http::field::content_type, "application/json");
   req.body() = body;
   req.prepare_payload();
   http::write(stream, req);
