@@ -157,7 +157,7 @@ void pacedClient(std::uint16_t port, const std::string& target, Clock::time_poin
   stream.connect({net::ip::make_address("127.0.0.1"), port});
   stream.socket().set_option(net::ip::tcp::no_delay(true));
   http::request<http::empty_body> req(http::verb::get, target, 11);
-  req.set(http::field::host, "127.0.0.1");
+  req.set(http::field::host, "127.0.0.1:" + std::to_string(port));  // the server checks it
   req.keep_alive(true);
   beast::flat_buffer buffer;
   for (int k = 0; k < count; ++k) {
@@ -205,7 +205,7 @@ void BM_RestGetEpisode(benchmark::State& state) {
   const std::string id = target.substr(target.rfind('/') + 1);
   const auto t0 = Clock::now();
   constexpr int kInProcess = 200;
-  for (int i = 0; i < kInProcess; ++i) response_bytes = server.manager->get(id).dump().size();
+  for (int i = 0; i < kInProcess; ++i) response_bytes = server.manager->getText(id).size();
   state.counters["view_dump_ms"] =
       std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / kInProcess;
   state.counters["requests"] = static_cast<double>(all.size());

@@ -61,6 +61,14 @@ struct EpisodeManager::Episode {
           snapshots.empty() ? nlohmann::json() : nlohmann::json::parse(*snapshots.back());
     return v;
   }
+  std::string viewText() const {
+    std::shared_ptr<const std::string> last;
+    {
+      std::lock_guard lock(view_mutex);
+      if (!snapshots.empty()) last = snapshots.back();
+    }
+    return withLastSnapshot(dumpJson(view(false)), last.get());
+  }
   // After a step (or a stop): copies what the handle holds and sets the status. Returns the
   // new snapshot's text (null when none was taken).
   std::shared_ptr<const std::string> publish(bool stepped) {
@@ -205,6 +213,14 @@ nlohmann::json EpisodeManager::get(const std::string& id) const {
   if (e && !e->inStoreOnly()) return e->view(true);
   if (config_.store)
     if (auto view = config_.store->episodeView(id, true)) return std::move(*view);
+  throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
+}
+
+std::string EpisodeManager::getText(const std::string& id) const {
+  const auto e = findInMemory(id);
+  if (e && !e->inStoreOnly()) return e->viewText();
+  if (config_.store)
+    if (auto text = config_.store->episodeViewText(id)) return std::move(*text);
   throw ApiError(404, "not_found", "no episode '" + id + "'", "id");
 }
 

@@ -164,7 +164,7 @@ void addEpisodeRoutes(Router& router, const ApiContext& context) {
                              static_cast<std::size_t>(queryInteger(r, "limit", 50, 0, 500))));
   });
   router.add("GET", "/api/episodes/{id}",
-             [m](const Request& r) { return jsonReply(200, m->get(r.params.at("id"))); });
+             [m](const Request& r) { return Response{200, "application/json", m->getText(r.params.at("id"))}; });
   router.add("GET", "/api/episodes/{id}/steps",
              [m](const Request& r) { return Response{200, "application/json", m->steps(r.params.at("id"))}; });
   router.add("POST", "/api/episodes/{id}/step",

@@ -198,6 +198,20 @@ std::optional<nlohmann::json> ServerStore::episodeView(const std::string& id,
   return view;
 }
 
+std::optional<std::string> ServerStore::episodeViewText(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  SqliteStatement st(*db_, "SELECT view_json FROM episodes WHERE id = ?1");
+  st.bind(1, id);
+  if (!st.step()) return std::nullopt;
+  std::string view = st.text(0);
+  SqliteStatement last(*db_,
+                       "SELECT snapshot_json FROM steps WHERE episode_id = ?1 ORDER BY idx DESC LIMIT 1");
+  last.bind(1, id);
+  if (!last.step()) return withLastSnapshot(std::move(view), nullptr);
+  const std::string snapshot = last.text(0);
+  return withLastSnapshot(std::move(view), &snapshot);
+}
+
 std::optional<EpisodeLog> ServerStore::episodeLog(const std::string& id) const {
   std::lock_guard lock(mutex_);
   SqliteStatement req(*db_, "SELECT request_json, view_json FROM episodes WHERE id = ?1");

@@ -164,6 +164,12 @@ TEST(ServerStore, AnEndedEpisodeIsReadBackFromTheDatabaseTheSameAsItWas) {
   };
   EXPECT_EQ(without_id(with_store.get(a)), without_id(in_memory.get(b)));
   EXPECT_EQ(with_store.steps(a), in_memory.steps(b));
+  // GET's text, the snapshot spliced in, is the same document.
+  EXPECT_EQ(nlohmann::json::parse(with_store.getText(a)), with_store.get(a));
+  EXPECT_EQ(nlohmann::json::parse(in_memory.getText(b)), in_memory.get(b));
+  const std::string fresh = in_memory.create(requestOn(2), {}, true)["id"];  // no step yet
+  EXPECT_TRUE(nlohmann::json::parse(in_memory.getText(fresh))["last_snapshot"].is_null());
+  EXPECT_EQ(nlohmann::json::parse(in_memory.getText(fresh)), in_memory.get(fresh));
   EXPECT_EQ(nlohmann::json::parse(with_store.steps(a)).size(), 3U);
   const EpisodeLog la = with_store.log(a);
   const EpisodeLog lb = in_memory.log(b);

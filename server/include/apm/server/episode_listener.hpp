@@ -50,6 +50,17 @@ struct EpisodeLog {
   return out;
 }
 
+// A view's JSON text (an object) with "last_snapshot" added: the snapshot's text spliced in as it
+// is (null when there is none), not parsed again.
+[[nodiscard]] inline std::string withLastSnapshot(std::string view_text, const std::string* snapshot) {
+  if (view_text.size() < 2 || view_text.back() != '}') return view_text;
+  view_text.pop_back();
+  view_text += view_text.size() > 1 ? ",\"last_snapshot\":" : "\"last_snapshot\":";
+  view_text += snapshot ? *snapshot : std::string("null");
+  view_text += '}';
+  return view_text;
+}
+
 // Which episodes a list shows; an empty field matches every episode.
 struct EpisodeFilter {
   std::string status;      // queued, running, paused, finished, stopped, error

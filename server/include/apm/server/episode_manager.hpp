@@ -59,6 +59,8 @@ class EpisodeManager {
                         const Admit& admit = {});
   // {id, status, manual, labels, steps, result, last_snapshot}; 404 for an unknown id.
   [[nodiscard]] nlohmann::json get(const std::string& id) const;
+  // The same as JSON text, the last snapshot spliced in without being parsed (what GET sends).
+  [[nodiscard]] std::string getText(const std::string& id) const;
   // Every step's snapshot so far, as a JSON array's text.
   [[nodiscard]] std::string steps(const std::string& id) const;
   // The request and the snapshots so far; 404 for an unknown id.

@@ -58,6 +58,8 @@ class ServerStore : public EpisodeListener {
   // {id, status, manual, labels, steps, result, error?} (+ last_snapshot when asked).
   [[nodiscard]] std::optional<nlohmann::json> episodeView(const std::string& id,
                                                           bool with_snapshot) const;
+  // The view with its last snapshot as JSON text, the snapshot spliced in as stored.
+  [[nodiscard]] std::optional<std::string> episodeViewText(const std::string& id) const;
   // Every snapshot as a JSON array's text.
   [[nodiscard]] std::optional<std::string> episodeSteps(const std::string& id) const;
   [[nodiscard]] std::optional<EpisodeLog> episodeLog(const std::string& id) const;
