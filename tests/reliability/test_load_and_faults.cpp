@@ -224,12 +224,15 @@ boost::asio::ip::tcp::socket slowConnection(boost::asio::io_context& ioc, std::u
   return socket;
 }
 
-// Reads what the server still sends (a 503 for one past the cap) until it closes.
-bool closedByServer(boost::asio::ip::tcp::socket& socket) {
+// What the server still sends (a 503 for one past the cap) until it closes; "?" when the end
+// was not a close.
+std::string untilClosed(boost::asio::ip::tcp::socket& socket) {
+  std::string got;
   char chunk[512];
   boost::system::error_code ec;
-  while (!ec) socket.read_some(boost::asio::buffer(chunk), ec);
-  return ec == boost::asio::error::eof || ec == boost::asio::error::connection_reset;
+  while (!ec) got.append(chunk, socket.read_some(boost::asio::buffer(chunk), ec));
+  const bool closed = ec == boost::asio::error::eof || ec == boost::asio::error::connection_reset;
+  return closed ? got : "?";
 }
 
 TEST(LoadAndFaults, SlowlorisPastTheCapHoldsNoWebSocketAndOthersAreServed) {
@@ -257,8 +260,16 @@ TEST(LoadAndFaults, SlowlorisPastTheCapHoldsNoWebSocketAndOthersAreServed) {
     t.add(status);
     EXPECT_EQ(status, 200) << i;
   }
-  // Past the header deadline every slow connection has been dropped.
-  for (auto& socket : slow) EXPECT_TRUE(closedByServer(socket));
+  // Past the header deadline every slow connection has been dropped: those past the cap were
+  // told 503 at once, the others get no answer.
+  int told_503 = 0;
+  for (auto& socket : slow) {
+    const std::string got = untilClosed(socket);
+    EXPECT_NE(got, "?");
+    told_503 += got.rfind("HTTP/1.1 503", 0) == 0 ? 1 : 0;
+    EXPECT_TRUE(got.empty() || got.rfind("HTTP/1.1 503", 0) == 0) << got;
+  }
+  EXPECT_EQ(told_503, 16);
   const double dropped_after_s = std::chrono::duration<double>(Clock::now() - attack_start).count();
   std::cout << "[ figures ] slowloris: every slow connection dropped within " << dropped_after_s
             << " s (header deadline 2 s)" << std::endl;
