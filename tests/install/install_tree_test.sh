@@ -81,7 +81,7 @@ expect_in "$tmp/run3.err" "$prefix/bin/apm_reachability_build --out $tmp/not_a_f
 # The installed server serves the installed browser UI (plain bash: no HTTP client needed).
 http_get() {  # http_get PORT PATH: the whole answer, headers included
   exec 3<>"/dev/tcp/127.0.0.1/$1"
-  printf 'GET %s HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n' "$2" >&3
+  printf 'GET %s HTTP/1.0\r\nHost: 127.0.0.1:%s\r\n\r\n' "$2" "$1" >&3  # the server answers its own Host only
   cat <&3
   exec 3<&-
 }
