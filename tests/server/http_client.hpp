@@ -46,4 +46,17 @@ inline ClientResponse request(std::uint16_t port, const std::string& method,
           res.body()};
 }
 
+// What a raw client gets back for the bytes it sends, written by hand (up to the server's close).
+inline std::string rawExchange(std::uint16_t port, const std::string& text) {
+  boost::asio::io_context ioc;
+  boost::asio::ip::tcp::socket socket(ioc);
+  socket.connect({boost::asio::ip::make_address("127.0.0.1"), port});
+  boost::asio::write(socket, boost::asio::buffer(text));
+  std::string reply;
+  boost::system::error_code ec;
+  char chunk[4096];
+  while (!ec) reply.append(chunk, socket.read_some(boost::asio::buffer(chunk), ec));
+  return reply;
+}
+
 }  // namespace apm::server::test

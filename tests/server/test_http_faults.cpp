@@ -19,6 +19,7 @@
 namespace apm::server {
 namespace {
 
+using test::rawExchange;
 using test::request;
 namespace fs = std::filesystem;
 
@@ -48,18 +49,6 @@ void expectJsonError(const test::ClientResponse& r, int status, const std::strin
   EXPECT_TRUE(j["error"]["message"].is_string()) << what;
 }
 
-// What a raw client gets back for the bytes it sends (up to the server's close).
-std::string rawExchange(std::uint16_t port, const std::string& text) {
-  boost::asio::io_context ioc;
-  boost::asio::ip::tcp::socket socket(ioc);
-  socket.connect({boost::asio::ip::make_address("127.0.0.1"), port});
-  boost::asio::write(socket, boost::asio::buffer(text));
-  std::string reply;
-  boost::system::error_code ec;
-  char chunk[4096];
-  while (!ec) reply.append(chunk, socket.read_some(boost::asio::buffer(chunk), ec));
-  return reply;
-}
 
 TEST(HttpFaults, InvalidUtf8InAPathOrQueryIs400AndTheServerGoesOn) {
   Server s;

@@ -18,6 +18,7 @@
 namespace apm::server {
 namespace {
 
+using test::rawExchange;
 using test::request;
 
 struct Server {
@@ -43,18 +44,6 @@ std::string codeOf(const test::ClientResponse& r) {
   return nlohmann::json::parse(r.body)["error"]["code"].get<std::string>();
 }
 
-// A request written by hand: no Host, or two.
-std::string rawExchange(std::uint16_t port, const std::string& text) {
-  boost::asio::io_context ioc;
-  boost::asio::ip::tcp::socket socket(ioc);
-  socket.connect({boost::asio::ip::make_address("127.0.0.1"), port});
-  boost::asio::write(socket, boost::asio::buffer(text));
-  std::string reply;
-  boost::system::error_code ec;
-  char chunk[1024];
-  while (!ec) reply.append(chunk, socket.read_some(boost::asio::buffer(chunk), ec));
-  return reply;
-}
 
 TEST(SiteChecks, AForeignHostIs421AndAMissingOrDoubleOne400) {
   Server s;
