@@ -36,7 +36,7 @@ int originStatus(const SitePolicy& p, const char* method, std::optional<std::str
 TEST(SitePolicy, HostsAreTheLoopbackNamesTheBoundAddressAndTheListed) {
   ServerConfig c;
   c.host = "10.1.2.3";
-  c.token = "t";  // beyond loopback
+  c.token = std::string{"t"};  // beyond loopback
   c.allowed_hosts = {"robot.local", "proxy.example:443"};
   const SitePolicy p(c, 8080);
   for (const char* ok : {"127.0.0.1:8080", "localhost:8080", "LOCALHOST:8080", "[::1]:8080",
@@ -78,7 +78,7 @@ TEST(ServerConfigExposure, BeyondLoopbackNeedsATokenOrInsecure) {
   c.insecure = true;
   EXPECT_EQ(c.validate(), "");
   c.insecure = false;
-  c.token = "t";
+  c.token = std::string{"t"};
   EXPECT_EQ(c.validate(), "");
   c.token.clear();
   c.host = "127.0.0.2";  // loopback
