@@ -14,6 +14,23 @@ option(APM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(APM_BUILD_BENCH "Build the benchmarks" ON)
 option(APM_BENCH_OPEN3D "Compare against Open3D's UniformTSDFVolume in bench/" ON)
 
+# Memory and undefined-behaviour checks for the whole tree (scripts/sanitize builds with clang-14).
+option(APM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(APM_SANITIZE)
+  # No recovery: a report fails the test that caused it instead of scrolling past.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer targets (fuzz/, clang only): every library carries the coverage the fuzzers steer by.
+option(APM_BUILD_FUZZ "Build the libFuzzer targets (clang-14); without it fuzz/ replays its corpora as tests" OFF)
+if(APM_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "APM_BUILD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Warnings on for our own targets only (third-party headers are included as SYSTEM).
 add_library(apm_warnings INTERFACE)
 target_compile_options(apm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
