@@ -144,6 +144,17 @@ std::vector<int> intList(const CommandLine& cl, const std::string& flag, int lo,
   return values;
 }
 
+// A list of on/off switches ("on,off"), in the order given.
+std::vector<bool> onOffList(const CommandLine& cl, const std::string& flag) {
+  std::vector<bool> values;
+  for (const std::string& item : listOrEmpty(cl, flag)) {
+    if (item != "on" && item != "off")
+      throw UsageError("--" + flag + ": '" + item + "' (expected on or off)");
+    values.push_back(item == "on");
+  }
+  return values;
+}
+
 std::string requiredString(const CommandLine& cl, const std::string& flag) {
   const auto v = stringFlag(cl, flag);
   if (!v) throw UsageError(cl.command + " needs --" + flag);
@@ -243,18 +254,14 @@ ex::SweepGrid gridFrom(const CommandLine& cl) {
     const ex::BaselineArms arms = named(a, "baseline-arms", ex::baselineArmsFromString);
     cell([arms](ex::PolicyOverrides& o) { o.baseline_arms = arms; });
   }
-  for (const std::string& e : listOrEmpty(cl, "exec-check")) {
-    if (e != "on" && e != "off") throw UsageError("--exec-check: '" + e + "' (expected on or off)");
-    cell([on = e == "on"](ex::PolicyOverrides& o) { o.exec_check = on; });
-  }
+  for (const bool on : onOffList(cl, "exec-check"))
+    cell([on](ex::PolicyOverrides& o) { o.exec_check = on; });
   for (const std::string& c : listOrEmpty(cl, "grasp-choices")) {
     const core::GraspChoice choice = named(c, "grasp-choices", ex::graspChoiceFromString);
     cell([choice](ex::PolicyOverrides& o) { o.grasp_choice = choice; });
   }
-  for (const std::string& e : listOrEmpty(cl, "table-check")) {
-    if (e != "on" && e != "off") throw UsageError("--table-check: '" + e + "' (expected on or off)");
-    cell([on = e == "on"](ex::PolicyOverrides& o) { o.table_check = on; });
-  }
+  for (const bool on : onOffList(cl, "table-check"))
+    cell([on](ex::PolicyOverrides& o) { o.table_check = on; });
   if (std::string e = grid.validate(); !e.empty()) throw UsageError(e);
   return grid;
 }

@@ -85,6 +85,8 @@ TEST_F(SweepCommandTest, BadArgumentsExitWith2AndNameTheArgument) {
       {{"run", "--db", d, "--episodes"}, "--episodes needs a value"},
       {{"run", "--db", d, "--episodes", "3", "--quality"}, "--quality needs a value"},
       {{"run", "--db", d, "--episodes", "3", "--quality", "0.7", "--quality", "x"}, "--quality: 'x' is not a number"},
+      {{"run", "--db", d, "--episodes", "3", "--exec-check", "on,yes"}, "--exec-check: 'yes' (expected on or off)"},
+      {{"run", "--db", d, "--episodes", "3", "--table-check", "1"}, "--table-check: '1' (expected on or off)"},
       {{"report", "--db", d}, "needs --out"},
       {{"status", "--db", d, "--episodes", "3"}, "unknown option --episodes"},
       {{"status"}, "needs --db"},
