@@ -7,6 +7,7 @@
 #include "apm/server/request_json.hpp"
 #include "api_shared.hpp"
 #include "defaults_routes.hpp"
+#include "embedded_schemas.hpp"
 #include "episode_routes.hpp"
 #include "render_routes.hpp"
 #include "scene_preview_routes.hpp"
@@ -41,6 +42,86 @@ nlohmann::json sceneSchema() {
                               "target_index, target_rough_box, robot_start"}}}}}};
 }
 
+nlohmann::json healthSchema() {
+  return {{"type", "object"},
+          {"required", {"status", "version", "commit", "uptime_s"}},
+          {"properties",
+           {{"status", {{"type", "string"}, {"enum", {"ok"}}}},
+            {"version", {{"type", "string"}}},
+            {"commit", {{"type", "string"}}},
+            {"uptime_s", {{"type", "number"}}},
+            {"database",
+             {{"type", "object"},
+              {"description", "the server's database file and how many writes failed"},
+              {"properties",
+               {{"path", {{"type", "string"}}}, {"write_errors", {{"type", "integer"}}}}}}}}}};
+}
+
+nlohmann::json countSchema() { return {{"type", "integer"}, {"minimum", 0}}; }
+
+// The answers built around the shared views (schema/, embedded by sharedSchemaComponents()).
+void addViewSchemas(nlohmann::json& schemas) {
+  schemas["EpisodeWithSnapshot"] = {
+      {"allOf", {schemaRef("EpisodeView"), {{"required", {"last_snapshot"}}}}}};
+  schemas["EpisodeList"] = {
+      {"type", "object"},
+      {"additionalProperties", false},
+      {"required", {"total", "offset", "episodes"}},
+      {"properties",
+       {{"total", countSchema()},
+        {"offset", countSchema()},
+        {"episodes", {{"type", "array"}, {"items", schemaRef("EpisodeView")}}}}}};
+  schemas["SweepView"] = {{"$ref", "#/components/schemas/WsServerMessage/$defs/sweep_view"}};
+  schemas["SweepList"] = {
+      {"type", "object"},
+      {"additionalProperties", false},
+      {"required", {"sweeps"}},
+      {"properties", {{"sweeps", {{"type", "array"}, {"items", schemaRef("SweepView")}}}}}};
+  const nlohmann::json rate{{"type", "object"},
+                            {"description", "a rate with its 95% interval"}};
+  schemas["SweepResults"] = {
+      {"type", "object"},
+      {"required", {"episodes", "planned", "cells"}},
+      {"properties",
+       {{"episodes", {{"type", "integer"}, {"minimum", 0}, {"description", "episodes stored"}}},
+        {"planned", countSchema()},
+        {"cells",
+         {{"type", "array"},
+          {"items",
+           {{"type", "object"},
+            {"required", {"scene_kind", "cell", "policy", "n", "success", "abort", "grasp_failure",
+                          "outcomes"}},
+            {"properties",
+             {{"scene_kind", schemaRef("EpisodeView/$defs/scene_kind")},
+              {"cell", {{"type", "string"}}},
+              {"policy", {{"type", "string"}}},
+              {"n", countSchema()},
+              {"success", rate},
+              {"abort", rate},
+              {"grasp_failure", rate},
+              {"outcomes", {{"type", "object"}, {"additionalProperties", countSchema()}}}}}}}}}}}};
+  schemas["StopAll"] = {{"type", "object"},
+                        {"additionalProperties", false},
+                        {"required", {"stopped", "sweeps_stopped"}},
+                        {"properties",
+                         {{"stopped", countSchema()}, {"sweeps_stopped", countSchema()}}}};
+}
+
+nlohmann::json componentSchemas() {
+  nlohmann::json schemas = sharedSchemaComponents();
+  schemas["Error"] = errorSchema();
+  schemas["Scene"] = sceneSchema();
+  schemas["Health"] = healthSchema();
+  addViewSchemas(schemas);
+  return schemas;
+}
+
+// The two documents' own answers: enough to tell them apart, their full schemas being the specs'.
+nlohmann::json documentResponseDoc(const char* description, const char* version_field) {
+  return jsonSchemaResponseDoc(description, {{"type", "object"},
+                                             {"required", {version_field, "info"}},
+                                             {"properties", {{version_field, {{"type", "string"}}}}}});
+}
 
 // What the server answers before any route is reached (http_session.hpp, site_policy.hpp):
 // documented on every operation, without replacing a route's own description of a status.
@@ -58,7 +139,10 @@ void addServerWideResponses(nlohmann::json& paths) {
                     "encoded separator (%2F, %5C) or bytes that are not UTF-8");
       if (!open) add(r, "401", "a token is set and the request lacks it");
       if (method != "get") add(r, "403", "a state change from a foreign Origin");
-      if (op.contains("requestBody")) add(r, "415", "the body is not sent as application/json");
+      if (op.contains("requestBody")) {
+        add(r, "413", "the body is larger than 1 MiB");
+        add(r, "415", "the body is not sent as application/json");
+      }
       add(r, "421", "the Host is not this server's (--allowed-hosts names others)");
       add(r, "503", "the server has as many connections open as it takes; try again");
     }
@@ -73,7 +157,10 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
       {"responses", {{"200", jsonResponseDoc("the server is up", "#/components/schemas/Health")}}}};
   paths["/api/openapi.json"]["get"] = {
       {"summary", "This document"},
-      {"responses", {{"200", {{"description", "the OpenAPI 3 document"}}}}}};
+      {"responses", {{"200", documentResponseDoc("the OpenAPI 3.1 document", "openapi")}}}};
+  paths["/api/asyncapi.json"]["get"] = {
+      {"summary", "The WebSocket /ws: what a client sends and every message the server pushes"},
+      {"responses", {{"200", documentResponseDoc("the AsyncAPI 2.6 document", "asyncapi")}}}};
   paths["/api/scenes"]["post"] = {
       {"summary", "Generate a scene of the internal simulator from its kind and seed"},
       {"security", nlohmann::json::array({{{"bearer", nlohmann::json::array()}}})},
@@ -110,10 +197,10 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
       {"summary", "Halt every active episode and every queued or running sweep at once"},
       {"security", nlohmann::json::array({{{"bearer", nlohmann::json::array()}}})},
       {"responses",
-       {{"200", {{"description", "{stopped: episodes halted, sweeps_stopped: sweeps halted}"}}},
+       {{"200", jsonResponseDoc("how many episodes and sweeps were halted", "#/components/schemas/StopAll")},
         {"401", errorResponseDoc("a token is set and the request lacks it")}}}};
   addServerWideResponses(paths);
-  return {{"openapi", "3.0.3"},
+  return {{"openapi", "3.1.0"},
           {"info",
            {{"title", "actpermoma planning server"},
             {"version", info.version},
@@ -123,32 +210,16 @@ nlohmann::json openApiDocument(const ApiInfo& info) {
              "this server in its Host (421 otherwise); a state change or a WebSocket from a "
              "browser must come from the server's own Origin or a trusted one (403); a body is "
              "sent as application/json (415). With a token every route but /api/health needs it: "
-             "'Authorization: Bearer <token>', or ?access_token=<token> on a GET. Live state over "
-             "the WebSocket /ws (with a token: the Authorization header or ?access_token=): send "
-             "{\"op\": \"subscribe\", \"topic\": \"episode:<id>\" | \"episodes\" | \"sweep:<id>\"}; "
-             "the server pushes {\"type\": \"step\", \"episode\", \"index\", \"snapshot\"} (the "
-             "episode log's schema), {\"type\": \"episode\", \"event\", \"view\"}, {\"type\": "
-             "\"sweep\", \"view\"} and {\"type\": \"dropped\", \"count\"} when a slow client lost "
-             "messages (latest wins)."}}},
+             "'Authorization: Bearer <token>', or ?access_token=<token> on a GET. The episode "
+             "view, the step snapshot and the WebSocket messages are the repository's schema/ "
+             "files (components EpisodeView, StepSnapshot, WsServerMessage). Live state over the "
+             "WebSocket /ws, described by the AsyncAPI document GET /api/asyncapi.json: subscribe "
+             "to episode:<id>, episodes, sweep:<id> or render:<id>:<view>; the server pushes "
+             "steps, episode events, sweep progress and rendered frames."}}},
+          {"x-asyncapi", "/api/asyncapi.json"},
           {"paths", paths},
           {"components",
-           {{"schemas",
-             {{"Error", errorSchema()},
-              {"Scene", sceneSchema()},
-              {"Health",
-               {{"type", "object"},
-                {"required", {"status", "version", "commit", "uptime_s"}},
-                {"properties",
-                 {{"status", {{"type", "string"}, {"enum", {"ok"}}}},
-                  {"version", {{"type", "string"}}},
-                  {"commit", {{"type", "string"}}},
-                  {"uptime_s", {{"type", "number"}}},
-                  {"database",
-                   {{"type", "object"},
-                    {"description", "the server's database file and how many writes failed"},
-                    {"properties",
-                     {{"path", {{"type", "string"}}},
-                      {"write_errors", {{"type", "integer"}}}}}}}}}}}}},
+           {{"schemas", componentSchemas()},
             {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
 }
 
@@ -171,6 +242,10 @@ std::shared_ptr<Router> makeApiRouter(const ApiContext& context) {
   const std::string document = openApiDocument(info).dump(1);
   router->add("GET", "/api/openapi.json", [document](const Request&) {
     return Response{200, "application/json", document};
+  });
+  const std::string async_document = asyncApiDocument(info).dump(1);
+  router->add("GET", "/api/asyncapi.json", [async_document](const Request&) {
+    return Response{200, "application/json", async_document};
   });
   const std::shared_ptr<SceneRegistry> scenes = context.scenes;
   router->add(

@@ -1,6 +1,6 @@
 #pragma once
 // What the route files share: the seed range, the JSON reply, and the OpenAPI fragments every
-// path repeats (an error response, a JSON response by schema, the {id} path parameter).
+// path repeats (an error response, a JSON or PNG response by schema, the {id} path parameter).
 #include <cstdint>
 #include <exception>
 #include <string>
@@ -45,6 +45,22 @@ inline Response jsonReply(int status, const nlohmann::json& body) {
 inline nlohmann::json jsonResponseDoc(const std::string& description, const std::string& schema_ref) {
   return {{"description", description},
           {"content", {{"application/json", {{"schema", {{"$ref", schema_ref}}}}}}}};
+}
+
+// A component of the document: {"$ref": "#/components/schemas/<name>"}.
+inline nlohmann::json schemaRef(const std::string& name) {
+  return {{"$ref", "#/components/schemas/" + name}};
+}
+
+// A JSON answer by its schema, given inline.
+inline nlohmann::json jsonSchemaResponseDoc(const std::string& description, const nlohmann::json& schema) {
+  return {{"description", description}, {"content", {{"application/json", {{"schema", schema}}}}}};
+}
+
+// A PNG answer.
+inline nlohmann::json pngResponseDoc(const std::string& description) {
+  return {{"description", description},
+          {"content", {{"image/png", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};
 }
 
 inline nlohmann::json errorResponseDoc(const std::string& description) {

@@ -265,11 +265,8 @@ nlohmann::json listParametersDoc() {
 }  // namespace
 
 void documentEpisodeRoutes(nlohmann::json& paths) {
-  const nlohmann::json episode{{"description", "the episode: id, status (queued, running, paused, "
-                                               "finished, stopped, error), manual, labels (policy, "
-                                               "criterion, preset, scene, seed), steps, result "
-                                               "(the episode record: its spec has the preset), "
-                                               "last_snapshot"}};
+  // schema/episode_view.schema.json, embedded in the document's components.
+  const nlohmann::json episode = jsonResponseDoc("the episode", "#/components/schemas/EpisodeView");
   const nlohmann::json id_param = idPathParameterDoc();
   const nlohmann::json bearer = nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
   paths["/api/episodes"]["post"] = {
@@ -292,30 +289,49 @@ void documentEpisodeRoutes(nlohmann::json& paths) {
   paths["/api/episodes"]["get"] = {
       {"summary", "Episodes, newest first, filtered by status, policy, scene kind and outcome, paged"},
       {"parameters", listParametersDoc()},
-      {"responses", {{"200", {{"description", "{total, offset, episodes}"}}}, {"400", errorResponseDoc("bad query")}, {"422", errorResponseDoc("offset or limit out of range")}}}};
+      {"responses",
+       {{"200", jsonResponseDoc("one page of episodes (without their last snapshots) and how many "
+                                "match", "#/components/schemas/EpisodeList")},
+        {"400", errorResponseDoc("offset or limit not an integer")},
+        {"422", errorResponseDoc("offset or limit out of range")}}}};
   paths["/api/episodes/{id}"]["get"] = {
       {"summary", "One episode with its last snapshot"},
       {"parameters", id_param},
-      {"responses", {{"200", episode}, {"404", errorResponseDoc("no such episode")}}}};
+      {"responses",
+       {{"200", jsonResponseDoc("the episode with its last snapshot (null before the first step)",
+                                "#/components/schemas/EpisodeWithSnapshot")},
+        {"404", errorResponseDoc("no such episode")}}}};
   paths["/api/episodes/{id}"]["delete"] = {
       {"summary", "Forget an ended episode"},
       {"security", bearer},
       {"parameters", id_param},
-      {"responses", {{"204", {{"description", "forgotten"}}}, {"404", errorResponseDoc("no such episode")}, {"409", errorResponseDoc("still active")}}}};
+      {"responses",
+       {{"204", {{"description", "forgotten; no body"}}},
+        {"404", errorResponseDoc("no such episode")},
+        {"409", errorResponseDoc("still active")}}}};
   paths["/api/episodes/{id}/steps"]["get"] = {
       {"summary", "Every step's snapshot so far (the episode log's schema)"},
       {"parameters", id_param},
-      {"responses", {{"200", {{"description", "array of snapshots"}}}, {"404", errorResponseDoc("no such episode")}}}};
+      {"responses",
+       {{"200", jsonSchemaResponseDoc("the snapshots, in step order",
+                                      {{"type", "array"}, {"items", schemaRef("StepSnapshot")}})},
+        {"404", errorResponseDoc("no such episode")}}}};
   paths["/api/episodes/{id}/step"]["post"] = {
       {"summary", "One planning step of a manual episode"},
       {"security", bearer},
       {"parameters", id_param},
-      {"responses", {{"200", episode}, {"404", errorResponseDoc("no such episode")}, {"409", errorResponseDoc("not manual, ended, or stepping")}}}};
+      {"responses",
+       {{"200", episode},
+        {"404", errorResponseDoc("no such episode")},
+        {"409", errorResponseDoc("not manual, ended, or stepping")}}}};
   paths["/api/episodes/{id}/stop"]["post"] = {
       {"summary", "Halt an episode (the robot stops; the episode ends before its next command)"},
       {"security", bearer},
       {"parameters", id_param},
-      {"responses", {{"200", episode}, {"404", errorResponseDoc("no such episode")}, {"409", errorResponseDoc("already ended")}}}};
+      {"responses",
+       {{"200", episode},
+        {"404", errorResponseDoc("no such episode")},
+        {"409", errorResponseDoc("already ended")}}}};
 }
 
 }  // namespace apm::server

@@ -102,9 +102,7 @@ void documentSurfaceRoute(nlohmann::json& paths) {
                       "nothing of the target is observed)."},
       {"parameters", parameters},
       {"responses",
-       {{"200",
-         {{"description", "the surface"},
-          {"content", {{"application/json", {{"schema", surface}}}}}}},
+       {{"200", jsonSchemaResponseDoc("the surface", surface)},
         {"400", errorResponseDoc("step not an integer")},
         {"404", errorResponseDoc("no such episode")},
         {"409", errorResponseDoc("the episode has no step yet")},
@@ -167,13 +165,12 @@ void documentRenderRoutes(nlohmann::json& paths) {
       {"summary", "An offscreen render of one step of an episode (PNG)"},
       {"parameters", parameters},
       {"responses",
-       {{"200",
-         {{"description", "the picture"},
-          {"content", {{"image/png", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
+       {{"200", pngResponseDoc("the picture")},
         {"400", errorResponseDoc("w, h or step not an integer")},
         {"404", errorResponseDoc("no such episode")},
         {"409", errorResponseDoc("the episode has no step yet")},
         {"422", errorResponseDoc("unknown view, size out of range or step past the last")},
+        {"501", errorResponseDoc("this server has no renderer")},
         {"503", errorResponseDoc("the renderer is busy (too many renders waiting)")}}}};
   documentSurfaceRoute(paths);
 }

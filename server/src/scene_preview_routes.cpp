@@ -148,15 +148,16 @@ nlohmann::json geometryDoc() {
           {"properties", p}};
 }
 
+// OpenAPI 3.1 schemas are JSON Schema 2020-12: a field that may be null lists "null" as a type.
 nlohmann::json pickDoc() {
   nlohmann::json p;
-  p["object_index"] = {{"type", "integer"}, {"nullable", true}, {"description", "into scene.objects; null "
-                                                                               "when the pixel shows no object"}};
-  p["id"] = {{"type", "string"}, {"nullable", true}};
-  p["point_m"] = {{"type", "array"}, {"items", {{"type", "number"}}}, {"nullable", true},
+  p["object_index"] = {{"type", {"integer", "null"}}, {"description", "into scene.objects; null "
+                                                                     "when the pixel shows no object"}};
+  p["id"] = {{"type", {"string", "null"}}};
+  p["point_m"] = {{"type", {"array", "null"}}, {"items", {{"type", "number"}}},
                   {"description", "the nearest surface along the pixel's ray; null: nothing (sky)"}};
   p["is_target"] = {{"type", "boolean"}};
-  p["surface"] = {{"type", "string"}, {"nullable", true},
+  p["surface"] = {{"type", {"string", "null"}},
                   {"enum", {"object", "table", "obstacle", "floor", nullptr}}};
   return {{"type", "object"},
           {"required", {"object_index", "id", "point_m", "is_target", "surface"}},
@@ -176,10 +177,6 @@ nlohmann::json sizeParametersDoc() {
   parameters.push_back(sizeParameterDoc("w", "picture width in pixels", L::kMinWidth, L::kMaxWidth, L::kDefaultWidth));
   parameters.push_back(sizeParameterDoc("h", "picture height in pixels", L::kMinHeight, L::kMaxHeight, L::kDefaultHeight));
   return parameters;
-}
-
-nlohmann::json jsonSchemaResponse(const std::string& description, const nlohmann::json& schema) {
-  return {{"description", description}, {"content", {{"application/json", {{"schema", schema}}}}}};
 }
 
 }  // namespace
@@ -215,7 +212,7 @@ void documentScenePreviewRoutes(nlohmann::json& paths) {
                   "an episode's first view"},
       {"parameters", idPathParameterDoc()},
       {"responses",
-       {{"200", jsonSchemaResponse("the geometry", geometryDoc())},
+       {{"200", jsonSchemaResponseDoc("the geometry", geometryDoc())},
         {"404", errorResponseDoc("no scene with that id")},
         {"422", errorResponseDoc("the scene cannot be read")},
         {"501", none},
@@ -235,9 +232,7 @@ void documentScenePreviewRoutes(nlohmann::json& paths) {
                   "the camera's field of view at any w x h"},
       {"parameters", camera_parameters},
       {"responses",
-       {{"200",
-         {{"description", "the picture"},
-          {"content", {{"image/png", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
+       {{"200", pngResponseDoc("the picture")},
         {"400", errorResponseDoc("w or h not an integer")},
         {"404", errorResponseDoc("no scene with that id")},
         {"422", errorResponseDoc("unknown image or size out of range")},
@@ -255,7 +250,7 @@ void documentScenePreviewRoutes(nlohmann::json& paths) {
                   "table, obstacle or floor along its ray"},
       {"parameters", pick_parameters},
       {"responses",
-       {{"200", jsonSchemaResponse("the surface hit", pickDoc())},
+       {{"200", jsonSchemaResponseDoc("the surface hit", pickDoc())},
         {"400", errorResponseDoc("u or v missing, or u, v, w, h not an integer")},
         {"404", errorResponseDoc("no scene with that id")},
         {"422", errorResponseDoc("u, v, w or h out of range, or the scene cannot be read")},

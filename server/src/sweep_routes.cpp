@@ -83,14 +83,23 @@ nlohmann::json sweepBodyDoc() {
   return {{"type", "object"}, {"required", {"episodes"}}, {"additionalProperties", false}, {"properties", p}};
 }
 
+// json: the cells' rates with their intervals; csv, episodes.csv: a table; md: the paper's tables.
+nlohmann::json resultsResponseDoc() {
+  const nlohmann::json text{{"schema", {{"type", "string"}}}};
+  return {{"description", "the results in the asked format"},
+          {"content",
+           {{"application/json", {{"schema", {{"$ref", "#/components/schemas/SweepResults"}}}}},
+            {"text/csv", text},
+            {"text/markdown", text}}}};
+}
+
 }  // namespace
 
 void documentSweepRoutes(nlohmann::json& paths) {
-  const nlohmann::json sweep{
-      {"description", "the sweep: id, status (queued, running, finished, stopped, error), spec "
-                      "(every default filled in, planned episode count, cells), progress "
-                      "(planned, skipped, done, failed, completed, fraction, rate_per_min, eta_s, "
-                      "elapsed_s)"}};
+  // The view schema/ws_messages.schema.json gives the WebSocket's sweep messages.
+  const nlohmann::json sweep = jsonResponseDoc("the sweep: its spec with every default filled "
+                                               "in, its progress (rate, ETA)",
+                                               "#/components/schemas/SweepView");
   const nlohmann::json bearer = nlohmann::json::array({{{"bearer", nlohmann::json::array()}}});
   const nlohmann::json none = errorResponseDoc("this server runs no sweeps");
   paths["/api/sweeps"]["post"] = {
@@ -107,7 +116,9 @@ void documentSweepRoutes(nlohmann::json& paths) {
         {"429", errorResponseDoc("too many sweeps queued")},
         {"501", none}}}};
   paths["/api/sweeps"]["get"] = {{"summary", "Every sweep, newest first"},
-                                 {"responses", {{"200", {{"description", "{sweeps: [...]}"}}}, {"501", none}}}};
+                                 {"responses",
+                                  {{"200", jsonResponseDoc("the sweeps", "#/components/schemas/SweepList")},
+                                   {"501", none}}}};
   paths["/api/sweeps/{id}"]["get"] = {
       {"summary", "A sweep's status and progress (rate, ETA)"},
       {"parameters", idPathParameterDoc()},
@@ -121,7 +132,7 @@ void documentSweepRoutes(nlohmann::json& paths) {
                   "per cell (csv), one per episode (episodes.csv), or the paper's tables (md)"},
       {"parameters", params},
       {"responses",
-       {{"200", {{"description", "the results in the asked format"}}},
+       {{"200", resultsResponseDoc()},
         {"404", errorResponseDoc("no such sweep")},
         {"422", errorResponseDoc("unknown format")},
         {"501", none}}}};

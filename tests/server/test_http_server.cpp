@@ -214,7 +214,7 @@ TEST(HttpServer, WithoutAWebFolderTheIndexLinksTheApiDocument) {
   EXPECT_NE(r.body.find("/api/openapi.json"), std::string::npos);
   const auto doc = request(s.port(), "GET", "/api/openapi.json");
   EXPECT_EQ(doc.status, 200);
-  EXPECT_EQ(nlohmann::json::parse(doc.body)["openapi"], "3.0.3");
+  EXPECT_EQ(nlohmann::json::parse(doc.body)["openapi"], "3.1.0");
 }
 
 TEST(HttpServer, WithATokenEveryRouteButHealthNeedsIt) {
@@ -297,6 +297,46 @@ TEST(ApiDocument, ListsExactlyTheRoutesTheRouterServes) {
   std::set<std::pair<std::string, std::string>> served;
   for (const auto& route : router->routes()) served.insert(route);
   EXPECT_EQ(documented, served);
+}
+
+// A client written from the document alone needs every answer's schema: JSON (errors the Error
+// schema), a PNG's media type, or no body (204); the shared views come from schema/.
+TEST(ApiDocument, EveryAnswerOfEveryOperationHasItsSchema) {
+  const nlohmann::json doc = openApiDocument(test::testContext().info);
+  EXPECT_EQ(doc["openapi"], "3.1.0");
+  for (const auto& [path, methods] : doc["paths"].items())
+    for (const auto& [method, op] : methods.items()) {
+      EXPECT_TRUE(op["responses"].contains("200") || op["responses"].contains("201") ||
+                  op["responses"].contains("204")) << method << " " << path;
+      for (const auto& [status, response] : op["responses"].items()) {
+        if (status == "204") continue;
+        ASSERT_TRUE(response.contains("content")) << method << " " << path << " " << status;
+        for (const auto& [type, media] : response["content"].items())
+          EXPECT_TRUE(media.contains("schema")) << method << " " << path << " " << status << " " << type;
+        if (status[0] != '2') {
+          EXPECT_EQ(response["content"]["application/json"]["schema"]["$ref"], "#/components/schemas/Error")
+              << method << " " << path << " " << status;
+        }
+      }
+    }
+  const auto& schemas = doc["components"]["schemas"];
+  for (const char* shared : {"EpisodeView", "StepSnapshot", "WsServerMessage"})
+    EXPECT_TRUE(schemas.contains(shared)) << shared;
+  EXPECT_EQ(schemas["EpisodeView"]["properties"]["last_snapshot"]["oneOf"][1]["$ref"],
+            "#/components/schemas/StepSnapshot");
+  EXPECT_FALSE(schemas["StepSnapshot"].contains("$id"));
+}
+
+TEST(AsyncApiDocument, DescribesEveryServerMessageWithTheSharedPayloads) {
+  const nlohmann::json doc = asyncApiDocument(test::testContext().info);
+  EXPECT_EQ(doc["asyncapi"], "2.6.0");
+  const auto& messages = doc["components"]["messages"];
+  for (const char* type : {"step", "episode", "subscription", "pong", "error", "dropped", "sweep"})
+    EXPECT_EQ(messages[type]["payload"]["$ref"],
+              std::string("#/components/schemas/WsServerMessage/$defs/") + type) << type;
+  EXPECT_EQ(messages["render"]["payload"]["format"], "binary");
+  EXPECT_EQ(doc["components"]["schemas"]["WsServerMessage"]["$defs"]["step"]["properties"]["snapshot"]["$ref"],
+            "#/components/schemas/StepSnapshot");
 }
 
 TEST(ServerConfigJson, ReadsFieldsAndNamesTheBadOne) {

@@ -1,6 +1,7 @@
 #pragma once
-// The REST API's routes and its OpenAPI 3 document. The document is written beside the routes
-// and a test checks that the two list the same (method, path) pairs.
+// The REST API's routes, its OpenAPI 3.1 document and the WebSocket's AsyncAPI document. The
+// OpenAPI document is written beside the routes and a test checks that the two list the same
+// (method, path) pairs.
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -35,5 +36,9 @@ struct ApiContext {
 [[nodiscard]] std::shared_ptr<Router> makeApiRouter(const ApiContext& context);
 
 [[nodiscard]] nlohmann::json openApiDocument(const ApiInfo& info);
+
+// The WebSocket /ws as an AsyncAPI 2.6.0 document (GET /api/asyncapi.json): the client's ops,
+// every message the server pushes (payloads from schema/ws_messages.schema.json), render frames.
+[[nodiscard]] nlohmann::json asyncApiDocument(const ApiInfo& info);
 
 }  // namespace apm::server
