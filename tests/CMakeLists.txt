@@ -62,7 +62,7 @@ endif()
 if(TARGET apm_server)
   find_package(Boost 1.74 REQUIRED COMPONENTS system)
   find_package(SQLite3 REQUIRED)
-  apm_test_suite(server server apm_server Boost::system SQLite::SQLite3)
+  apm_test_suite(server server LABEL server apm_server Boost::system SQLite::SQLite3)
   # The bounded load-and-fault run on loopback (ctest -L reliability); it prints the figures
   # README's Reliability section quotes.
   apm_test_suite(reliability reliability LABEL reliability apm_server Boost::system SQLite::SQLite3)
@@ -80,4 +80,16 @@ if(APM_PYTHON3)
   add_test(NAME vgn_tables COMMAND ${APM_PYTHON3} -m unittest -v test_vgn_tables
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/vgn)
   set_tests_properties(vgn_tables PROPERTIES TIMEOUT 300 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+endif()
+
+# The API contract (tests/api_contract): the served OpenAPI and AsyncAPI documents against the
+# official specs' schemas, and every operation's real answers and a real WebSocket session's
+# messages against the documents, with jsonschema (Debian's python3-jsonschema).
+if(APM_PYTHON3 AND TARGET actpermoma-server AND TARGET apm_reachability_build)
+  add_test(NAME python_api_contract
+           COMMAND ${APM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/api_contract/test_api_contract.py
+                   --server $<TARGET_FILE:actpermoma-server>
+                   --reachability-build $<TARGET_FILE:apm_reachability_build>)
+  set_tests_properties(python_api_contract PROPERTIES LABELS server TIMEOUT 900
+                       ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 endif()
