@@ -325,6 +325,14 @@ class ApiContractTest(unittest.TestCase):
             self.assertIn(kind, seen)
 
 
+def wait_until_ended(c, target):
+    for _ in range(600):
+        _, view = c.call("GET", "/api/episodes/{id}", target, expect=200)
+        if view and view["status"] not in ("queued", "running", "paused"):
+            return
+        time.sleep(0.1)
+
+
 def exercise_every_operation(c, test):
     """Every operation of the document, on its success and error paths, in an order that gives
     each one the state it needs (a scene, a stepped manual episode, a sweep)."""
@@ -409,9 +417,8 @@ def exercise_every_operation(c, test):
     c.call("POST", stop, "/api/episodes/episode-1/stop", expect=200)
     c.call("POST", stop, "/api/episodes/episode-x/stop", expect=404)
     c.call("POST", stop, "/api/episodes/episode-1/stop", headers=foreign, expect=403)
-    test.recorder.wait_for(is_text_of_type("episode"))
     test.recorder.wait_for(lambda op, p: op == 2, seconds=60)  # the render topic's frame
-    time.sleep(1)  # the stop lands before its next step
+    wait_until_ended(c, "/api/episodes/episode-1")
     c.call("POST", stop, "/api/episodes/episode-1/stop", expect=409)  # ended
     c.call("POST", step, "/api/episodes/episode-1/step", expect=409)
     c.call("DELETE", one, "/api/episodes/episode-1", expect=204)
