@@ -211,7 +211,8 @@ TEST(FieldReader, NonFiniteNumbersAreRejected) {
            {R"({"a": [{"x": 1}, {"y": NaN}]})", "a[1].y"},
            {R"({"a": 1, "b": Infinity})", "b"},
            {R"([1e400])", "[0]"}}) {
-    const Fault f = faultOf([&text] { (void)apm::json::parse(text, "c"); });
+    const std::string& input = text;  // clang 14 cannot capture a structured binding
+    const Fault f = faultOf([&input] { (void)apm::json::parse(input, "c"); });
     EXPECT_EQ(f.kind, ErrorKind::Malformed) << text;
     EXPECT_EQ(f.field, path) << text;
     EXPECT_EQ(f.what.rfind("c: " + path + ": invalid JSON: ", 0), 0u) << f.what;

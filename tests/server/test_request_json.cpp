@@ -53,7 +53,8 @@ TEST(RequestJson, ANumberTooLargeOrNaNNamesItsField) {
            {R"({"kind": "simple", "seed": NaN})", "seed"},
            {R"({"scene": {"kind": "simple", "seed": -1e999}})", "scene.seed"},
            {R"({"target": {"point_m": [0, Infinity, 0]}})", "target.point_m[1]"}}) {
-    const Answer a = answerOf([&] { (void)parseBodyObject(body, {"kind", "seed", "scene", "target"}); });
+    const std::string& text = body;  // clang 14 cannot capture a structured binding
+    const Answer a = answerOf([&text] { (void)parseBodyObject(text, {"kind", "seed", "scene", "target"}); });
     EXPECT_EQ(a.status, 400) << body;
     EXPECT_EQ(a.field, field) << body;
     EXPECT_EQ(a.message.rfind("request body: " + field + ": invalid JSON: ", 0), 0u) << a.message;
