@@ -1,14 +1,8 @@
 #include "http_session.hpp"
 
-#include <cctype>
-#include <iterator>
-#include <vector>
-
 #include <boost/beast/websocket.hpp>
 
-#include "apm/server/api_error.hpp"
-#include "apm/server/bearer_token.hpp"
-#include "apm/server/static_files.hpp"
+#include "apm/server/http_answer.hpp"
 #include "apm/server/utf8.hpp"
 #include "ws_session.hpp"
 
@@ -20,67 +14,16 @@ namespace http = beast::http;
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
 
-constexpr std::uint32_t kHeaderLimitBytes = 16 * 1024;
-constexpr const char* kWebSocketPath = "/ws";
 // After a final answer: how long, and how much, of what the client still sends is read and
 // dropped before the socket closes (closing with unread data would reset the connection, and
 // the client might lose the answer).
 constexpr auto kLinger = std::chrono::seconds(2);
 constexpr std::size_t kMaxDrainBytes = 1 << 20;
 
-Response refusal(int status, const std::string& code, const std::string& message) {
-  return {status, "application/json", errorBody(code, message)};
-}
-
-Response refusal(const ApiError& e) { return refusal(e.status(), e.code(), e.what()); }
-
-// Written without building JSON: nothing here can throw while another throw is being answered.
-Response internalError() {
-  return {500, "application/json",
-          R"({"error":{"code":"internal","message":"internal error while handling the request"}})"};
-}
-
 std::string_view sv(beast::string_view s) { return {s.data(), s.size()}; }
 
-bool isApi(const std::string& path) { return path == "/api" || path.rfind("/api/", 0) == 0; }
-
-// "application/json", with any parameters ("; charset=utf-8") and in any case.
-bool isJson(std::string_view content_type) {
-  std::string type(content_type.substr(0, content_type.find(';')));
-  while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) type.pop_back();
-  for (char& c : type) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return type == "application/json";
-}
-
-std::optional<std::string> singleHeader(const http::request_header<>& req, http::field name,
-                                        const char* spelled) {
-  const auto [first, last] = req.equal_range(name);
-  if (first == last) return std::nullopt;
-  if (std::next(first) != last)
-    throw ApiError(400, "bad_request", std::string("the request gives ") + spelled + " twice");
-  return std::string(first->value());
-}
-
-// The API's router, or a static file from the web folder (the built-in page without one).
-Response answer(const HttpContext& c, const http::request<http::string_body>& raw,
-                const RequestTarget& target) {
-  Request r;
-  r.method = std::string(raw.method_string());
-  r.path = target.path;
-  r.query = target.query;
-  r.body = raw.body();
-  if (const auto it = raw.find(http::field::authorization); it != raw.end())
-    r.authorization = std::string(it->value());
-  if (isApi(r.path)) return c.router.dispatch(std::move(r), c.config.token);
-  if (c.hub && r.path == kWebSocketPath)
-    return refusal(426, "upgrade_required", "/ws is a WebSocket endpoint: send an Upgrade request");
-  if (r.method != "GET" && r.method != "HEAD")
-    return refusal(405, "method_not_allowed", r.method + " is not allowed on static files");
-  if (c.config.web_dir.empty()) {
-    if (r.path == "/" || r.path == "/index.html") return builtinIndexPage();
-    return refusal(404, "not_found", "no file " + echoText(r.path));
-  }
-  return serveStatic(c.config.web_dir, r.path);
+HttpAnswerContext answerContext(const HttpContext& c) {
+  return {c.config, c.router, c.site, c.hub != nullptr};
 }
 
 }  // namespace
@@ -100,8 +43,7 @@ void HttpSession::run() {
 
 void HttpSession::readHeader() {
   parser_.emplace();
-  parser_->body_limit(context_.config.body_limit_bytes);
-  parser_->header_limit(kHeaderLimitBytes);
+  limitRequestParser(*parser_, context_.config.body_limit_bytes);
   request_start_ = Clock::now();
   reading_header_ = true;
   head_ = false;
@@ -129,34 +71,14 @@ void HttpSession::onHeader(beast::error_code ec) {
   if (ticket_) context_.watch.end(*ticket_);
   ticket_.reset();
   if (ec) return readFailed(ec);
+  head_ = parser_->get().method() == http::verb::head;
+  if (auto refused = refuseRequestHead(answerContext(context_), *parser_, target_))
+    return finish(*refused);
   try {
-    checkHead();
     if (beast::websocket::is_upgrade(parser_->get())) return upgrade();
     readBody();
-  } catch (const ApiError& e) {
-    finish(refusal(e));
   } catch (const std::exception&) {
     finish(internalError());
-  }
-}
-
-// Refuses (ApiError) before any body is read: a foreign Host or Origin, a target no route or
-// file can mean, a body that is not JSON.
-void HttpSession::checkHead() {
-  const auto& req = parser_->get();
-  head_ = req.method() == http::verb::head;
-  std::vector<std::string_view> hosts;
-  for (auto [it, end] = req.equal_range(http::field::host); it != end; ++it) hosts.push_back(sv(it->value()));
-  const std::string host = context_.site.checkHost(hosts);
-  target_ = parseRequestTarget(sv(req.target()));
-  context_.site.checkOrigin(sv(req.method_string()), beast::websocket::is_upgrade(req),
-                            singleHeader(req, http::field::origin, "Origin"), host);
-  const bool has_body = req.chunked() || parser_->content_length().value_or(0) > 0;
-  if (has_body && isApi(target_.path)) {
-    const auto type = singleHeader(req, http::field::content_type, "Content-Type");
-    if (!type || !isJson(*type))
-      throw ApiError(415, "unsupported_media_type",
-                     "a request body must be JSON, sent with 'Content-Type: application/json'");
   }
 }
 
@@ -172,29 +94,14 @@ void HttpSession::readBody() {
 void HttpSession::onBody(beast::error_code ec) {
   if (ec) return readFailed(ec);
   const bool keep_alive = parser_->get().keep_alive();
-  Response response;
-  try {
-    response = answer(context_, parser_->get(), target_);
-  } catch (...) {  // the router answers its handlers' throws; this is for everything else
-    response = internalError();
-  }
-  write(response, keep_alive);
+  write(answerRequest(answerContext(context_), parser_->get(), target_), keep_alive);
 }
 
 // Hands the connection to a WebSocket session, or refuses it with a JSON error.
 void HttpSession::upgrade() {
   const auto& req = parser_->get();
-  if (target_.path != kWebSocketPath || !context_.hub)
-    return finish(refusal(404, "not_found", "no WebSocket endpoint at " + echoText(target_.path)));
-  if (context_.closing) return finish(refusal(503, "shutting_down", "the server is shutting down"));
-  const std::string& token = context_.config.token;
-  const auto auth = req.find(http::field::authorization);
-  if (!token.empty() &&
-      !tokenPresented(token, auth == req.end() ? std::string_view() : sv(auth->value()), target_.query,
-                      /*query_allowed=*/true))
-    return finish(refusal(401, "unauthorized",
-                          "the WebSocket needs 'Authorization: Bearer <token>' or "
-                          "'?access_token=<token>'"));
+  if (auto refused = refuseUpgrade(answerContext(context_), req, target_, context_.closing))
+    return finish(*refused);
   const auto origin = req.find(http::field::origin);
   std::string why;
   auto ws_slot = context_.slots.webSocket(
@@ -207,39 +114,17 @@ void HttpSession::upgrade() {
 }
 
 void HttpSession::readFailed(beast::error_code ec) {
-  // Gone, or too slow (the header or read deadline: a slowloris client is simply dropped).
-  if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
-      ec == net::error::operation_aborted || ec == net::error::connection_reset ||
-      ec == net::error::eof)
-    return closeNow();
-  if (ec == http::error::body_limit)
-    return finish(refusal(413, "payload_too_large",
-                          "request body over " + std::to_string(context_.config.body_limit_bytes) +
-                              " bytes"));
-  if (ec == http::error::header_limit)
-    return finish(refusal(431, "headers_too_large", "request headers too large"));
-  finish(refusal(400, "bad_request", "malformed HTTP request: " + ec.message()));
+  const auto answer = answerReadFailure(ec, context_.config.body_limit_bytes);
+  if (!answer) return closeNow();
+  finish(*answer);
 }
 
 void HttpSession::write(const Response& response, bool keep_alive) {
-  const auto status = static_cast<http::status>(response.status);
-  const auto headers = [&](auto& res) {
-    res.set(http::field::server, "actpermoma");
-    res.set(http::field::content_type, response.content_type);
-    res.set(http::field::cache_control, "no-store");
-    res.keep_alive(keep_alive);
-  };
-  if (head_) {  // the headers a GET would get, no body
-    auto res = std::make_shared<http::response<http::empty_body>>(status, 11);
-    headers(*res);
-    res->content_length(response.body.size());
-    return send(std::move(res), keep_alive);
-  }
-  auto res = std::make_shared<http::response<http::string_body>>(status, 11);
-  headers(*res);
-  res->body() = response.body;
-  res->prepare_payload();
-  send(std::move(res), keep_alive);
+  auto full = httpResponse(response, keep_alive);
+  if (head_)  // the headers a GET would get (its Content-Length too), no body
+    return send(std::make_shared<http::response<http::empty_body>>(std::move(full.base())),
+                keep_alive);
+  send(std::make_shared<http::response<http::string_body>>(std::move(full)), keep_alive);
 }
 
 template <class Message>

@@ -1,7 +1,7 @@
 #pragma once
 // One HTTP connection (after Beast's advanced server): it reads a request's headers within the
 // header deadline, checks them before reading any body (Host, target, Origin, Content-Type:
-// site_policy.hpp, request_target.hpp), reads the body within the read deadline, answers, and
+// http_answer.hpp, which also answers), reads the body within the read deadline, answers, and
 // reads the next (one write in flight). A WebSocket upgrade on /ws becomes a WsSession. Every
 // refusal, and anything thrown while a request is handled, is that request's JSON answer; a
 // connection that gets a final answer is shut down gracefully (what the client still sends is
@@ -58,7 +58,6 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   void readHeader();
   void onHeader(boost::beast::error_code ec);
-  void checkHead();
   void readBody();
   void onBody(boost::beast::error_code ec);
   void upgrade();
