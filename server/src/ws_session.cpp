@@ -1,10 +1,6 @@
 #include "ws_session.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include "apm/json/json_error.hpp"
-#include "apm/json/parse.hpp"
-#include "apm/server/utf8.hpp"
+#include "apm/server/ws_client_message.hpp"
 
 namespace apm::server {
 namespace {
@@ -13,8 +9,6 @@ namespace beast = boost::beast;
 namespace http = beast::http;
 namespace websocket = beast::websocket;
 namespace net = boost::asio;
-
-constexpr std::size_t kEchoedBytes = 128;  // of an op or a topic
 
 }  // namespace
 
@@ -67,7 +61,7 @@ void WsSession::onRead(beast::error_code ec) {
   if (ec) return end();
   try {
     if (ws_.got_text())
-      handleText(beast::buffers_to_string(buffer_.data()));
+      handleClientMessage(*hub_, *this, beast::buffers_to_string(buffer_.data()));
     else
       replyError("binary messages are not accepted; send JSON text");
   } catch (const std::exception&) {
@@ -77,55 +71,8 @@ void WsSession::onRead(beast::error_code ec) {
   read();
 }
 
-void WsSession::handleText(const std::string& text) {
-  nlohmann::json message;
-  try {
-    message = apm::json::parse(text, "message");  // nesting-limited: outside input
-  } catch (const apm::json::JsonError& e) {
-    return replyError(e.what(), e.field() == "message" ? std::string() : e.field());
-  }
-  if (!message.is_object()) return replyError("a message must be a JSON object");
-  const auto op = message.find("op");
-  if (op == message.end() || !op->is_string())
-    return replyError("'op' must be a string: subscribe, unsubscribe or ping", "op");
-  if (*op == "ping") return reply(R"({"type":"pong"})");
-  if (*op != "subscribe" && *op != "unsubscribe")
-    return replyError("unknown op '" + echoText(op->get<std::string>(), kEchoedBytes) +
-                          "' (expected subscribe, unsubscribe or ping)",
-                      "op");
-  const auto topic_it = message.find("topic");
-  if (topic_it == message.end() || !topic_it->is_string())
-    return replyError("'topic' must be a string", "topic");
-  const std::string topic = topic_it->get<std::string>();
-  // A topic subscribed to is one of the hub's forms (ASCII): it goes back whole.
-  const auto confirm = [&](const char* type) {
-    reply(dumpJson({{"type", type}, {"topic", topic}}));
-  };
-  if (*op == "unsubscribe") {
-    if (!hub_->unsubscribe(*this, topic))
-      return replyError("not subscribed to '" + echoText(topic, kEchoedBytes) + "'", "topic");
-    return confirm("unsubscribed");
-  }
-  switch (hub_->subscribe(*this, topic)) {
-    case WsHub::SubscribeResult::Ok:
-      return confirm("subscribed");
-    case WsHub::SubscribeResult::BadTopic:
-      return replyError(WsHub::topicError(topic), "topic");
-    case WsHub::SubscribeResult::TooMany:
-      return replyError("at most " + std::to_string(hub_->config().max_subscriptions) +
-                            " subscriptions per connection",
-                        "topic");
-  }
-}
-
-void WsSession::reply(std::string text) {
-  deliver(WsMessage{std::make_shared<const std::string>(std::move(text)), false, false});
-}
-
-void WsSession::replyError(const std::string& message, const std::string& field) {
-  nlohmann::json e{{"type", "error"}, {"message", message}};
-  if (!field.empty()) e["field"] = field;
-  reply(dumpJson(e));
+void WsSession::replyError(const std::string& message) {
+  replyTo(*this, clientErrorMessage(message));
 }
 
 void WsSession::deliver(const WsMessage& message) noexcept {

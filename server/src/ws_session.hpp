@@ -4,8 +4,8 @@
 // for it, one write in flight, from its bounded send queue. A client that takes nothing while
 // its queue overflows for the hub's stall_timeout_ms is disconnected (it holds a slot and a
 // full queue, and reads nothing anyway). Everything on the socket happens on the connection's
-// strand; deliver() may be called from any thread. What the client sent is echoed sanitised and
-// cut between code points (utf8.hpp); a throw while handling a message is answered as an error
+// strand; deliver() may be called from any thread. Each text message is handled by
+// handleClientMessage (ws_client_message.hpp); a throw while handling one is answered as an error
 // message.
 #include <memory>
 #include <string>
@@ -45,9 +45,7 @@ class WsSession final : public WsSubscriber, public std::enable_shared_from_this
   void onAccept(boost::beast::error_code ec);
   void read();
   void onRead(boost::beast::error_code ec);
-  void handleText(const std::string& text);
-  void reply(std::string text);
-  void replyError(const std::string& message, const std::string& field = {});
+  void replyError(const std::string& message);
   void writeNext();
   void watchStall(std::uint64_t taken);
   void end();
