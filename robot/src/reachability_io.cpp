@@ -125,18 +125,24 @@ std::string saveReachabilityMap(const ReachabilityMap& map, const std::string& p
 
 ReachabilityLoadResult loadReachabilityMap(const std::string& path,
                                            const std::optional<ReachabilityGrids>& expected) {
-  ReachabilityLoadResult result;
-  auto fail = [&](const std::string& why) {
-    result.error = "reachability map \"" + path + "\": " + why;
-    return result;
-  };
   std::ifstream in(path, std::ios::binary);
-  if (!in) return fail("cannot open file");
+  if (!in) return {{}, "reachability map \"" + path + "\": cannot open file"};
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   in.seekg(0, std::ios::beg);
-  std::vector<char> bytes(size > 0 ? static_cast<std::size_t>(size) : 0);
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return fail("read failed");
+  std::string bytes(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    return {{}, "reachability map \"" + path + "\": read failed"};
+  return readReachabilityMap(bytes, path, expected);
+}
+
+ReachabilityLoadResult readReachabilityMap(std::string_view bytes, const std::string& source,
+                                           const std::optional<ReachabilityGrids>& expected) {
+  ReachabilityLoadResult result;
+  auto fail = [&](const std::string& why) {
+    result.error = "reachability map \"" + source + "\": " + why;
+    return result;
+  };
   if (bytes.size() < sizeof(kMagic) + 8 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
     return fail("not a reachability map (bad magic)");
   Reader r(bytes.data() + sizeof(kMagic), bytes.size() - sizeof(kMagic));

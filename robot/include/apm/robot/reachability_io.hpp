@@ -9,6 +9,7 @@
 // the grid matches the expected one: any mismatch is an error naming the cause, never a silent use.
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "apm/robot/reachability_map.hpp"
 
@@ -34,5 +35,9 @@ struct ReachabilityGrids {
 // expected: a file built on other grids is rejected as such; std::nullopt accepts any grid.
 ReachabilityLoadResult loadReachabilityMap(
     const std::string& path, const std::optional<ReachabilityGrids>& expected = ReachabilityGrids{});
+// The same for a file's bytes already read; `source` names them in the error.
+ReachabilityLoadResult readReachabilityMap(
+    std::string_view bytes, const std::string& source,
+    const std::optional<ReachabilityGrids>& expected = ReachabilityGrids{});
 
 }  // namespace apm::robot
