@@ -134,6 +134,23 @@ const UrdfJoint* UrdfModel::parentJoint(const std::string& link_name) const {
   return nullptr;
 }
 
+namespace {
+
+// A link whose parent joints do not lead to the root (they go round a cycle), or nullptr.
+const std::string* linkCutOffFromRoot(const UrdfModel& model) {
+  for (const auto& link : model.links) {
+    const std::string* at = &link.name;
+    std::size_t steps = 0;
+    while (const UrdfJoint* joint = model.parentJoint(*at)) {
+      if (++steps > model.links.size()) return &link.name;
+      at = &joint->parent_link;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 UrdfParseResult parseUrdf(const std::string& xml_text) {
   UrdfParseResult result;
   tinyxml2::XMLDocument doc;
@@ -194,6 +211,12 @@ UrdfParseResult parseUrdf(const std::string& xml_text) {
   for (const auto& l : model.links) roots += parents.count(l.name) == 0 ? 1 : 0;
   if (roots != 1) {
     result.error = "URDF must form one tree (found " + std::to_string(roots) + " root links)";
+    return result;
+  }
+  // One root and one parent each still allows a cycle beside the root: a link on it never
+  // leads to the root, and a walk up from it would never end.
+  if (const std::string* cut_off = linkCutOffFromRoot(model)) {
+    result.error = "URDF must form one tree (link \"" + *cut_off + "\" is on a cycle of joints)";
     return result;
   }
   return result;

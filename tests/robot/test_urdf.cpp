@@ -44,3 +44,13 @@ TEST(Urdf, RejectsBadFiles) {
   EXPECT_NE(badxyz.error.find("xyz"), std::string::npos) << badxyz.error;
   EXPECT_NE(apm::robot::loadUrdfFile("/nonexistent.urdf").error.find("cannot open"), std::string::npos);
 }
+
+// One root and one parent per link, yet not a tree: a cycle of joints beside the root (found by
+// fuzz_urdf; walking up from "a" would never end).
+TEST(Urdf, RejectsACycleBesideTheRoot) {
+  const auto cycle = parseUrdf(R"(<robot><link name="base"/><link name="a"/><link name="b"/>
+    <joint name="a_to_b" type="fixed"><parent link="a"/><child link="b"/></joint>
+    <joint name="b_to_a" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)");
+  EXPECT_FALSE(cycle.ok());
+  EXPECT_NE(cycle.error.find("cycle"), std::string::npos) << cycle.error;
+}
