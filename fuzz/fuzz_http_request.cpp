@@ -29,7 +29,8 @@ constexpr std::uint16_t kPort = 8080;
 
 // A loopback server with a token and no web folder, its API over fake backends. Made once:
 // building the backends starts and joins their threads, which would cost more than the input.
-// What persists across inputs is bounded (16 scenes, 8 active episodes, the sweep queue).
+// What persists across inputs: at most 16 scenes, 8 active and 200 ended episodes, 16 queued
+// sweeps; finished sweeps stay (a few hundred bytes each, as in the server).
 struct FuzzServer {
   apm::server::ServerConfig config = [] {
     apm::server::ServerConfig c;
