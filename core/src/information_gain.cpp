@@ -359,8 +359,8 @@ bool RearSideInformationGain::splatRayRanges(const RayLattice& lattice, const Ca
   const auto fill = [&](const Scratch::Rect& f, std::vector<double>& t, auto update) {
     const std::ptrdiff_t a0 = std::max(f.a0, r.a0), a1 = std::min(f.a1, r.a1);
     for (std::ptrdiff_t b = std::max(f.b0, r.b0); b <= std::min(f.b1, r.b1); ++b) {
-      double* row = t.data() + static_cast<std::size_t>((b - r.b0) * r.width() - r.a0);
-      for (std::ptrdiff_t a = a0; a <= a1; ++a) update(row[a]);
+      double* row = t.data() + static_cast<std::size_t>((b - r.b0) * r.width());
+      for (std::ptrdiff_t a = a0; a <= a1; ++a) update(row[a - r.a0]);
     }
   };
   for (const Scratch::BoxFootprint& f : sc.near_boxes) {
