@@ -28,6 +28,14 @@ bool HeaderWatch::dropOldest(Clock::duration grace) {
   return true;
 }
 
+void HeaderWatch::clear() {
+  std::map<Ticket, Entry> entries;
+  {
+    std::lock_guard lock(mutex_);
+    entries.swap(entries_);
+  }
+}  // the drops are destroyed here, outside the lock
+
 std::size_t HeaderWatch::waiting() const {
   std::lock_guard lock(mutex_);
   return entries_.size();

@@ -23,6 +23,9 @@ class HeaderWatch {
   // Drops the oldest connection waiting longer than `grace`; false when there is none.
   bool dropOldest(Clock::duration grace);
   [[nodiscard]] std::size_t waiting() const;
+  // Forgets every waiting connection (their `drop`s hold executors: cleared while the I/O context
+  // they belong to still exists); a later end() of theirs does nothing.
+  void clear();
 
  private:
   struct Entry {

@@ -38,6 +38,11 @@ ConnectionCaps capsOf(const ServerConfig& c) {
 struct HttpServer::Impl {
   Impl(ServerConfig c, std::shared_ptr<const Router> r, std::shared_ptr<WsHub> h)
       : config(std::move(c)), router(std::move(r)), hub(std::move(h)), slots(capsOf(config)) {}
+  // The watch outlives the io_context (sessions destroyed with it end their tickets), but the
+  // drops it holds carry the context's executors: they go first.
+  ~Impl() { watch.clear(); }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   ServerConfig config;
   std::shared_ptr<const Router> router;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -61,6 +62,19 @@ TEST(HeaderWatch, DropsTheOldestWaitingPastTheGraceOnly) {
   watch.end(third);  // got its headers: no longer droppable
   EXPECT_EQ(watch.waiting(), 0U);
   EXPECT_FALSE(watch.dropOldest(std::chrono::milliseconds(0)));
+}
+
+TEST(HeaderWatch, ClearDestroysTheDropsAtOnceAndLaterEndsDoNothing) {
+  HeaderWatch watch;
+  auto held = std::make_shared<int>(0);  // stands in for the executor a drop carries
+  const auto ticket = watch.begin([held] { ++*held; });
+  EXPECT_EQ(held.use_count(), 2);
+  watch.clear();
+  EXPECT_EQ(held.use_count(), 1);  // gone now, not when the watch is
+  EXPECT_EQ(watch.waiting(), 0U);
+  watch.end(ticket);
+  EXPECT_FALSE(watch.dropOldest(std::chrono::milliseconds(0)));
+  EXPECT_EQ(*held, 0);
 }
 
 }  // namespace
