@@ -39,10 +39,11 @@ const ReachabilityMap& smallMap() {
     config.left_grid = coarseGrid(Arm::Left);
     config.right_grid = coarseGrid(Arm::Right);
     config.seed = 5;
-    config.max_samples_per_arm = 1'500'000;
-    config.sampling_budget_s_per_arm = 20.0;
-    config.ik_fill_budget_s_per_arm = 1.0;
-    config.ik_fill_rounds = 1;
+    // Bounded by the sample count, not the clock: the same map however slow the build (a
+    // sanitizer build runs it several times slower).
+    config.max_samples_per_arm = 600'000;
+    config.sampling_budget_s_per_arm = 3600.0;
+    config.ik_fill_budget_s_per_arm = 0.0;
     auto built = buildReachabilityMap(*model(), config);
     EXPECT_TRUE(built.ok()) << built.error;
     return built.map;
